@@ -1,0 +1,182 @@
+"""The ``tasp`` command line: thin commands, stable exit codes, data only on stdout.
+
+Human output (progress, messages, errors) goes through rich to stderr; stdout
+carries only data (JSON with ``--format json``, or a path), so shell pipelines can
+rely on it. Every user error becomes a message and an exit code in one place,
+``_run``; a bug keeps its traceback only under ``--debug`` (exit 1 otherwise).
+Heavy libraries are imported inside the commands that need them.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from enum import Enum
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from tasp_cli import __version__
+from tasp_cli.errors import ExitCode, InputError, TaspError
+
+app = typer.Typer(
+    name="tasp",
+    help="Task and Skill Planning for robots with black-box skills.\n\n"
+         "Exit codes: 0 success, 1 internal error, 2 invalid input, 3 no task plan, "
+         "4 no geometric refinement, 5 time limit.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,
+)
+
+
+class Format(str, Enum):
+    text = "text"
+    json = "json"
+
+
+_state: dict[str, Any] = {"debug": False}
+
+
+def _stderr() -> Any:
+    from rich.console import Console
+
+    return Console(stderr=True, highlight=False, soft_wrap=True)
+
+
+def _emit_json(data: Any) -> None:
+    sys.stdout.write(json.dumps(data, indent=2, sort_keys=False) + "\n")
+    sys.stdout.flush()
+
+
+def _version_callback(value: bool) -> None:
+    if value:
+        sys.stdout.write(f"tasp {__version__}\n")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _root(
+    version: Annotated[bool, typer.Option("--version", callback=_version_callback,
+                                          is_eager=True, help="Print the version and exit.")]
+    = False,
+    debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks of internal errors.")]
+    = False,
+) -> None:
+    _state["debug"] = debug
+
+
+@app.command()
+def validate(
+    files: Annotated[list[Path], typer.Argument(help="Manifest and problem YAML files.")],
+    fmt: Annotated[Format, typer.Option("--format", help="text (stderr) or json (stdout).")]
+    = Format.text,
+) -> None:
+    """Check manifests and problems; a problem validates its manifest too.
+
+    Every error is printed as path:line:col: error: message. Exit 0 when all files are
+    valid, 2 otherwise. With --format json, stdout holds a list of
+    {file, line, column, code, severity, message}.
+
+    Example: tasp validate manifests/*.yaml problems/*.yaml
+    """
+    from tasp_cli.manifest.load import LoadedProblem, load_any
+
+    diags: list[Any] = []
+    console = _stderr()
+    for path in files:
+        try:
+            loaded = load_any(path)
+        except InputError as exc:
+            fresh = [d for d in exc.diagnostics if d not in diags]  # a shared manifest once
+            diags.extend(fresh)
+            if fmt is Format.text:
+                for d in fresh:
+                    console.print(d.format(), markup=False)
+            continue
+        if fmt is Format.text:
+            if isinstance(loaded, LoadedProblem):
+                what = (f"problem '{loaded.model.name}' ({len(loaded.model.objects)} objects, "
+                        f"manifest {loaded.manifest.path.name})")
+            else:
+                what = (f"manifest for robot '{loaded.model.robot.name}' "
+                        f"({len(loaded.model.skills)} skills)")
+            console.print(f"ok: {path}: {what}", markup=False)
+    if fmt is Format.json:
+        _emit_json([d.to_json() for d in diags])
+    if diags:
+        if fmt is Format.text:
+            n = len(diags)
+            console.print(f"{n} error{'s' if n != 1 else ''} found", markup=False)
+        raise typer.Exit(int(ExitCode.INVALID_INPUT))
+
+
+@app.command()
+def schema(
+    out: Annotated[Path | None, typer.Option("-o", "--out", help="Write to this file instead "
+                                             "of stdout.")] = None,
+) -> None:
+    """Print the JSON Schema of manifests and problems (both document kinds).
+
+    Example: tasp schema -o docs/tasp.schema.json
+    """
+    from tasp_cli.atomic import write_text_atomic
+    from tasp_cli.manifest.schema import json_schema_text
+
+    text = json_schema_text()
+    if out is None:
+        sys.stdout.write(text)
+    else:
+        write_text_atomic(out, text)
+        _stderr().print(f"wrote {out}", markup=False)
+
+
+def _run(argv: list[str] | None = None) -> int:
+    """Run the app; map every outcome to an exit code."""
+    from typer.exceptions import TyperException
+
+    try:
+        code = app(args=argv, standalone_mode=False, prog_name="tasp")
+    except typer.Exit as exc:
+        return int(exc.exit_code)
+    except typer.Abort:
+        _stderr().print("interrupted", markup=False)
+        return 130
+    except TyperException as exc:  # usage errors: bad option, missing argument
+        show = getattr(exc, "show", None)
+        if show is not None:
+            show(file=sys.stderr)
+        else:
+            sys.stderr.write(f"error: {exc}\n")
+        return int(ExitCode.INVALID_INPUT)
+    except KeyboardInterrupt:
+        _stderr().print("interrupted", markup=False)
+        return 130
+    except InputError as exc:
+        console = _stderr()
+        for d in exc.diagnostics:
+            console.print(d.format(), markup=False)
+        return int(exc.exit_code)
+    except TaspError as exc:
+        _stderr().print(f"error: {exc}", markup=False)
+        return int(exc.exit_code)
+    except Exception:
+        if _state["debug"] or "--debug" in (argv or sys.argv):
+            raise
+        import traceback
+
+        _stderr().print("internal error (a bug in tasp; rerun with --debug for the "
+                        "traceback):", markup=False)
+        _stderr().print(traceback.format_exc().splitlines()[-1], markup=False)
+        return int(ExitCode.INTERNAL)
+    return int(code) if isinstance(code, int) else 0
+
+
+def main() -> None:
+    sys.exit(_run())
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,1 @@
+"""The declarative language: YAML with positions, pydantic models, cross-reference checks."""

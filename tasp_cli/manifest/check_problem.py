@@ -1,0 +1,341 @@
+"""Cross-reference checks of a problem against its manifest.
+
+Object types, poses ``relative_to`` other objects (no cycles), static models and
+their states, mesh and URDF files, rooms, places and passages, the robot's start,
+initial facts and goals (predicates, arity, object types), and the object names
+that the manifest's envelopes refer to.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from tasp_cli.errors import Diagnostic, did_you_mean
+from tasp_cli.manifest.check import Reporter, known_types, literal_offset
+from tasp_cli.manifest.common import MeshShape
+from tasp_cli.manifest.literals import Lit
+from tasp_cli.manifest.load import LoadedProblem
+from tasp_cli.manifest.model import PlanarBase
+from tasp_cli.manifest.names import RESERVED, is_subtype
+from tasp_cli.manifest.urdf import UrdfError, read_urdf
+
+
+def task_objects(lp: LoadedProblem) -> dict[str, str]:
+    """Every task-level object and its type: typed world objects, places, typed groups."""
+    m, p = lp.manifest.model, lp.model
+    out: dict[str, str] = {n: o.type for n, o in p.objects.items() if o.type}
+    place_type = place_type_of(lp)
+    if place_type:
+        out.update({n: place_type for n in p.places})
+    out.update({g: grp.type for g, grp in m.robot.groups.items() if grp.type})
+    return out
+
+
+def place_type_of(lp: LoadedProblem) -> str | None:
+    """Places take the type of the navigation skill's destination parameter."""
+    for skill in lp.manifest.model.skills.values():
+        if skill.navigate and skill.navigate.to.startswith("?"):
+            return skill.params.get(skill.navigate.to[1:])
+    return None
+
+
+def check_problem(lp: LoadedProblem) -> list[Diagnostic]:
+    r = Reporter(lp.doc)
+    m, p = lp.manifest.model, lp.model
+    types = known_types(m)
+    objects = p.objects
+    _namespace(r, lp)
+    for name, obj in objects.items():
+        op = ("objects", name)
+        if obj.type and obj.type not in types:
+            r.unknown((*op, "type"), "type", obj.type, types)
+        rel = obj.pose.relative_to
+        if rel != "world" and rel not in objects:
+            r.unknown((*op, "pose", "relative_to"), "object", rel, objects)
+        shapes: list[tuple[tuple[Any, ...], Any]] = []
+        if obj.shape is not None:
+            shapes.append(((*op, "shape"), obj.shape))
+        for i, s in enumerate(obj.shapes or []):
+            shapes.append(((*op, "shapes", i), s))
+        for mname, model in (obj.models or {}).items():
+            for i, s in enumerate(model.shapes):
+                shapes.append(((*op, "models", mname, "shapes", i), s))
+        for pname, part in obj.parts.items():
+            for i, s in enumerate(part.shapes):
+                shapes.append(((*op, "parts", pname, "shapes", i), s))
+        for sp, s in shapes:
+            if isinstance(s, MeshShape) and not lp.resolve(s.mesh).is_file():
+                r.error((*sp, "mesh"), "file-not-found", f"mesh file '{s.mesh}' not found")
+        if obj.models is not None and obj.state not in obj.models:
+            r.unknown((*op, "state"), "static model", str(obj.state), obj.models)
+        if obj.sim_model:
+            _sim_model(r, lp, op, obj)
+    _cycles(r, lp)
+    _navigation(r, lp)
+    _robot_start(r, lp)
+    objs = task_objects(lp)
+    for key in ("init", "goal"):
+        _facts(r, lp, types, objs, key, getattr(p, key))
+    for i, name in enumerate(p.derive):
+        spec = m.predicate(name)
+        if spec is None:
+            r.unknown(("derive", i), "predicate", name, m.predicates)
+        elif spec.kind != "derived":
+            r.error(("derive", i), "bad-value", f"predicate '{name}' is {spec.kind}, not derived "
+                    "from geometry (give it kind: derived and a relation)")
+    for i, pair in enumerate(p.allowed_contacts):
+        for k, name in enumerate(pair):
+            if name not in objects:
+                r.unknown(("allowed_contacts", i, k), "object", name, objects)
+    if p.goal_configuration:
+        _configuration(r, lp, ("goal_configuration",), p.goal_configuration)
+    if not p.goal and not p.goal_configuration:
+        r.error(("goal",), "no-goal", "the problem has no goal: give 'goal' facts or a "
+                "'goal_configuration'", key=True)
+    _manifest_refs(r, lp)
+    _model_changes(r, lp)
+    return r.items
+
+
+def _namespace(r: Reporter, lp: LoadedProblem) -> None:
+    m, p = lp.manifest.model, lp.model
+    taken: dict[str, str] = {t: "type" for t in m.types}
+    taken.update({q: "predicate" for q in m.predicates})
+    taken.update({s.lower(): "skill" for s in m.skills})
+    taken.update({g: "joint group" for g, grp in m.robot.groups.items() if grp.type})
+    for section in ("objects", "places", "rooms"):
+        for name in getattr(p, section):
+            if name in RESERVED:
+                r.error((section, name), "reserved-name", f"'{name}' is a reserved word in "
+                        "PDDL; choose another name", key=True)
+            elif name in taken:
+                r.error((section, name), "name-clash", f"'{name}' clashes with the "
+                        f"{taken[name]} of the same name: types, predicates, skills and objects "
+                        "share one lowercase PDDL namespace", key=True)
+            taken.setdefault(name, section[:-1])
+    for name in p.places:
+        if name in p.objects:
+            r.error(("places", name), "name-clash", f"place '{name}' has the name of an object",
+                    key=True)
+    for name in p.rooms:
+        if name in p.objects or name in p.places:
+            r.error(("rooms", name), "name-clash", f"room '{name}' has the name of an object or "
+                    "place", key=True)
+
+
+def _sim_model(r: Reporter, lp: LoadedProblem, op: tuple[Any, ...], obj: Any) -> None:
+    sm = obj.sim_model
+    path = lp.resolve(sm.urdf)
+    if not path.is_file():
+        r.error((*op, "sim_model", "urdf"), "file-not-found", f"URDF file '{sm.urdf}' not found")
+    else:
+        try:
+            info = read_urdf(path)
+            if sm.joint not in info.joints:
+                r.unknown((*op, "sim_model", "joint"), "URDF joint", sm.joint,
+                          info.movable_joints())
+        except UrdfError as exc:
+            r.error((*op, "sim_model", "urdf"), "bad-urdf", f"{sm.urdf}: {exc}")
+    for state in sm.states:
+        if state not in (obj.models or {}):
+            r.unknown((*op, "sim_model", "states", state), "static model", state,
+                      obj.models or {}, key=True)
+    missing = [s for s in (obj.models or {}) if s not in sm.states]
+    if missing:
+        r.error((*op, "sim_model", "states"), "missing-state", "sim_model gives no joint value "
+                f"for static model(s) {', '.join(missing)}: every static model must agree with "
+                "the articulated model")
+
+
+def _cycles(r: Reporter, lp: LoadedProblem) -> None:
+    objects = lp.model.objects
+    reported: set[str] = set()
+    for start in objects:
+        chain = [start]
+        cur = start
+        while True:
+            rel = objects[cur].pose.relative_to
+            if rel == "world" or rel not in objects:
+                break
+            if rel in chain:
+                cycle = chain[chain.index(rel):] + [rel]
+                if not reported.intersection(cycle):
+                    r.error(("objects", rel, "pose", "relative_to"), "relative-cycle",
+                            "poses are relative to each other in a cycle: " + " -> ".join(cycle))
+                reported.update(cycle)
+                break
+            chain.append(rel)
+            cur = rel
+
+
+def _navigation(r: Reporter, lp: LoadedProblem) -> None:
+    m, p = lp.manifest.model, lp.model
+    if p.places and place_type_of(lp) is None:
+        r.error(("places",), "no-navigation", "the problem has places but the manifest has no "
+                "navigation skill (a skill with 'navigate')", key=True)
+    for name, place in p.places.items():
+        pp = ("places", name)
+        if place.room and place.room not in p.rooms:
+            r.unknown((*pp, "room"), "room", place.room, p.rooms)
+        if place.room is None and place.base is None:
+            r.error(pp, "bad-place", f"place '{name}' needs a 'room' or a 'base' pose to derive "
+                    "its room from", key=True)
+        for i, obj in enumerate(place.near):
+            if obj not in p.objects:
+                r.unknown((*pp, "near", i), "object", obj, p.objects)
+    for i, passage in enumerate(p.passages):
+        pp = ("passages", i)
+        for k, room in enumerate(passage.between):
+            if room not in p.rooms:
+                r.unknown((*pp, "between", k), "room", room, p.rooms)
+        if passage.door:
+            door = p.objects.get(passage.door)
+            if door is None:
+                r.unknown((*pp, "door"), "object", passage.door, p.objects)
+            elif not door.models:
+                r.error((*pp, "door"), "not-articulated", f"'{passage.door}' has no static models "
+                        "(closed/open), so it cannot gate a passage")
+            elif passage.when not in door.models:
+                r.unknown((*pp, "when"), f"static model of '{passage.door}'", str(passage.when),
+                          door.models)
+    planar = isinstance(m.robot.base, PlanarBase)
+    if (p.rooms or p.places) and not planar:
+        r.error(("places",) if p.places else ("rooms",), "fixed-base",
+                "rooms and places need a robot with a planar base", key=True)
+
+
+def _configuration(r: Reporter, lp: LoadedProblem, path: tuple[Any, ...], conf: Any) -> None:
+    robot = lp.manifest.model.robot
+    if isinstance(conf, str):
+        if conf not in robot.configurations:
+            r.unknown(path, "configuration", conf, robot.configurations)
+        return
+    for g, v in conf.items():
+        if g not in robot.groups:
+            r.unknown((*path, g), "joint group", g, robot.groups, key=True)
+        elif isinstance(v, str):
+            named = robot.configurations.get(v)
+            if named is None:
+                r.unknown((*path, g), "configuration", v, robot.configurations)
+            elif g not in named:
+                r.error((*path, g), "bad-value", f"configuration '{v}' has no values for "
+                        f"group '{g}'")
+        elif len(v) != len(robot.groups[g].joints):
+            r.error((*path, g), "bad-length", f"group '{g}' has {len(robot.groups[g].joints)} "
+                    f"joints, got {len(v)} values")
+
+
+def _robot_start(r: Reporter, lp: LoadedProblem) -> None:
+    m, p = lp.manifest.model, lp.model
+    start = p.robot
+    planar = isinstance(m.robot.base, PlanarBase)
+    if planar and start.base is None:
+        r.error(("robot",), "missing-key", "a robot with a planar base needs its start "
+                "'base: [x, y, yaw]'", key=True)
+    if not planar and start.base is not None:
+        r.error(("robot", "base"), "fixed-base", "this robot's base is fixed: give 'pose', not "
+                "'base'")
+    if start.configuration is not None:
+        _configuration(r, lp, ("robot", "configuration"), start.configuration)
+    if start.place and start.place not in p.places:
+        r.unknown(("robot", "place"), "place", start.place, p.places)
+    for obj, held in start.holding.items():
+        if obj not in p.objects:
+            r.unknown(("robot", "holding", obj), "object", obj, p.objects, key=True)
+        elif not p.objects[obj].movable:
+            r.error(("robot", "holding", obj), "not-movable", f"'{obj}' is held but not movable",
+                    key=True)
+        if held.group not in m.robot.groups:
+            r.unknown(("robot", "holding", obj, "group"), "joint group", held.group,
+                      m.robot.groups)
+
+
+def _facts(r: Reporter, lp: LoadedProblem, types: dict[str, str | None], objs: dict[str, str],
+           key: str, lits: list[Lit]) -> None:
+    m = lp.manifest.model
+    for i, lit in enumerate(lits):
+        path = (key, i)
+        spec = m.predicate(lit.predicate)
+        if spec is None:
+            r.unknown(path, "predicate", lit.predicate, m.predicates,
+                      offset=literal_offset(r.doc, path, lit, None))
+            continue
+        if len(lit.args) != len(spec.args):
+            r.error(path, "wrong-arity", f"'{lit.predicate}' takes {len(spec.args)} argument(s) "
+                    f"({', '.join(spec.args) or 'none'}), got {len(lit.args)}")
+            continue
+        if key == "init" and lit.negated:
+            r.error(path, "negated-init", "initial facts are positive: whatever is not listed "
+                    "is false (closed world)")
+        for k, (arg, want) in enumerate(zip(lit.args, spec.args, strict=True)):
+            off = literal_offset(r.doc, path, lit, k)
+            if arg.startswith("?"):
+                r.error(path, "variable-in-problem", f"'{arg}' is a parameter; problems name "
+                        "objects", offset=off)
+                continue
+            if arg not in objs:
+                hint = did_you_mean(arg, objs)
+                extra = "" if arg not in lp.model.objects else " (it has no 'type', so it is " \
+                    "plain geometry, not a task-level object)"
+                r.error(path, "unknown-name", f"unknown object '{arg}'{hint}{extra}", offset=off)
+                continue
+            if want in types and not is_subtype(types, objs[arg], want):
+                r.error(path, "type-mismatch", f"'{lit.predicate}' expects a {want} as argument "
+                        f"{k + 1}, but '{arg}' is a {objs[arg]}", offset=off)
+
+
+def _manifest_refs(r: Reporter, lp: LoadedProblem) -> None:
+    """Object names (not ?params) used in the manifest's envelopes must exist here."""
+    objects = lp.model.objects
+    reported: set[str] = set()
+    for sname, skill in lp.manifest.model.skills.items():
+        env = skill.envelope
+        if env is None:
+            continue
+        refs: list[str] = []
+        dump = env.model_dump()
+
+        def collect(node: Any) -> None:
+            if isinstance(node, dict):
+                for k, v in node.items():
+                    if k in ("relative_to", "face", "model", "attach", "detach", "onto", "of",
+                             "object") and isinstance(v, str):
+                        refs.append(v)
+                    else:
+                        collect(v)
+            elif isinstance(node, list):
+                for v in node:
+                    collect(v)
+
+        collect(dump)
+        for ref in refs:
+            if ref.startswith("?") or ref in ("world", "initiation") or ref in objects:
+                continue
+            if ref in reported:
+                continue
+            reported.add(ref)
+            r.error(("manifest",), "unknown-name", f"skill '{sname}' in the manifest refers to "
+                    f"object '{ref}', which this problem does not define"
+                    f"{did_you_mean(ref, objects)}")
+
+
+def _model_changes(r: Reporter, lp: LoadedProblem) -> None:
+    """An articulated object whose type a skill switches must have both static models."""
+    types = known_types(lp.manifest.model)
+    for sname, skill in lp.manifest.model.skills.items():
+        if skill.envelope is None:
+            continue
+        for ch in skill.envelope.changes:
+            ref = getattr(ch, "model", None)
+            if not isinstance(ref, str) or not ref.startswith("?"):
+                continue
+            ptype = skill.params.get(ref[1:])
+            if ptype is None:
+                continue
+            for oname, obj in lp.model.objects.items():
+                if obj.type and obj.models and is_subtype(types, obj.type, ptype):
+                    for state in (ch.from_, ch.to):
+                        if state not in obj.models:
+                            r.error(("objects", oname, "models"), "missing-model",
+                                    f"skill '{sname}' switches '{oname}' from '{ch.from_}' to "
+                                    f"'{ch.to}', but it has no static model '{state}'", key=True)

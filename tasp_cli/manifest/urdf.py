@@ -1,0 +1,89 @@
+"""A light URDF reader: links, joints, limits. No PyBullet, so ``tasp validate`` stays fast.
+
+Why: validation must check that joints and links named in a manifest exist and that
+named configurations are within limits, without starting a physics engine.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+MOVABLE = ("revolute", "continuous", "prismatic")
+
+
+@dataclass(frozen=True)
+class JointInfo:
+    name: str
+    type: str
+    parent: str
+    child: str
+    lower: float
+    upper: float
+    velocity: float
+
+    @property
+    def movable(self) -> bool:
+        return self.type in MOVABLE
+
+
+@dataclass
+class UrdfInfo:
+    name: str
+    links: list[str] = field(default_factory=list)
+    joints: dict[str, JointInfo] = field(default_factory=dict)
+
+    def movable_joints(self) -> list[str]:
+        return [n for n, j in self.joints.items() if j.movable]
+
+
+class UrdfError(Exception):
+    """The file is not a readable URDF; the message says why."""
+
+
+_CACHE: dict[tuple[str, float], UrdfInfo] = {}
+
+
+def read_urdf(path: Path) -> UrdfInfo:
+    """Parse a URDF's kinematic skeleton (cached per path and mtime)."""
+    import xml.etree.ElementTree as ET
+
+    try:
+        key = (str(path.resolve()), path.stat().st_mtime)
+    except OSError as exc:
+        raise UrdfError(f"cannot read URDF: {exc.strerror}") from None
+    if key in _CACHE:
+        return _CACHE[key]
+    if path.stat().st_size > 64 * 1024 * 1024:
+        raise UrdfError("URDF file is larger than 64 MB")
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as exc:
+        raise UrdfError(f"not a valid URDF (XML error: {exc})") from None
+    if root.tag != "robot":
+        raise UrdfError(f"not a URDF: root element is <{root.tag}>, expected <robot>")
+    info = UrdfInfo(name=root.get("name", ""))
+    info.links = [link.get("name", "") for link in root.findall("link")]
+    for j in root.findall("joint"):
+        jtype = j.get("type", "")
+        limit = j.find("limit")
+        lower, upper, vel = -math.inf, math.inf, math.inf
+        if limit is not None:
+            try:
+                lower = float(limit.get("lower", "0"))
+                upper = float(limit.get("upper", "0"))
+                vel = float(limit.get("velocity", "inf"))
+            except ValueError:
+                raise UrdfError(f"joint '{j.get('name')}' has a non-numeric limit") from None
+        if jtype == "continuous":
+            lower, upper = -math.inf, math.inf
+        parent = j.find("parent")
+        child = j.find("child")
+        info.joints[j.get("name", "")] = JointInfo(
+            name=j.get("name", ""), type=jtype,
+            parent=parent.get("link", "") if parent is not None else "",
+            child=child.get("link", "") if child is not None else "",
+            lower=lower, upper=upper, velocity=vel)
+    _CACHE[key] = info
+    return info

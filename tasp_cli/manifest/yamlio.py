@@ -1,0 +1,288 @@
+"""Safe YAML loading that keeps the line and column of every node.
+
+Why compose instead of load: composing gives a node graph in which every scalar,
+key and collection carries its start mark, so any error found later (by pydantic
+or by the cross-reference checks) can point at ``file:line:column``. We build the
+plain Python values ourselves, which also lets us refuse what a safe loader should
+refuse: tags that would construct objects, alias bombs (expansion is counted),
+deep nesting, duplicate keys, binary garbage and oversized files (checked before
+parsing).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from tasp_cli.errors import Diagnostic, InputError, Location
+
+#: Files larger than this are refused before parsing (override with TASP_MAX_FILE_BYTES).
+DEFAULT_MAX_BYTES = 4 * 1024 * 1024
+#: Nesting deeper than this is refused (real manifests nest fewer than 10 levels).
+MAX_DEPTH = 64
+#: Nodes after alias expansion; a billion-laughs document exceeds it quickly.
+MAX_NODES = 200_000
+
+_STD = "tag:yaml.org,2002:"
+_SCALAR_TAGS = {f"{_STD}{t}" for t in ("null", "bool", "int", "float", "str", "timestamp")}
+
+Path_t = tuple[str | int, ...]
+
+
+@dataclass
+class Document:
+    """A parsed YAML file: plain data plus the position of every value and key.
+
+    ``positions[path]`` is where the value at ``path`` starts, ``key_positions[path]``
+    where its mapping key starts. Paths are tuples of keys and list indices.
+    """
+
+    path: Path
+    data: Any
+    positions: dict[Path_t, tuple[int, int]] = field(default_factory=dict)
+    key_positions: dict[Path_t, tuple[int, int]] = field(default_factory=dict)
+    quoted: set[Path_t] = field(default_factory=set)
+    flow_lists: set[Path_t] = field(default_factory=set)
+
+    @property
+    def display(self) -> str:
+        return display_path(self.path)
+
+    def location(self, path: Path_t = (), *, key: bool = False, offset: int = 0) -> Location:
+        """Location of the value (or key) at ``path``, or of its nearest ancestor."""
+        p = tuple(path)
+        while True:
+            table = self.key_positions if key else self.positions
+            if p in table:
+                line, col = table[p]
+                if offset and p not in self.quoted:
+                    col += offset
+                elif offset:
+                    col += offset + 1
+                return Location(self.display, line, col)
+            if key and p in self.positions:
+                line, col = self.positions[p]
+                return Location(self.display, line, col)
+            if not p:
+                return Location(self.display, 1, 1)
+            p = p[:-1]
+            key = False
+            offset = 0
+
+    def get(self, path: Path_t, default: Any = None) -> Any:
+        node = self.data
+        for part in path:
+            try:
+                node = node[part]
+            except (KeyError, IndexError, TypeError):
+                return default
+        return node
+
+
+def display_path(path: Path) -> str:
+    """Show paths relative to the working directory when that is shorter."""
+    try:
+        rel = os.path.relpath(path)
+    except ValueError:
+        return str(path)
+    return rel if len(rel) <= len(str(path)) else str(path)
+
+
+def max_bytes() -> int:
+    raw = os.environ.get("TASP_MAX_FILE_BYTES")
+    if raw and raw.isdigit():
+        return int(raw)
+    return DEFAULT_MAX_BYTES
+
+
+def _fail(path: Path, code: str, message: str, line: int = 0, col: int = 0) -> InputError:
+    return InputError([Diagnostic(Location(display_path(path), line, col), code, message)])
+
+
+def read_text(path: Path) -> str:
+    """Read a UTF-8 text file with the checks that must come before parsing."""
+    if not path.exists():
+        raise _fail(path, "file-not-found", "no such file")
+    if path.is_dir():
+        raise _fail(path, "not-a-file", "is a directory, expected a YAML file")
+    if not path.is_file():
+        raise _fail(path, "not-a-file", "is not a regular file")
+    size = path.stat().st_size
+    cap = max_bytes()
+    if size > cap:
+        raise _fail(path, "file-too-large", f"file is {size} bytes, over the {cap}-byte limit "
+                    "(set TASP_MAX_FILE_BYTES to raise it)")
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise _fail(path, "unreadable", f"cannot read file: {exc.strerror}") from None
+    if b"\x00" in raw:
+        raise _fail(path, "binary-file", "file contains NUL bytes: not a YAML text file")
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        col = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise _fail(path, "not-utf8", "file is not valid UTF-8 text", line, col) from None
+
+
+def load(path: str | Path) -> Document:
+    """Load one YAML document with positions; raise InputError with locations on failure."""
+    p = Path(path)
+    text = read_text(p)
+    return loads(text, p)
+
+
+def _scanner_class() -> Any:
+    """ruamel's scanner, but reading ``?name`` as a plain scalar inside flow mappings.
+
+    Why: YAML 1.2 allows a plain scalar to start with '?' when a non-space follows,
+    in flow context too (``{relative_to: ?board}``, as editors read it); ruamel and
+    PyYAML treat every '?' in flow context as a complex-key indicator.
+    """
+    from ruamel.yaml.scanner import Scanner
+
+    class ParamScanner(Scanner):  # type: ignore[misc]
+        def check_key(self) -> Any:
+            if self.flow_level and self.reader.peek() == "?":
+                return self.reader.peek(1) in "\0 \t\r\n\x85\u2028\u2029"
+            return super().check_key()
+
+        def check_plain(self) -> Any:
+            srp = self.reader.peek
+            if self.flow_level and srp() == "?" and (srp(1).isalnum() or srp(1) == "_"):
+                return True
+            return super().check_plain()
+
+    return ParamScanner
+
+
+def loads(text: str, path: Path) -> Document:
+    from ruamel.yaml import YAML
+    from ruamel.yaml.error import MarkedYAMLError, YAMLError
+
+    yaml = YAML(typ="safe", pure=True)
+    yaml.Scanner = _scanner_class()
+    try:
+        nodes = list(_compose_all(yaml, text))
+    except MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        msg = " ".join(x for x in (exc.context, exc.problem) if x) or "invalid YAML"
+        line, col = (mark.line + 1, mark.column + 1) if mark else (0, 0)
+        raise _fail(path, "yaml-syntax", f"invalid YAML: {msg}", line, col) from None
+    except RecursionError:
+        raise _fail(path, "too-deep", f"nesting is too deep (limit {MAX_DEPTH})") from None
+    except YAMLError as exc:
+        raise _fail(path, "yaml-syntax", f"invalid YAML: {exc}") from None
+    if not nodes or nodes[0] is None:
+        raise _fail(path, "empty-file", "file is empty: expected a YAML mapping with 'tasp: 1'")
+    if len(nodes) > 1:
+        mark = nodes[1].start_mark
+        raise _fail(path, "multiple-documents", "expected one YAML document, found several",
+                    mark.line + 1, mark.column + 1)
+    doc = Document(path, None)
+    builder = _Builder(yaml, doc)
+    doc.data = builder.build(nodes[0], (), 0)
+    if builder.diagnostics:
+        raise InputError(builder.diagnostics)
+    return doc
+
+
+def _compose_all(yaml: Any, text: str) -> Iterator[Any]:
+    """Compose every document; ruamel's composer is recursive, hence RecursionError above."""
+    yield from yaml.compose_all(text)
+
+
+class _Builder:
+    """Turn composed nodes into plain values, recording positions and refusing hazards."""
+
+    def __init__(self, yaml: Any, doc: Document) -> None:
+        self.yaml = yaml
+        self.doc = doc
+        self.count = 0
+        self.diagnostics: list[Diagnostic] = []
+
+    def _loc(self, node: Any) -> Location:
+        m = node.start_mark
+        return Location(self.doc.display, m.line + 1, m.column + 1)
+
+    def _error(self, node: Any, code: str, message: str) -> None:
+        self.diagnostics.append(Diagnostic(self._loc(node), code, message))
+
+    def build(self, node: Any, path: Path_t, depth: int) -> Any:
+        from ruamel.yaml.nodes import MappingNode, ScalarNode, SequenceNode
+
+        self.count += 1
+        if self.count > MAX_NODES:
+            raise InputError([Diagnostic(self._loc(node), "too-large",
+                                         f"document expands to more than {MAX_NODES} nodes "
+                                         "(an alias bomb?)")])
+        if depth > MAX_DEPTH:
+            raise InputError([Diagnostic(self._loc(node), "too-deep",
+                                         f"nesting is deeper than {MAX_DEPTH} levels")])
+        m = node.start_mark
+        self.doc.positions[path] = (m.line + 1, m.column + 1)
+        tag = str(node.tag) if node.tag is not None else ""
+        if isinstance(node, ScalarNode):
+            if getattr(node, "style", None) in ("'", '"'):
+                self.doc.quoted.add(path)
+            return self._scalar(node, tag)
+        if isinstance(node, SequenceNode):
+            if tag and tag != f"{_STD}seq":
+                self._error(node, "yaml-tag", f"YAML tag '{tag}' is not allowed")
+            if getattr(node, "flow_style", False):
+                self.doc.flow_lists.add(path)
+            return [self.build(item, (*path, i), depth + 1) for i, item in enumerate(node.value)]
+        if isinstance(node, MappingNode):
+            if tag and tag != f"{_STD}map":
+                self._error(node, "yaml-tag", f"YAML tag '{tag}' is not allowed")
+            return self._mapping(node, path, depth)
+        self._error(node, "yaml-syntax", "unsupported YAML node")
+        return None
+
+    def _scalar(self, node: Any, tag: str) -> Any:
+        if tag not in _SCALAR_TAGS:
+            self._error(node, "yaml-tag", f"YAML tag '{tag}' is not allowed (tasp files are plain "
+                        "data: no tags that construct objects)")
+            return node.value
+        if tag == f"{_STD}timestamp":
+            return node.value
+        try:
+            return self.yaml.constructor.construct_object(node, deep=True)
+        except Exception:  # a malformed scalar of a standard tag, such as !!int abc
+            self._error(node, "yaml-syntax", f"cannot read {node.value!r} as {tag.rsplit(':')[-1]}")
+            return node.value
+
+    def _mapping(self, node: Any, path: Path_t, depth: int) -> dict[str, Any]:
+        from ruamel.yaml.nodes import MappingNode, ScalarNode
+
+        out: dict[str, Any] = {}
+        first_seen: dict[str, Any] = {}
+        for key_node, value_node in node.value:
+            if str(key_node.tag) == f"{_STD}merge":
+                sources = value_node.value if not isinstance(value_node, MappingNode) else [value_node]
+                for src in sources if isinstance(sources, list) else []:
+                    if isinstance(src, MappingNode):
+                        merged = self._mapping(src, path, depth + 1)
+                        for k, v in merged.items():
+                            out.setdefault(k, v)
+                continue
+            if not isinstance(key_node, ScalarNode):
+                self._error(key_node, "yaml-syntax", "mapping keys must be plain names")
+                continue
+            key = self._scalar(key_node, str(key_node.tag))
+            key = "null" if key is None else str(key).lower() if isinstance(key, bool) else str(key)
+            if key in first_seen:
+                prev = first_seen[key].start_mark
+                self._error(key_node, "duplicate-key",
+                            f"duplicate key '{key}' (first defined at line {prev.line + 1})")
+                continue
+            first_seen[key] = key_node
+            child = (*path, key)
+            km = key_node.start_mark
+            self.doc.key_positions[child] = (km.line + 1, km.column + 1)
+            out[key] = self.build(value_node, child, depth + 1)
+        return out

@@ -31,7 +31,7 @@ objects:
         frames:
           handle: {xyz: [-0.06, 0.75, 0.9]}                   # room A side, tip faces +x
       open:
-        shapes: [{box: [0.9, 0.04, 2.0], xyz: [0.5, 0.0, 1.0], color: [0.55, 0.35, 0.2, 1]}]
+        shapes: [{box: [0.9, 0.04, 2.0], xyz: [0.45, 0.0, 1.0], color: [0.55, 0.35, 0.2, 1]}]
         frames:
           handle: {xyz: [0.8, 0.06, 0.9], rpy: [0.0, 0.0, 0.0]}  # room B side, north face
     sim_model:

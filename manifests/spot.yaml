@@ -75,7 +75,9 @@ skills:
     grasps:
       object: ?obj
       poses:
-        - {xyz: [0.0, 0.0, 0.03], rpy: [0.0, 1.5708, 0.0]}   # from the top, tip +x down
+        # from the top: tip +x down, jaws closing across the 5 cm width; the object rests
+        # on the fixed lower jaw, 2 cm below the tip
+        - {xyz: [0.0, -0.005, 0.01], rpy: [0.0, 1.5708, 1.5708]}
       symmetry: {axis: z, count: 2}
       approach: {direction: [1.0, 0.0, 0.0], distance: 0.1}
       tol: {xyz: 0.005, rpy: 0.05}

@@ -25,22 +25,22 @@ objects:
     models:
       closed:
         shapes:
-          - {cylinder: {radius: 0.045, length: 0.12}, xyz: [0.0, 0.0, 0.06],
+          - {cylinder: {radius: 0.035, length: 0.12}, xyz: [0.0, 0.0, 0.06],
              color: [0.8, 0.6, 0.3, 1]}
-          - {cylinder: {radius: 0.05, length: 0.03}, xyz: [0.0, 0.0, 0.135],
+          - {cylinder: {radius: 0.038, length: 0.03}, xyz: [0.0, 0.0, 0.135],
              color: [0.9, 0.1, 0.1, 1]}
         frames:
           lid: {xyz: [0.0, 0.0, 0.15]}
           mouth: {xyz: [0.0, 0.0, 0.12]}
       open:
         shapes:
-          - {cylinder: {radius: 0.045, length: 0.12}, xyz: [0.0, 0.0, 0.06],
+          - {cylinder: {radius: 0.035, length: 0.12}, xyz: [0.0, 0.0, 0.06],
              color: [0.8, 0.6, 0.3, 1]}
         frames:
           mouth: {xyz: [0.0, 0.0, 0.12]}
     parts:
       lid:
-        shapes: [{cylinder: {radius: 0.05, length: 0.03}, color: [0.9, 0.1, 0.1, 1]}]
+        shapes: [{cylinder: {radius: 0.038, length: 0.03}, color: [0.9, 0.1, 0.1, 1]}]
   k0:
     type: knife
     movable: true

@@ -42,8 +42,10 @@ SPOT_JOINTS = {  # name: (type, lower, upper)
 }
 SPOT_CONFIGS = {  # arm joints in SPOT_ARM order, gripper closed
     "stow": {**dict(zip(SPOT_ARM, (0.0, -3.1, 3.1, 0.0, 0.0, 0.0), strict=True)), "arm_f1x": 0.0},
-    "ready": {**dict(zip(SPOT_ARM, (0.0, -1.14, 2.25, 0.0, -1.11, 0.0), strict=True)),
-              "arm_f1x": 0.0},
+    "ready": {
+        **dict(zip(SPOT_ARM, (0.0, -1.14, 2.25, 0.0, -1.11, 0.0), strict=True)),
+        "arm_f1x": 0.0,
+    },
 }
 
 IIWA_HOME = (0.0, 0.6, 0.0, -1.4, 0.0, 0.9, 0.0)  # the same vector for both arms
@@ -105,14 +107,16 @@ class Robot:
         if i == -1:
             pos, orn = p.getBasePositionAndOrientation(self.body, physicsClientId=self.cid)
         else:
-            s = p.getLinkState(self.body, i, computeForwardKinematics=True,
-                               physicsClientId=self.cid)
+            s = p.getLinkState(
+                self.body, i, computeForwardKinematics=True, physicsClientId=self.cid
+            )
             pos, orn = s[4], s[5]  # the link frame; s[0] would be the centre of mass
         return np.array(pos), np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
 
     def positions(self) -> np.ndarray:
-        return np.array([p.getJointState(self.body, j, physicsClientId=self.cid)[0]
-                         for j in self.movable])
+        return np.array(
+            [p.getJointState(self.body, j, physicsClientId=self.cid)[0] for j in self.movable]
+        )
 
     def self_contacts(self) -> set[frozenset[str]]:
         """Penetrating pairs as a planner sees them: pybullet's own self-collision filter."""
@@ -125,8 +129,9 @@ class Robot:
         return np.array(lo), np.array(hi)
 
     def distance(self, a: str, b: str, max_d: float = 1.0) -> float:
-        pts = p.getClosestPoints(self.body, self.body, max_d, self.link[a], self.link[b],
-                                 physicsClientId=self.cid)
+        pts = p.getClosestPoints(
+            self.body, self.body, max_d, self.link[a], self.link[b], physicsClientId=self.cid
+        )
         return min((pt[8] for pt in pts), default=math.inf)
 
     def touching(self, margin: float = CONTACT) -> set[frozenset[str]]:
@@ -208,8 +213,13 @@ def test_gravity_holds_named_configurations(which: str, config: str) -> None:
         target = robot.positions()
         p.setGravity(0, 0, -9.81, physicsClientId=robot.cid)
         p.setJointMotorControlArray(
-            robot.body, robot.movable, p.POSITION_CONTROL, targetPositions=target,
-            forces=[robot.info[j][10] for j in robot.movable], physicsClientId=robot.cid)
+            robot.body,
+            robot.movable,
+            p.POSITION_CONTROL,
+            targetPositions=target,
+            forces=[robot.info[j][10] for j in robot.movable],
+            physicsClientId=robot.cid,
+        )
         for _ in range(240):
             p.stepSimulation(physicsClientId=robot.cid)
         now = robot.positions()
@@ -308,15 +318,18 @@ def test_spot_reach(spot: Robot) -> None:
 def test_spot_gripper_tip_sits_between_the_jaws(spot: Robot) -> None:
     """A 3.8 cm ball centred on gripper_tip fits the open jaws and is clamped when closed."""
     ball = p.createMultiBody(
-        0, p.createCollisionShape(p.GEOM_SPHERE, radius=0.019, physicsClientId=spot.cid),
-        physicsClientId=spot.cid)
+        0,
+        p.createCollisionShape(p.GEOM_SPHERE, radius=0.019, physicsClientId=spot.cid),
+        physicsClientId=spot.cid,
+    )
     gripper = {spot.link[n] for n in ("arm_link_wr1", "arm_link_fngr", "arm_link_wr0")}
 
     def hits(q: Mapping[str, float]) -> set[str]:
         spot.set(q)
         tip = spot.frame("gripper_tip")[0]
-        p.resetBasePositionAndOrientation(ball, tip.tolist(), (0, 0, 0, 1),
-                                          physicsClientId=spot.cid)
+        p.resetBasePositionAndOrientation(
+            ball, tip.tolist(), (0, 0, 0, 1), physicsClientId=spot.cid
+        )
         pts = p.getClosestPoints(ball, spot.body, 0.0, physicsClientId=spot.cid)
         return {spot.link_name[pt[4]] for pt in pts if pt[4] in gripper}
 
@@ -376,10 +389,15 @@ def test_iiwa_kinematics_match_pybullet_data(iiwa: Robot) -> None:
     """Each arm is the pybullet_data iiwa, link frame for link frame, placed at its link_0."""
     rng = np.random.default_rng(3)
     for side in ("left", "right"):
-        base = p.getLinkState(iiwa.body, iiwa.link[f"{side}_link_0"],
-                              computeForwardKinematics=True, physicsClientId=iiwa.cid)
-        ref = p.loadURDF(str(KUKA_SOURCE), base[4], base[5], useFixedBase=True,
-                         physicsClientId=iiwa.cid)
+        base = p.getLinkState(
+            iiwa.body,
+            iiwa.link[f"{side}_link_0"],
+            computeForwardKinematics=True,
+            physicsClientId=iiwa.cid,
+        )
+        ref = p.loadURDF(
+            str(KUKA_SOURCE), base[4], base[5], useFixedBase=True, physicsClientId=iiwa.cid
+        )
         try:
             names = tuple(f"{side}_j{k}" for k in range(1, 8))
             lo, hi = iiwa.limits(names)
@@ -388,8 +406,9 @@ def test_iiwa_kinematics_match_pybullet_data(iiwa: Robot) -> None:
                 for k in range(7):
                     p.resetJointState(ref, k, q[k], physicsClientId=iiwa.cid)
                 for k in range(7):
-                    s = p.getLinkState(ref, k, computeForwardKinematics=True,
-                                       physicsClientId=iiwa.cid)
+                    s = p.getLinkState(
+                        ref, k, computeForwardKinematics=True, physicsClientId=iiwa.cid
+                    )
                     ref_rot = np.array(p.getMatrixFromQuaternion(s[5])).reshape(3, 3)
                     pos, rot = iiwa.frame(f"{side}_link_{k + 1}")
                     assert pos == pytest.approx(s[4], abs=1e-6)
@@ -429,8 +448,14 @@ def test_iiwa_home_valid(iiwa: Robot, config: str) -> None:
     assert iiwa.distance("left_palm", "right_palm") > 0.1
 
 
-def solve_ik(robot: Robot, side: str, target: tuple[float, float, float],
-             rng: np.random.Generator, down: bool = False, restarts: int = 20) -> np.ndarray | None:
+def solve_ik(
+    robot: Robot,
+    side: str,
+    target: tuple[float, float, float],
+    rng: np.random.Generator,
+    down: bool = False,
+    restarts: int = 20,
+) -> np.ndarray | None:
     """IK from random seeds, projected into the limits, accepted only if collision-free.
 
     down: also require the approach axis (tip +z) to point straight down (within 0.05 rad).
@@ -444,8 +469,15 @@ def solve_ik(robot: Robot, side: str, target: tuple[float, float, float],
         q = rng.uniform(lo, hi)
         for _ in range(8):
             robot.set(dict(zip(names, q, strict=True)), reset_others=False)
-            sol = p.calculateInverseKinematics(robot.body, tip, target, orn, maxNumIterations=100,
-                                               residualThreshold=1e-6, physicsClientId=robot.cid)
+            sol = p.calculateInverseKinematics(
+                robot.body,
+                tip,
+                target,
+                orn,
+                maxNumIterations=100,
+                residualThreshold=1e-6,
+                physicsClientId=robot.cid,
+            )
             q = np.array([sol[robot.movable.index(j)] for j in arm])
             q = np.clip((q + math.pi) % (2 * math.pi) - math.pi, lo, hi)
         robot.set(dict(zip(names, q, strict=True)), reset_others=False)
@@ -461,8 +493,10 @@ def solve_ik(robot: Robot, side: str, target: tuple[float, float, float],
 
 @pytest.mark.parametrize("side", ["left", "right"])
 @pytest.mark.parametrize(
-    "target", TABLE_TARGETS + REGION_CORNERS,
-    ids=[*TABLE_IDS, "near_left", "near_right", "far_left", "far_right"])
+    "target",
+    TABLE_TARGETS + REGION_CORNERS,
+    ids=[*TABLE_IDS, "near_left", "near_right", "far_left", "far_right"],
+)
 def test_iiwa_reaches_table(iiwa: Robot, side: str, target: tuple[float, float, float]) -> None:
     iiwa.set(IIWA_CONFIGS["home_open"])  # the other arm waits at home
     q = solve_ik(iiwa, side, target, np.random.default_rng(11))
@@ -505,9 +539,15 @@ def test_iiwa_arms_share_the_middle(iiwa: Robot) -> None:
     iiwa.set(IIWA_CONFIGS["home_open"], reset_others=True)
     right = solve_ik(iiwa, "right", TABLE_TARGETS[2], rng)
     assert right is not None
-    iiwa.set({**{f"left_j{k}": v for k, v in enumerate(left, 1)},
-              **{f"right_j{k}": v for k, v in enumerate(right, 1)}})
-    crossing = {pair for pair in iiwa.touching(0.0)
-                if any(n.startswith("left") for n in pair)
-                and any(n.startswith("right") for n in pair)}
+    iiwa.set(
+        {
+            **{f"left_j{k}": v for k, v in enumerate(left, 1)},
+            **{f"right_j{k}": v for k, v in enumerate(right, 1)},
+        }
+    )
+    crossing = {
+        pair
+        for pair in iiwa.touching(0.0)
+        if any(n.startswith("left") for n in pair) and any(n.startswith("right") for n in pair)
+    }
     assert crossing

@@ -25,6 +25,9 @@ robot:
     home:
       left: [0.0, 0.6, 0.0, -1.4, 0.0, 0.9, 0.0]
       right: [0.0, 0.6, 0.0, -1.4, 0.0, 0.9, 0.0]
+  allowed_contacts:                     # the finger pads touch whenever a gripper is closed
+    - [left_finger_l_link, left_finger_r_link]
+    - [right_finger_l_link, right_finger_r_link]
   padding: 0.005
 
 types:

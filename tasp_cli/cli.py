@@ -133,6 +133,92 @@ def schema(
         _stderr().print(f"wrote {out}", markup=False)
 
 
+@app.command("compile")
+def compile_(
+    problem: Annotated[Path, typer.Argument(help="Problem YAML file (names its manifest).")],
+    out: Annotated[Path, typer.Option("-o", "--out", help="Directory for domain.pddl and "
+                                      "problem.pddl (created if missing).")],
+    fmt: Annotated[Format, typer.Option("--format", help="text or json (stdout).")]
+    = Format.text,
+) -> None:
+    """Compile a problem and its manifest to PDDL: DIR/domain.pddl and DIR/problem.pddl.
+
+    The files are plain PDDL (typing, negative preconditions, unit action costs) that Fast
+    Downward and unified-planning's PDDLReader read. stdout: the two paths, one per line
+    (json: {domain, problem, objects, actions}).
+
+    Example: tasp compile problems/spot_erase_board.yaml -o build/spot
+    """
+    from tasp_cli.symbolic.task import TaskProblem
+
+    tp = TaskProblem.from_file(problem)
+    domain, prob = tp.write_pddl(out)
+    n_obj, n_act = len(tp.task.objects), len(tp.task.actions)
+    if fmt is Format.json:
+        _emit_json({"domain": str(domain), "problem": str(prob), "objects": n_obj,
+                    "actions": n_act})
+    else:
+        sys.stdout.write(f"{domain}\n{prob}\n")
+        _stderr().print(f"compiled '{problem}': {n_obj} objects, {n_act} action schemas",
+                        markup=False)
+
+
+@app.command()
+def plan(
+    problem: Annotated[Path, typer.Argument(help="Problem YAML file (names its manifest).")],
+    task_only: Annotated[bool, typer.Option("--task-only", help="Stop at the task plan "
+                                            "(no geometric refinement).")] = False,
+    planner: Annotated[str, typer.Option("--planner", help="auto (optimal search, then "
+                                         "lama-first with shortening), fd-opt, lama-first, "
+                                         "or an installed unified-planning engine such as "
+                                         "pyperplan.")] = "auto",
+    time_limit: Annotated[float | None, typer.Option("--time-limit", min=0.0,
+                                                     help="Wall-clock failsafe in seconds "
+                                                     "(exit 5 when reached).")] = None,
+    fmt: Annotated[Format, typer.Option("--format", help="text (one step a line) or json.")]
+    = Format.text,
+) -> None:
+    """Plan a problem. With --task-only, print the task plan, one skill a line.
+
+    Steps use the manifest's skill names and declared arguments, e.g. Erase(b1, e1, p_b1);
+    --format json gives {status, plan: [{skill, args, symbols, pddl}], length, stats}.
+    Exit 3 when no task plan exists (the reason names goal literals no skill achieves),
+    5 when the time limit is reached.
+
+    Example: tasp plan --task-only problems/spot_erase_board.yaml
+    """
+    import time
+
+    from tasp_cli.errors import InternalError, NoTaskPlanError, TimeLimitError, UserError
+    from tasp_cli.symbolic.results import SolveStatus
+    from tasp_cli.symbolic.task import TaskProblem
+
+    start = time.perf_counter()
+    if not task_only:
+        raise UserError("geometric refinement is not available yet: run 'tasp plan "
+                        "--task-only' for the task plan")
+    tp = TaskProblem.from_file(problem)
+    left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.0)
+    result = tp.solve(planner, time_limit=left)
+    if result.status is SolveStatus.UNSOLVABLE:
+        raise NoTaskPlanError(result.reason)
+    if result.status is SolveStatus.TIMEOUT:
+        limit = f" of {time_limit:g} s" if time_limit is not None else ""
+        raise TimeLimitError(f"time limit{limit} reached ({result.reason})")
+    if result.status is not SolveStatus.SOLVED:
+        raise InternalError(f"planner '{planner}' failed: {result.reason}")
+    if fmt is Format.json:
+        _emit_json(result.to_json())
+    else:
+        sys.stdout.write("".join(f"{step}\n" for step in result.plan))
+    s = result.stats
+    quality = "optimal" if s.optimal else (
+        f"shortened from {s.shortened_from}" if s.shortened_from else "satisficing")
+    _stderr().print(f"task plan: {len(result.plan)} steps ({quality}; planner {s.planner}, "
+                    f"{s.calls} call{'s' if s.calls != 1 else ''}, "
+                    f"{s.compile_s + s.solve_s:.2f} s)", markup=False)
+
+
 def _run(argv: list[str] | None = None) -> int:
     """Run the app; map every outcome to an exit code."""
     from typer.exceptions import TyperException

@@ -3,20 +3,26 @@
 Object types, poses ``relative_to`` other objects (no cycles), static models and
 their states, mesh and URDF files, rooms, places and passages, the robot's start,
 initial facts and goals (predicates, arity, object types), and the object names
-that the manifest's envelopes refer to.
+that the manifest's envelopes refer to. What a skill needs of the objects it may
+be applied to (frames, parts, static models) is in ``check_frames``; geometric
+sanity (surfaces, places inside rooms) in ``check_world``.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from tasp_cli.errors import Diagnostic, did_you_mean
-from tasp_cli.manifest.check import Reporter, known_types, literal_offset
+from tasp_cli.errors import Diagnostic
+from tasp_cli.manifest.check import arity_message, known_types, robot_urdf
+from tasp_cli.manifest.check_frames import check_pose_frames, check_skill_needs
+from tasp_cli.manifest.check_world import check_geometry
 from tasp_cli.manifest.common import MeshShape
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.load import LoadedProblem
+from tasp_cli.manifest.messages import did_you_mean, plural
 from tasp_cli.manifest.model import PlanarBase
 from tasp_cli.manifest.names import RESERVED, is_subtype
+from tasp_cli.manifest.report import Reporter, check_limits, literal_offset, missing_file
 from tasp_cli.manifest.urdf import UrdfError, read_urdf
 
 
@@ -43,34 +49,11 @@ def check_problem(lp: LoadedProblem) -> list[Diagnostic]:
     r = Reporter(lp.doc)
     m, p = lp.manifest.model, lp.model
     types = known_types(m)
-    objects = p.objects
     _namespace(r, lp)
-    for name, obj in objects.items():
-        op = ("objects", name)
-        if obj.type and obj.type not in types:
-            r.unknown((*op, "type"), "type", obj.type, types)
-        rel = obj.pose.relative_to
-        if rel != "world" and rel not in objects:
-            r.unknown((*op, "pose", "relative_to"), "object", rel, objects)
-        shapes: list[tuple[tuple[Any, ...], Any]] = []
-        if obj.shape is not None:
-            shapes.append(((*op, "shape"), obj.shape))
-        for i, s in enumerate(obj.shapes or []):
-            shapes.append(((*op, "shapes", i), s))
-        for mname, model in (obj.models or {}).items():
-            for i, s in enumerate(model.shapes):
-                shapes.append(((*op, "models", mname, "shapes", i), s))
-        for pname, part in obj.parts.items():
-            for i, s in enumerate(part.shapes):
-                shapes.append(((*op, "parts", pname, "shapes", i), s))
-        for sp, s in shapes:
-            if isinstance(s, MeshShape) and not lp.resolve(s.mesh).is_file():
-                r.error((*sp, "mesh"), "file-not-found", f"mesh file '{s.mesh}' not found")
-        if obj.models is not None and obj.state not in obj.models:
-            r.unknown((*op, "state"), "static model", str(obj.state), obj.models)
-        if obj.sim_model:
-            _sim_model(r, lp, op, obj)
+    for name, obj in p.objects.items():
+        _object(r, lp, types, name, obj)
     _cycles(r, lp)
+    check_pose_frames(r, lp)
     _navigation(r, lp)
     _robot_start(r, lp)
     objs = task_objects(lp)
@@ -85,16 +68,44 @@ def check_problem(lp: LoadedProblem) -> list[Diagnostic]:
                     "from geometry (give it kind: derived and a relation)")
     for i, pair in enumerate(p.allowed_contacts):
         for k, name in enumerate(pair):
-            if name not in objects:
-                r.unknown(("allowed_contacts", i, k), "object", name, objects)
+            if name not in p.objects:
+                r.unknown(("allowed_contacts", i, k), "object", name, p.objects)
     if p.goal_configuration:
         _configuration(r, lp, ("goal_configuration",), p.goal_configuration)
     if not p.goal and not p.goal_configuration:
         r.error(("goal",), "no-goal", "the problem has no goal: give 'goal' facts or a "
                 "'goal_configuration'", key=True)
     _manifest_refs(r, lp)
-    _model_changes(r, lp)
+    check_skill_needs(r, lp)
+    check_geometry(r, lp)
     return r.items
+
+
+def _object(r: Reporter, lp: LoadedProblem, types: dict[str, str | None], name: str,
+            obj: Any) -> None:
+    objects = lp.model.objects
+    op = ("objects", name)
+    if obj.type and obj.type not in types:
+        r.unknown((*op, "type"), "type", obj.type, types)
+    rel = obj.pose.relative_to
+    if rel != "world" and rel not in objects:
+        r.unknown((*op, "pose", "relative_to"), "object", rel, objects)
+    shapes: list[tuple[tuple[Any, ...], Any]] = []
+    if obj.shape is not None:
+        shapes.append(((*op, "shape"), obj.shape))
+    shapes += [((*op, "shapes", i), s) for i, s in enumerate(obj.shapes or [])]
+    for mname, model in (obj.models or {}).items():
+        shapes += [((*op, "models", mname, "shapes", i), s) for i, s in enumerate(model.shapes)]
+    for pname, part in obj.parts.items():
+        shapes += [((*op, "parts", pname, "shapes", i), s) for i, s in enumerate(part.shapes)]
+    for sp, s in shapes:
+        if isinstance(s, MeshShape) and not lp.resolve(s.mesh).is_file():
+            r.error((*sp, "mesh"), "file-not-found", missing_file("mesh file", s.mesh,
+                                                                   lp.base_dir))
+    if obj.models is not None and obj.state not in obj.models:
+        r.unknown((*op, "state"), "static model", str(obj.state), obj.models)
+    if obj.sim_model:
+        _sim_model(r, lp, op, obj)
 
 
 def _namespace(r: Reporter, lp: LoadedProblem) -> None:
@@ -126,20 +137,27 @@ def _namespace(r: Reporter, lp: LoadedProblem) -> None:
 def _sim_model(r: Reporter, lp: LoadedProblem, op: tuple[Any, ...], obj: Any) -> None:
     sm = obj.sim_model
     path = lp.resolve(sm.urdf)
+    joint = None
     if not path.is_file():
-        r.error((*op, "sim_model", "urdf"), "file-not-found", f"URDF file '{sm.urdf}' not found")
+        r.error((*op, "sim_model", "urdf"), "file-not-found",
+                missing_file("URDF file", sm.urdf, lp.base_dir))
     else:
         try:
             info = read_urdf(path)
-            if sm.joint not in info.joints:
+            joint = info.joints.get(sm.joint)
+            if joint is None:
                 r.unknown((*op, "sim_model", "joint"), "URDF joint", sm.joint,
                           info.movable_joints())
         except UrdfError as exc:
             r.error((*op, "sim_model", "urdf"), "bad-urdf", f"{sm.urdf}: {exc}")
-    for state in sm.states:
+    for state, value in sm.states.items():
         if state not in (obj.models or {}):
             r.unknown((*op, "sim_model", "states", state), "static model", state,
                       obj.models or {}, key=True)
+        elif joint is not None and not (joint.lower - 1e-6 <= value <= joint.upper + 1e-6):
+            r.error((*op, "sim_model", "states", state), "out-of-limits",
+                    f"{value:g} is outside the limits of joint '{sm.joint}' "
+                    f"[{joint.lower:g}, {joint.upper:g}]")
     missing = [s for s in (obj.models or {}) if s not in sm.states]
     if missing:
         r.error((*op, "sim_model", "states"), "missing-state", "sim_model gives no joint value "
@@ -158,7 +176,7 @@ def _cycles(r: Reporter, lp: LoadedProblem) -> None:
             if rel == "world" or rel not in objects:
                 break
             if rel in chain:
-                cycle = chain[chain.index(rel):] + [rel]
+                cycle = [*chain[chain.index(rel):], rel]
                 if not reported.intersection(cycle):
                     r.error(("objects", rel, "pose", "relative_to"), "relative-cycle",
                             "poses are relative to each other in a cycle: " + " -> ".join(cycle))
@@ -188,6 +206,9 @@ def _navigation(r: Reporter, lp: LoadedProblem) -> None:
         for k, room in enumerate(passage.between):
             if room not in p.rooms:
                 r.unknown((*pp, "between", k), "room", room, p.rooms)
+        if passage.between[0] == passage.between[1]:
+            r.error((*pp, "between", 1), "bad-value", f"a passage joins two different rooms, "
+                    f"not '{passage.between[0]}' to itself")
         if passage.door:
             door = p.objects.get(passage.door)
             if door is None:
@@ -196,8 +217,8 @@ def _navigation(r: Reporter, lp: LoadedProblem) -> None:
                 r.error((*pp, "door"), "not-articulated", f"'{passage.door}' has no static models "
                         "(closed/open), so it cannot gate a passage")
             elif passage.when not in door.models:
-                r.unknown((*pp, "when"), f"static model of '{passage.door}'", str(passage.when),
-                          door.models)
+                r.unknown((*pp, "when"), "static model", str(passage.when), door.models,
+                          suffix=f" of '{passage.door}'")
     planar = isinstance(m.robot.base, PlanarBase)
     if (p.rooms or p.places) and not planar:
         r.error(("places",) if p.places else ("rooms",), "fixed-base",
@@ -210,6 +231,7 @@ def _configuration(r: Reporter, lp: LoadedProblem, path: tuple[Any, ...], conf: 
         if conf not in robot.configurations:
             r.unknown(path, "configuration", conf, robot.configurations)
         return
+    urdf = robot_urdf(lp.manifest)
     for g, v in conf.items():
         if g not in robot.groups:
             r.unknown((*path, g), "joint group", g, robot.groups, key=True)
@@ -221,8 +243,11 @@ def _configuration(r: Reporter, lp: LoadedProblem, path: tuple[Any, ...], conf: 
                 r.error((*path, g), "bad-value", f"configuration '{v}' has no values for "
                         f"group '{g}'")
         elif len(v) != len(robot.groups[g].joints):
-            r.error((*path, g), "bad-length", f"group '{g}' has {len(robot.groups[g].joints)} "
-                    f"joints, got {len(v)} values")
+            r.error((*path, g), "bad-length", f"group '{g}' has "
+                    f"{plural(len(robot.groups[g].joints), 'joint')}, got "
+                    f"{plural(len(v), 'value')}")
+        else:
+            check_limits(r, (*path, g), robot.groups[g].joints, v, urdf)
 
 
 def _robot_start(r: Reporter, lp: LoadedProblem) -> None:
@@ -239,15 +264,40 @@ def _robot_start(r: Reporter, lp: LoadedProblem) -> None:
         _configuration(r, lp, ("robot", "configuration"), start.configuration)
     if start.place and start.place not in p.places:
         r.unknown(("robot", "place"), "place", start.place, p.places)
+    hands: dict[str, str] = {}
     for obj, held in start.holding.items():
+        hp = ("robot", "holding", obj)
         if obj not in p.objects:
-            r.unknown(("robot", "holding", obj), "object", obj, p.objects, key=True)
+            r.unknown(hp, "object", obj, p.objects, key=True)
         elif not p.objects[obj].movable:
-            r.error(("robot", "holding", obj), "not-movable", f"'{obj}' is held but not movable",
-                    key=True)
+            r.error(hp, "not-movable", f"'{obj}' is held at the start but not movable (add "
+                    "'movable: true' to it)", key=True)
         if held.group not in m.robot.groups:
-            r.unknown(("robot", "holding", obj, "group"), "joint group", held.group,
-                      m.robot.groups)
+            r.unknown((*hp, "group"), "joint group", held.group, m.robot.groups)
+        elif held.group in hands:
+            r.error((*hp, "group"), "bad-value", f"group '{held.group}' already holds "
+                    f"'{hands[held.group]}': one object per hand")
+        hands.setdefault(held.group, obj)
+    _start_place_facts(r, lp)
+
+
+def _start_place_facts(r: Reporter, lp: LoadedProblem) -> None:
+    """The robot's start place and the initial 'at' facts of the navigation skill agree."""
+    nav = next((s.navigate for s in lp.manifest.model.skills.values() if s.navigate), None)
+    p = lp.model
+    if nav is None:
+        return
+    facts = [(i, lit) for i, lit in enumerate(p.init) if lit.predicate == nav.at
+             and len(lit.args) == 1]
+    for i, _ in facts[1:]:
+        r.error(("init", i), "bad-value", f"the robot is at one place at the start, but "
+                f"'{nav.at}' holds for {', '.join(repr(x.args[0]) for _, x in facts)}")
+    start = p.robot.place
+    for i, lit in facts:
+        if start in p.places and lit.args[0] != start and lit.args[0] in p.places:
+            r.error(("init", i), "bad-value", f"'{lit}' contradicts the robot's start place "
+                    f"'{start}' (robot.place, line {r.line_of(('robot', 'place'))})",
+                    offset=literal_offset(r.doc, ("init", i), lit, 0))
 
 
 def _facts(r: Reporter, lp: LoadedProblem, types: dict[str, str | None], objs: dict[str, str],
@@ -261,12 +311,14 @@ def _facts(r: Reporter, lp: LoadedProblem, types: dict[str, str | None], objs: d
                       offset=literal_offset(r.doc, path, lit, None))
             continue
         if len(lit.args) != len(spec.args):
-            r.error(path, "wrong-arity", f"'{lit.predicate}' takes {len(spec.args)} argument(s) "
-                    f"({', '.join(spec.args) or 'none'}), got {len(lit.args)}")
+            r.error(path, "wrong-arity", arity_message(lit, spec.args))
             continue
         if key == "init" and lit.negated:
             r.error(path, "negated-init", "initial facts are positive: whatever is not listed "
                     "is false (closed world)")
+        if key == "init" and lit.predicate in lp.model.derive:
+            r.error(path, "derived-in-init", f"'{lit.predicate}' facts come from geometry "
+                    "('derive'): do not list them in 'init'")
         for k, (arg, want) in enumerate(zip(lit.args, spec.args, strict=True)):
             off = literal_offset(r.doc, path, lit, k)
             if arg.startswith("?"):
@@ -274,14 +326,15 @@ def _facts(r: Reporter, lp: LoadedProblem, types: dict[str, str | None], objs: d
                         "objects", offset=off)
                 continue
             if arg not in objs:
-                hint = did_you_mean(arg, objs)
                 extra = "" if arg not in lp.model.objects else " (it has no 'type', so it is " \
                     "plain geometry, not a task-level object)"
-                r.error(path, "unknown-name", f"unknown object '{arg}'{hint}{extra}", offset=off)
+                r.error(path, "unknown-name", f"unknown object '{arg}'{extra}"
+                        f"{'' if extra else did_you_mean(arg, objs)}", offset=off)
                 continue
-            if want in types and not is_subtype(types, objs[arg], want):
+            have = objs[arg]
+            if want in types and have in types and not is_subtype(types, have, want):
                 r.error(path, "type-mismatch", f"'{lit.predicate}' expects a {want} as argument "
-                        f"{k + 1}, but '{arg}' is a {objs[arg]}", offset=off)
+                        f"{k + 1}, but '{arg}' is a {have}", offset=off)
 
 
 def _manifest_refs(r: Reporter, lp: LoadedProblem) -> None:
@@ -293,9 +346,8 @@ def _manifest_refs(r: Reporter, lp: LoadedProblem) -> None:
         if env is None:
             continue
         refs: list[str] = []
-        dump = env.model_dump()
 
-        def collect(node: Any) -> None:
+        def collect(node: Any, refs: list[str] = refs) -> None:
             if isinstance(node, dict):
                 for k, v in node.items():
                     if k in ("relative_to", "face", "model", "attach", "detach", "onto", "of",
@@ -307,7 +359,7 @@ def _manifest_refs(r: Reporter, lp: LoadedProblem) -> None:
                 for v in node:
                     collect(v)
 
-        collect(dump)
+        collect(env.model_dump())
         for ref in refs:
             if ref.startswith("?") or ref in ("world", "initiation") or ref in objects:
                 continue
@@ -316,26 +368,4 @@ def _manifest_refs(r: Reporter, lp: LoadedProblem) -> None:
             reported.add(ref)
             r.error(("manifest",), "unknown-name", f"skill '{sname}' in the manifest refers to "
                     f"object '{ref}', which this problem does not define"
-                    f"{did_you_mean(ref, objects)}")
-
-
-def _model_changes(r: Reporter, lp: LoadedProblem) -> None:
-    """An articulated object whose type a skill switches must have both static models."""
-    types = known_types(lp.manifest.model)
-    for sname, skill in lp.manifest.model.skills.items():
-        if skill.envelope is None:
-            continue
-        for ch in skill.envelope.changes:
-            ref = getattr(ch, "model", None)
-            if not isinstance(ref, str) or not ref.startswith("?"):
-                continue
-            ptype = skill.params.get(ref[1:])
-            if ptype is None:
-                continue
-            for oname, obj in lp.model.objects.items():
-                if obj.type and obj.models and is_subtype(types, obj.type, ptype):
-                    for state in (ch.from_, ch.to):
-                        if state not in obj.models:
-                            r.error(("objects", oname, "models"), "missing-model",
-                                    f"skill '{sname}' switches '{oname}' from '{ch.from_}' to "
-                                    f"'{ch.to}', but it has no static model '{state}'", key=True)
+                    f"{did_you_mean(ref, objects, known=0)}")

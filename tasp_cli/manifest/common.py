@@ -25,9 +25,20 @@ SUPPORTED_VERSIONS = (1,)
 
 
 class Strict(BaseModel):
-    """Every model forbids unknown keys, so a typo is an error, never silently ignored."""
+    """Every model forbids unknown keys, so a typo is an error, never silently ignored.
 
-    model_config = ConfigDict(extra="forbid", populate_by_name=True, frozen=True)
+    ``.nan`` and ``.inf`` are refused too: a NaN pose passes every comparison-based
+    check silently and surfaces much later as a planner failure.
+    """
+
+    model_config = ConfigDict(extra="forbid", populate_by_name=True, frozen=True,
+                              allow_inf_nan=False)
+
+
+def rule(message: str, at: str | None = None) -> PydanticCustomError:
+    """A model-level rule broken; ``at`` names the key the message is about, so the
+    diagnostic points at that key instead of at the whole mapping."""
+    return PydanticCustomError("model_rule", "{msg}", {"msg": message, "at": at})
 
 
 #: PDDL-safe identifier: lower case letter first, then lower case letters, digits, '_' or '-'.
@@ -78,7 +89,14 @@ class Pose(Strict):
     @model_validator(mode="after")
     def _one_orientation(self) -> Pose:
         if self.rpy is not None and self.quat is not None:
-            raise ValueError("give the orientation as 'rpy' or as 'quat', not both")
+            raise rule("give the orientation as 'rpy' or as 'quat', not both", "quat")
+        if self.quat is not None:
+            import math
+
+            norm = math.sqrt(sum(c * c for c in self.quat))
+            if abs(norm - 1.0) > 0.01:
+                raise rule(f"quaternion has length {norm:.3g}: give a unit quaternion in the "
+                           "order x, y, z, w (identity: [0, 0, 0, 1])", "quat")
         return self
 
     def orientation_rpy(self) -> Vec3:

@@ -5,7 +5,7 @@ Why a type walker: pydantic's ``loc`` mixes data keys with union-branch labels
 equal a data key). Walking the loc through the model's annotations tells the two
 apart, maps each error onto the YAML node it is about, and knows which keys were
 expected where (for "did you mean"). Friendly messages are keyed on the error
-*type*, never on pydantic's English wording.
+*type*, never on pydantic's English wording (see ``messages.py``).
 """
 
 from __future__ import annotations
@@ -17,25 +17,27 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
-from tasp_cli.errors import Diagnostic, did_you_mean
-from tasp_cli.manifest.common import ENTRY_POINT_PATTERN, IDENT_PATTERN, REF_PATTERN
-from tasp_cli.manifest.common import SKILL_NAME_PATTERN as SKILL_PATTERN
+from tasp_cli.errors import Diagnostic
+from tasp_cli.manifest.messages import closest, message_for
 from tasp_cli.manifest.yamlio import Document
 
 
 @dataclass
-class _Walk:
+class Walk:
+    """Where one pydantic error points in the data, and what the types said on the way."""
+
     path: tuple[Any, ...]          # data path of the node the error is about
-    branches: tuple[tuple[tuple[Any, ...], str], ...]  # (data path, union label) chosen
+    branches: tuple[tuple[tuple[Any, ...], str, str], ...]  # (data path, label, kind) chosen
     parent_model: type[BaseModel] | None  # model whose field the last step named
     key_error: bool = False
+    arity: int | None = None       # length of the fixed tuple the last step entered
 
 
-def _unwrap(tp: Any) -> tuple[Any, dict[str, Any]]:
-    """Strip Annotated layers; return the bare type and any Tag-named union members."""
+def _unwrap(tp: Any) -> Any:
+    """Strip Annotated layers."""
     while typing.get_origin(tp) is typing.Annotated:
         tp = typing.get_args(tp)[0]
-    return tp, {}
+    return tp
 
 
 def _is_union(tp: Any) -> bool:
@@ -55,13 +57,37 @@ def _tag_of(member: Any) -> str | None:
     return None
 
 
+def _kind(tp: Any) -> str:
+    """'mapping', 'list' or 'scalar': the shape of data a type accepts."""
+    bare = _unwrap(tp)
+    if _is_union(bare):
+        kinds = {_kind(m) for m in _members(bare)}
+        return kinds.pop() if len(kinds) == 1 else "any"
+    if isinstance(bare, type) and issubclass(bare, BaseModel):
+        return "mapping"
+    origin = typing.get_origin(bare)
+    if origin is dict:
+        return "mapping"
+    if origin in (list, tuple):
+        return "list"
+    return "scalar"
+
+
+def data_kind(value: Any) -> str:
+    if isinstance(value, dict):
+        return "mapping"
+    if isinstance(value, list):
+        return "list"
+    return "scalar"
+
+
 def _match_branch(members: list[Any], label: Any) -> Any | None:
     label = str(label)
     for m in members:
         if _tag_of(m) == label:
             return m
     for m in members:
-        bare, _ = _unwrap(m)
+        bare = _unwrap(m)
         name = getattr(bare, "__name__", "")
         if isinstance(bare, type) and issubclass(bare, BaseModel) and name in label:
             return m
@@ -69,39 +95,41 @@ def _match_branch(members: list[Any], label: Any) -> Any | None:
     for prefix, kind in kinds.items():
         if prefix in label:
             for m in members:
-                if typing.get_origin(_unwrap(m)[0]) is kind:
+                if typing.get_origin(_unwrap(m)) is kind:
                     return m
     for m in members:
-        if _unwrap(m)[0] in (str, int, float, bool) and ("str" in label or label in
-                                                        ("int", "float", "bool")):
+        if _unwrap(m) in (str, int, float, bool) and ("str" in label or label in
+                                                     ("int", "float", "bool")):
             return m
     return None
 
 
-def walk(model: type[BaseModel], loc: tuple[Any, ...], data: Any) -> _Walk:
+def walk(model: type[BaseModel], loc: tuple[Any, ...], data: Any) -> Walk:
+    """Follow ``loc`` through the annotations of ``model`` and through ``data`` together."""
     tp: Any = model
     path: list[Any] = []
-    branches: list[tuple[tuple[Any, ...], str]] = []
+    branches: list[tuple[tuple[Any, ...], str, str]] = []
     parent: type[BaseModel] | None = None
     node = data
     key_error = False
+    arity: int | None = None
     for elem in loc:
-        tp, _ = _unwrap(tp)
+        tp = _unwrap(tp)
         members = _members(tp) if _is_union(tp) else []
         if len(members) == 1:
-            tp, _ = _unwrap(members[0])
+            tp = _unwrap(members[0])
             members = []
         if members:
             chosen = _match_branch(members, elem)
             if chosen is not None:
-                branches.append((tuple(path), str(elem)))
+                branches.append((tuple(path), str(elem), _kind(chosen)))
                 tp = chosen
                 continue
-            tp = members[0]
-            tp, _ = _unwrap(tp)
+            tp = _unwrap(members[0])
         if elem == "[key]":
             key_error = True
             continue
+        arity = None
         if isinstance(tp, type) and issubclass(tp, BaseModel):
             parent = tp
             field = _field(tp, str(elem))
@@ -114,24 +142,18 @@ def walk(model: type[BaseModel], loc: tuple[Any, ...], data: Any) -> _Walk:
             elif origin is list:
                 tp = args[0] if args else Any
             elif origin is tuple:
-                if args and isinstance(elem, int) and elem < len(args) and args[-1] is not ...:
-                    tp = args[elem]
+                if args and args[-1] is not ...:
+                    arity = len(args)
+                    tp = args[elem] if isinstance(elem, int) and elem < len(args) else Any
                 else:
                     tp = args[0] if args else Any
-            elif isinstance(tp, str) or tp is Any:
+            elif isinstance(tp, type) and not issubclass(tp, BaseModel) and not _has(node, elem):
+                continue  # a function-after label or similar on a plain type: not a data step
+            else:
                 tp = Any
-            elif isinstance(tp, type) and not issubclass(tp, BaseModel):
-                # a function-after label or similar on a plain type: not a data step
-                if not _has(node, elem):
-                    continue
-        if _has(node, elem):
-            node = node[elem]
-            path.append(elem)
-        else:
-            # the key is missing from the data (a 'missing' error): point at its parent
-            path.append(elem)
-            node = None
-    return _Walk(tuple(path), tuple(branches), parent, key_error)
+        node = node[elem] if _has(node, elem) else None  # None: a 'missing' key
+        path.append(elem)
+    return Walk(tuple(path), tuple(branches), parent, key_error, arity)
 
 
 def _has(node: Any, elem: Any) -> bool:
@@ -153,106 +175,45 @@ def field_names(model: type[BaseModel]) -> list[str]:
     return [info.alias or name for name, info in model.model_fields.items()]
 
 
-_PATTERN_TEXT = {
-    IDENT_PATTERN: "is not a PDDL-safe name: use lower case letters, digits, '_' and '-', "
-                   "starting with a letter",
-    SKILL_PATTERN: "is not a valid skill name: use letters, digits, '_' and '-', starting "
-                   "with a letter",
-    REF_PATTERN: "is not a valid reference: use ?param or an object name (lower case "
-                 "letters, digits, '_' and '-')",
-    ENTRY_POINT_PATTERN: "is not an entry point of the form 'package.module:callable'",
-}
-
-
-def _describe(value: Any) -> str:
-    if isinstance(value, str):
-        return repr(value)
-    if isinstance(value, dict):
-        return "a mapping"
-    if isinstance(value, list):
-        return f"a list of {len(value)}"
-    if value is None:
-        return "nothing (null)"
-    return repr(value)
-
-
-def _message(err: dict[str, Any], w: _Walk, doc: Document) -> tuple[str, str]:
-    """(code, message) for one pydantic error."""
-    kind = err["type"]
-    ctx = err.get("ctx") or {}
-    value = err.get("input")
-    last = w.path[-1] if w.path else None
-    if kind == "extra_forbidden":
-        known = field_names(w.parent_model) if w.parent_model else []
-        return "unknown-key", f"unknown key '{last}'{did_you_mean(str(last), known)}"
-    if kind == "missing":
-        return "missing-key", f"missing required key '{last}'"
-    if kind == "string_pattern_mismatch":
-        text = _PATTERN_TEXT.get(ctx.get("pattern", ""), f"does not match {ctx.get('pattern')}")
-        return "bad-name", f"{_describe(value)} {text}"
-    if kind == "literal_error":
-        expected = ctx.get("expected", "")
-        options = [o.strip().strip("'") for o in expected.replace(" or ", ",").split(",")]
-        return "bad-value", (f"{_describe(value)} is not one of {expected}"
-                             f"{did_you_mean(str(value), options)}")
-    if kind in ("float_parsing", "float_type", "int_parsing", "int_type", "int_from_float"):
-        want = "an integer" if kind.startswith("int") else "a number"
-        return "bad-type", f"expected {want}, got {_describe(value)}"
-    if kind in ("bool_parsing", "bool_type"):
-        return "bad-type", f"expected true or false, got {_describe(value)}"
-    if kind in ("string_type",):
-        return "bad-type", f"expected a string, got {_describe(value)}"
-    if kind in ("model_type", "dict_type", "model_attributes_type"):
-        return "bad-type", f"expected a mapping, got {_describe(value)}"
-    if kind in ("list_type", "tuple_type"):
-        return "bad-type", f"expected a list, got {_describe(value)}"
-    if kind in ("too_short", "too_long"):
-        n = ctx.get("actual_length")
-        if "min_length" in ctx and kind == "too_short":
-            return "bad-length", f"expected at least {ctx['min_length']} item(s), got {n}"
-        if "max_length" in ctx and kind == "too_long":
-            return "bad-length", f"expected at most {ctx['max_length']} item(s), got {n}"
-        return "bad-length", err["msg"]
-    if kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
-        return "out-of-range", f"{_describe(value)}: {err['msg'].lower()}"
-    if kind == "literal_syntax":
-        return "literal-syntax", ctx.get("msg", err["msg"])
-    if kind == "value_error":
-        msg = err["msg"]
-        return "invalid", msg.removeprefix("Value error, ")
-    if kind in ("union_tag_invalid", "union_tag_not_found"):
-        return "bad-value", err["msg"]
-    return kind.replace("_", "-"), err["msg"]
-
-
 def diagnostics(exc: ValidationError, model: type[BaseModel], doc: Document) -> list[Diagnostic]:
     """Located diagnostics for every error, keeping only the union branch that fits best."""
     walked = [(err, walk(model, tuple(err["loc"]), doc.data)) for err in exc.errors()]
-    walked = _prune_branches(walked)
+    walked = _prune_branches(walked, doc)
+    # An unknown key whose closest known key is missing: one error ("did you mean"), not two.
+    suggested: set[tuple[Any, ...]] = set()
+    for err, w in walked:
+        if err["type"] == "extra_forbidden" and w.parent_model and w.path:
+            best = closest(str(w.path[-1]), field_names(w.parent_model))
+            if best:
+                suggested.add((*w.path[:-1], best))
+    splits = _flow_splits(doc)
     out: list[Diagnostic] = []
     seen: set[tuple[Any, ...]] = set()
-    split_lists: set[tuple[Any, ...]] = set()
     for err, w in walked:
-        code, message = _message(err, w, doc)
-        if err["type"] == "literal_syntax" and _split_by_flow_list(doc, w.path):
-            if w.path[:-1] in split_lists:
-                continue
-            split_lists.add(w.path[:-1])
+        if err["type"] == "missing" and w.path in suggested:
+            continue
+        code, message, at = message_for(err, w, doc, field_names)
+        split = splits.get(w.path) if err["type"] == "literal_syntax" else None
+        if split is not None:
+            first, joined = split
             code = "flow-list-split"
-            message = ("a literal with several arguments was split at its commas: YAML splits "
-                       "a [flow, list] at every comma; quote the literal ('on(?o, ?s)') or "
-                       "write the list one item per line")
-        present = _present(doc, w.path)
-        if err["type"] == "extra_forbidden" or w.key_error:
+            message = (f"'{joined}' was split at its commas: YAML reads [a, b] as one item per "
+                       f"comma; quote the literal (['{joined}']) or write one item per line")
+            loc = doc.location(first)
+        elif err["type"] == "extra_forbidden" or w.key_error:
             loc = doc.location(w.path, key=True)
-        elif err["type"] == "missing" or not present:
+        elif at is not None and (*w.path, at) in doc.positions:
+            loc = doc.location((*w.path, at), key=True)
+        elif (err["type"] == "missing" or w.path not in doc.positions) and not (
+                w.arity is not None and w.path[:-1] in doc.positions):
             loc = doc.location(w.path[:-1], key=True) if w.path else doc.location(())
             where = ".".join(str(p) for p in w.path[:-1])
-            if where:
+            if where and err["type"] == "missing":
                 message += f" in '{where}'"
         else:
+            path = w.path if w.path in doc.positions else w.path[:-1]
             offset = int((err.get("ctx") or {}).get("offset", 0) or 0)
-            loc = doc.location(w.path, offset=offset)
+            loc = doc.location(path, offset=offset)
         dedup = (loc.line, loc.column, code, message)
         if dedup in seen:
             continue
@@ -261,36 +222,72 @@ def diagnostics(exc: ValidationError, model: type[BaseModel], doc: Document) -> 
     return out
 
 
-def _split_by_flow_list(doc: Document, path: tuple[Any, ...]) -> bool:
-    value = doc.get(path)
-    return (bool(path) and path[:-1] in doc.flow_lists and isinstance(value, str)
-            and value.count("(") != value.count(")"))
+def _flow_splits(doc: Document) -> dict[tuple[Any, ...], tuple[tuple[Any, ...], str]]:
+    """Literals that a [flow, list] split at their commas: each piece -> (first piece, joined).
+
+    Why from the data, not the error: the first piece ('on(?o') and the next ('?s)')
+    fail with different syntax errors; only the unquoted neighbours that balance the
+    parentheses together show that one literal was cut in two.
+    """
+    out: dict[tuple[Any, ...], tuple[tuple[Any, ...], str]] = {}
+    for lpath in doc.flow_lists:
+        items = doc.get(lpath)
+        if not isinstance(items, list):
+            continue
+        i = 0
+        while i < len(items):
+            j = _balance(doc, lpath, items, i)
+            if j is None:
+                i += 1
+                continue
+            joined = ", ".join(str(items[k]).strip() for k in range(i, j + 1))
+            for k in range(i, j + 1):
+                out[(*lpath, k)] = ((*lpath, i), joined)
+            i = j + 1
+    return out
 
 
-def _present(doc: Document, path: tuple[Any, ...]) -> bool:
-    return path in doc.positions
+def _balance(doc: Document, lpath: tuple[Any, ...], items: list[Any], i: int) -> int | None:
+    def plain(k: int) -> bool:
+        return isinstance(items[k], str) and (*lpath, k) not in doc.quoted
+
+    if not plain(i) or items[i].count("(") <= items[i].count(")"):
+        return None
+    depth = items[i].count("(") - items[i].count(")")
+    for j in range(i + 1, len(items)):
+        if not plain(j):
+            return None
+        depth += items[j].count("(") - items[j].count(")")
+        if depth <= 0:
+            return j if depth == 0 else None
+    return None
 
 
-def _prune_branches(walked: list[tuple[dict[str, Any], _Walk]]) -> list[tuple[dict[str, Any],
-                                                                              _Walk]]:
-    """At each union point keep the errors of the branch that matched the data deepest."""
+def _prune_branches(walked: list[tuple[dict[str, Any], Walk]],
+                    doc: Document) -> list[tuple[dict[str, Any], Walk]]:
+    """At each union point keep the errors of the branch that fits the data best.
+
+    Best: the branch that accepts the data's kind (a mapping is never meant as the
+    list form), then the one whose errors go deepest, then the one with fewer errors.
+    """
     changed = True
     while changed:
         changed = False
         groups: dict[tuple[Any, ...], dict[str, list[int]]] = {}
+        kinds: dict[tuple[tuple[Any, ...], str], str] = {}
         for i, (_, w) in enumerate(walked):
-            for point, label in w.branches:
+            for point, label, kind in w.branches:
                 groups.setdefault(point, {}).setdefault(label, []).append(i)
-        for _point, by_label in groups.items():
+                kinds[(point, label)] = kind
+        for point, by_label in groups.items():
             if len(by_label) < 2:
                 continue
-
-            def score(idx: list[int]) -> tuple[int, int]:
-                depth = max(len(walked[i][1].path) for i in idx)
-                return (depth, -len(idx))
-
-            best = max(by_label.values(), key=score)
-            drop = {i for idxs in by_label.values() if idxs is not best for i in idxs}
+            have = data_kind(doc.get(point))
+            scores = {label: (int(kinds[(point, label)] in (have, "any")),
+                              max(len(walked[i][1].path) for i in idx), -len(idx))
+                      for label, idx in by_label.items()}
+            best = max(scores, key=lambda label: scores[label])
+            drop = {i for label, idxs in by_label.items() if label != best for i in idxs}
             if drop:
                 walked = [x for i, x in enumerate(walked) if i not in drop]
                 changed = True

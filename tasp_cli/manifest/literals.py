@@ -103,9 +103,11 @@ def _coerce(value: Any) -> Any:
     if isinstance(value, Lit):
         return value
     if not isinstance(value, str):
-        raise PydanticCustomError("literal_type",
-                                  "a literal must be a string such as 'holding(?o)', not {kind}",
-                                  {"kind": type(value).__name__})
+        kind = ("a mapping" if isinstance(value, dict) else "a list" if isinstance(value, list)
+                else "nothing (null)" if value is None else repr(value))
+        raise PydanticCustomError("literal_type", "{msg}",
+                                  {"msg": f"a literal must be a string such as 'holding(?o)', "
+                                          f"not {kind}"})
     return parse_literal(value)
 
 

@@ -88,7 +88,7 @@ def _validate(doc: Document, model: type[BaseModel]) -> Any:
     try:
         return model.model_validate(doc.data, context={"path": doc.path})
     except ValidationError as exc:
-        raise InputError(diagnostics(exc, model, doc)) from None
+        raise InputError(sorted_diagnostics(diagnostics(exc, model, doc))) from None
 
 
 def _doc(source: str | Path | Document) -> Document:
@@ -106,8 +106,14 @@ def load_manifest(path: str | Path | Document, *, check: bool = True) -> LoadedM
 
         diags = check_manifest(loaded)
         if diags:
-            raise InputError(diags)
+            raise InputError(sorted_diagnostics(diags))
     return loaded
+
+
+def sorted_diagnostics(diags: list[Diagnostic]) -> list[Diagnostic]:
+    """In file order, as an editor lists them; checks run in whatever order is simplest."""
+    return sorted(diags, key=lambda d: (d.location.line, d.location.column) if d.location
+                  else (0, 0))
 
 
 def load_problem(path: str | Path | Document, *, check: bool = True) -> LoadedProblem:
@@ -120,21 +126,42 @@ def load_problem(path: str | Path | Document, *, check: bool = True) -> LoadedPr
     problem = _validate(doc, Problem)
     mpath = (doc.path.parent / problem.manifest)
     if not mpath.is_file():
-        from tasp_cli.errors import did_you_mean
+        from tasp_cli.manifest.report import missing_file
 
-        near = [p.name for p in mpath.parent.glob("*.yaml")] if mpath.parent.is_dir() else []
         raise InputError([Diagnostic(doc.location(("manifest",)), "file-not-found",
-                                     f"manifest '{problem.manifest}' not found"
-                                     f"{did_you_mean(mpath.name, near)}")])
-    manifest = load_manifest(mpath, check=True)
+                                     missing_file("manifest", problem.manifest,
+                                                  doc.path.parent))])
+    manifest = _manifest_of(doc, problem.manifest, mpath)
     loaded = LoadedProblem(problem, doc, manifest)
     if check:
         from tasp_cli.manifest.check_problem import check_problem
 
         diags = check_problem(loaded)
         if diags:
-            raise InputError(diags)
+            raise InputError(sorted_diagnostics(diags))
     return loaded
+
+
+#: Validated manifests by (resolved path, mtime, size): problems that share a manifest
+#: (and a manifest given beside its problems) are parsed and checked once per run.
+_MANIFESTS: dict[tuple[str, int, int], LoadedManifest] = {}
+
+
+def _manifest_of(doc: Document, rel: str, mpath: Path) -> LoadedManifest:
+    st = mpath.stat()
+    key = (str(mpath.resolve()), st.st_mtime_ns, st.st_size)
+    cached = _MANIFESTS.get(key)
+    if cached is not None:
+        return cached
+    mdoc = load(mpath)
+    if document_kind(mdoc) != "manifest":
+        raise InputError([Diagnostic(doc.location(("manifest",)), "wrong-kind",
+                                     f"'{rel}' is a problem, not a manifest")])
+    manifest = load_manifest(mdoc, check=True)
+    if len(_MANIFESTS) >= 16:
+        _MANIFESTS.clear()
+    _MANIFESTS[key] = manifest
+    return manifest
 
 
 def load_any(path: str | Path) -> LoadedManifest | LoadedProblem:

@@ -24,6 +24,7 @@ from tasp_cli.manifest.common import (
     Strict,
     Vec2,
     Vec3,
+    rule,
 )
 from tasp_cli.manifest.literals import LiteralExpr
 
@@ -41,7 +42,8 @@ class Footprint(Strict):
     @model_validator(mode="after")
     def _one(self) -> Footprint:
         if (self.box is None) == (self.polygon is None):
-            raise ValueError("a footprint needs exactly one of 'box' or 'polygon'")
+            raise rule("a footprint needs exactly one of 'box' or 'polygon'",
+                       None if self.box is None else "polygon")
         return self
 
 
@@ -71,9 +73,11 @@ class Gripper(Strict):
 
     @model_validator(mode="after")
     def _lengths(self) -> Gripper:
-        if len(self.open) != len(self.joints) or len(self.closed) != len(self.joints):
-            raise ValueError(f"gripper 'open' and 'closed' need {len(self.joints)} values each, "
-                             "one per gripper joint")
+        for key in ("open", "closed"):
+            if len(getattr(self, key)) != len(self.joints):
+                n = len(self.joints)
+                raise rule(f"gripper '{key}' needs {n} value{'s' if n != 1 else ''}, one per "
+                           f"gripper joint, got {len(getattr(self, key))}", key)
         return self
 
 
@@ -121,11 +125,11 @@ class PredicateSpec(Strict):
     @model_validator(mode="after")
     def _kind_fields(self) -> PredicateSpec:
         if self.kind == "derived" and self.relation is None:
-            raise ValueError("a derived predicate needs 'relation' (on, in, in_room or near)")
+            raise rule("a derived predicate needs 'relation' (on, in, in_room or near)", "kind")
         if self.kind != "derived" and self.relation is not None:
-            raise ValueError("'relation' is only for predicates of kind 'derived'")
+            raise rule("'relation' is only for predicates of kind 'derived'", "relation")
         if self.kind != "classifier" and self.classifier is not None:
-            raise ValueError("'classifier' is only for predicates of kind 'classifier'")
+            raise rule("'classifier' is only for predicates of kind 'classifier'", "classifier")
         return self
 
 

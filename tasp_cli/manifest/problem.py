@@ -7,7 +7,7 @@ models (closed, open) with the current one, plus an optional articulated
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Any
 
 from pydantic import Field, model_validator
 
@@ -21,8 +21,12 @@ from tasp_cli.manifest.common import (
     Strict,
     Vec2,
     Vec3,
+    rule,
 )
 from tasp_cli.manifest.literals import LiteralExpr
+
+#: The mass a movable object gets when the problem gives none, kg (a cup, an eraser).
+DEFAULT_MOVABLE_MASS = 0.1
 
 
 class Frame(Strict):
@@ -71,23 +75,49 @@ class WorldObject(Strict):
     state: Ident | None = Field(default=None, description="current static model")
     sim_model: SimModel | None = None
     movable: bool = False
-    mass: NonNegative = Field(default=0.0, description="kg, for simulation; 0 = static")
+    mass: NonNegative = Field(default=0.0, description="kg, for simulation. Movable objects "
+                              f"default to {DEFAULT_MOVABLE_MASS} kg and need a mass > 0; fixed "
+                              "objects are static (mass 0) and take no mass")
     padding: NonNegative = Field(default=0.0, description="collision padding, m")
     frames: dict[Ident, Frame] = Field(default_factory=dict)
     surface: Surface | None = None
     parts: dict[Ident, StaticModel] = Field(default_factory=dict,
                                             description="parts a skill may release (a lid)")
 
+    @model_validator(mode="before")
+    @classmethod
+    def _default_mass(cls, data: Any) -> Any:
+        """Movable objects without a mass get DEFAULT_MOVABLE_MASS.
+
+        Why: mass 0 is a static body in PyBullet, so a movable object left at the
+        old default could not be carried in simulation; fixed objects stay static.
+        """
+        movable = data.get("movable") if isinstance(data, dict) else None
+        if isinstance(movable, str):  # pydantic reads 'yes', 'on', 'true'... as True
+            movable = movable.lower() in ("1", "on", "t", "true", "y", "yes")
+        if movable is True and "mass" not in data:
+            return {**data, "mass": DEFAULT_MOVABLE_MASS}
+        return data
+
     @model_validator(mode="after")
     def _geometry(self) -> WorldObject:
         given = [k for k in ("shape", "shapes", "models") if getattr(self, k) is not None]
         if len(given) != 1:
-            raise ValueError("an object needs exactly one of 'shape', 'shapes' or 'models'"
-                             + (f" (found {', '.join(given)})" if given else ""))
+            raise rule("an object needs exactly one of 'shape', 'shapes' or 'models'"
+                       + (f" (found {' and '.join(given)})" if given else ""),
+                       given[1] if len(given) > 1 else None)
         if self.models is not None and self.state is None:
-            raise ValueError("an articulated object with 'models' needs its current 'state'")
-        if self.models is None and (self.state is not None or self.sim_model is not None):
-            raise ValueError("'state' and 'sim_model' are only for objects with 'models'")
+            raise rule("an articulated object with 'models' needs its current 'state'", "models")
+        for key in ("state", "sim_model"):
+            if self.models is None and getattr(self, key) is not None:
+                raise rule(f"'{key}' is only for articulated objects (with 'models')", key)
+        if self.movable and self.mass <= 0:
+            raise rule("a movable object needs a mass > 0 (mass 0 is a static body in "
+                       f"simulation); leave it out for the default {DEFAULT_MOVABLE_MASS} kg",
+                       "mass")
+        if not self.movable and self.mass > 0:
+            raise rule("'mass' is only for movable objects: fixed objects are static in "
+                       "simulation (add 'movable: true' if a skill moves it)", "mass")
         return self
 
     @property
@@ -122,8 +152,9 @@ class Passage(Strict):
     @model_validator(mode="after")
     def _door(self) -> Passage:
         if (self.door is None) != (self.when is None):
-            raise ValueError("a passage with a 'door' needs 'when' (the door state that lets "
-                             "the robot through), and 'when' needs a 'door'")
+            raise rule("a passage with a 'door' needs 'when' (the door state that lets the "
+                       "robot through), and 'when' needs a 'door'",
+                       "door" if self.door is not None else "when")
         return self
 
 

@@ -119,8 +119,12 @@ def read_text(path: Path) -> str:
         raw = path.read_bytes()
     except OSError as exc:
         raise _fail(path, "unreadable", f"cannot read file: {exc.strerror}") from None
-    if b"\x00" in raw:
-        raise _fail(path, "binary-file", "file contains NUL bytes: not a YAML text file")
+    nul = raw.find(b"\x00")
+    if nul >= 0:
+        line = raw.count(b"\n", 0, nul) + 1
+        col = nul - (raw.rfind(b"\n", 0, nul) + 1) + 1
+        raise _fail(path, "binary-file", "file contains NUL bytes: not a YAML text file",
+                    line, col)
     try:
         return raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
@@ -136,12 +140,25 @@ def load(path: str | Path) -> Document:
     return loads(text, p)
 
 
-def _scanner_class() -> Any:
-    """ruamel's scanner, but reading ``?name`` as a plain scalar inside flow mappings.
+class _TooDeep(Exception):
+    """Raised by the scanner as soon as nesting passes MAX_DEPTH (carries the mark)."""
 
-    Why: YAML 1.2 allows a plain scalar to start with '?' when a non-space follows,
-    in flow context too (``{relative_to: ?board}``, as editors read it); ruamel and
-    PyYAML treat every '?' in flow context as a complex-key indicator.
+    def __init__(self, mark: Any) -> None:
+        super().__init__("too deep")
+        self.mark = mark
+
+
+def _scanner_class() -> Any:
+    """ruamel's scanner, reading ``?name`` as a plain scalar in flow context and
+    refusing deep nesting while it scans.
+
+    Why '?': YAML 1.2 allows a plain scalar to start with '?' when a non-space
+    follows, in flow context too (``{relative_to: ?board}``, as editors read it);
+    ruamel and PyYAML treat every '?' in flow context as a complex-key indicator.
+
+    Why here: the depth must be bounded before anything recursive runs (ruamel's
+    composer recurses per level), and before the scanner's simple-key bookkeeping,
+    which is quadratic in the flow depth (10k ``[`` take seconds otherwise).
     """
     from ruamel.yaml.scanner import Scanner
 
@@ -157,34 +174,71 @@ def _scanner_class() -> Any:
                 return True
             return super().check_plain()
 
+        def fetch_flow_collection_start(self, token_class: Any, to_push: str) -> None:
+            if self.flow_level + len(self.indents) >= MAX_DEPTH:
+                raise _TooDeep(self.reader.get_mark())
+            super().fetch_flow_collection_start(token_class, to_push)
+
+        def add_indent(self, column: int) -> bool:
+            if len(self.indents) >= MAX_DEPTH:
+                raise _TooDeep(self.reader.get_mark())
+            return bool(super().add_indent(column))
+
     return ParamScanner
 
 
+def _yaml_problem(exc: Any) -> str:
+    """A short, friendly text for a ruamel syntax error."""
+    problem = str(exc.problem or "")
+    if "character '\\t'" in problem:
+        return "a tab character cannot indent YAML: use spaces"
+    msg = " ".join(x for x in (exc.context, exc.problem) if x) or "invalid YAML"
+    return f"invalid YAML: {msg}"
+
+
+def _short_tag(tag: str) -> str:
+    return "!!" + tag[len(_STD):] if tag.startswith(_STD) else tag
+
+
 def loads(text: str, path: Path) -> Document:
+    """Parse YAML text that claims to come from ``path`` (locations and relative paths)."""
     from ruamel.yaml import YAML
     from ruamel.yaml.error import MarkedYAMLError, YAMLError
+    from ruamel.yaml.reader import ReaderError
 
     yaml = YAML(typ="safe", pure=True)
     yaml.Scanner = _scanner_class()
     try:
         nodes = list(_compose_all(yaml, text))
+    except _TooDeep as exc:
+        raise _fail(path, "too-deep", f"nesting is deeper than {MAX_DEPTH} levels",
+                    exc.mark.line + 1, exc.mark.column + 1) from None
     except MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
-        msg = " ".join(x for x in (exc.context, exc.problem) if x) or "invalid YAML"
-        line, col = (mark.line + 1, mark.column + 1) if mark else (0, 0)
-        raise _fail(path, "yaml-syntax", f"invalid YAML: {msg}", line, col) from None
-    except RecursionError:
-        raise _fail(path, "too-deep", f"nesting is too deep (limit {MAX_DEPTH})") from None
+        line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+        raise _fail(path, "yaml-syntax", _yaml_problem(exc), line, col) from None
+    except ReaderError as exc:  # a control character: ruamel gives an offset, not a mark
+        pos = max(0, min(int(exc.position), len(text)))
+        line = text.count("\n", 0, pos) + 1
+        col = pos - (text.rfind("\n", 0, pos) + 1) + 1
+        ch = exc.character
+        code = ord(ch) if isinstance(ch, str) and ch else int(ch or 0)
+        raise _fail(path, "yaml-syntax", f"character U+{code:04X} is not allowed in YAML text "
+                    "(a control character: is this a binary file?)", line, col) from None
+    except RecursionError:  # a last resort: the scanner bounds depth first
+        raise _fail(path, "too-deep", f"nesting is deeper than {MAX_DEPTH} levels", 1, 1) from None
     except YAMLError as exc:
-        raise _fail(path, "yaml-syntax", f"invalid YAML: {exc}") from None
+        raise _fail(path, "yaml-syntax", f"invalid YAML: {exc}", 1, 1) from None
     if not nodes or nodes[0] is None:
-        raise _fail(path, "empty-file", "file is empty: expected a YAML mapping with 'tasp: 1'")
+        raise _fail(path, "empty-file", "file is empty: expected a YAML mapping with 'tasp: 1'",
+                    1, 1)
     if len(nodes) > 1:
         mark = nodes[1].start_mark
         raise _fail(path, "multiple-documents", "expected one YAML document, found several",
                     mark.line + 1, mark.column + 1)
     doc = Document(path, None)
     builder = _Builder(yaml, doc)
+    builder.check_expansion(nodes[0])
     doc.data = builder.build(nodes[0], (), 0)
     if builder.diagnostics:
         raise InputError(builder.diagnostics)
@@ -212,14 +266,55 @@ class _Builder:
     def _error(self, node: Any, code: str, message: str) -> None:
         self.diagnostics.append(Diagnostic(self._loc(node), code, message))
 
+    def check_expansion(self, root: Any) -> None:
+        """Refuse a document whose aliases expand to more than MAX_NODES nodes.
+
+        Why before building: an alias is one shared node in the composed graph, so
+        sizes memoised per node cost only the unique nodes; building a billion-laughs
+        document would expand every alias first.
+        """
+        sizes: dict[int, int] = {}
+        active: set[int] = set()
+
+        def size(node: Any) -> int:
+            key = id(node)
+            if key in active:
+                raise InputError([Diagnostic(self._loc(node), "recursive-alias",
+                                             "an alias refers to a collection that contains "
+                                             "it: the value would be infinite")])
+            if key not in sizes:
+                active.add(key)
+                children = node.value if isinstance(node.value, list) else []
+                total = 1
+                for child in children:
+                    for part in child if isinstance(child, tuple) else (child,):
+                        total += size(part)
+                sizes[key] = total
+                active.discard(key)
+            return sizes[key]
+
+        if size(root) <= MAX_NODES:
+            return
+        node = root
+        while True:  # descend to the smallest collection that is still too large
+            children = node.value if isinstance(node.value, list) else []
+            parts = [p for c in children for p in (c if isinstance(c, tuple) else (c,))]
+            big = [p for p in parts if size(p) > MAX_NODES]
+            if not big:
+                break
+            node = big[0]
+        raise InputError([Diagnostic(self._loc(node), "too-large",
+                                     f"document expands to more than {MAX_NODES} values "
+                                     "through aliases (an alias bomb?)")])
+
     def build(self, node: Any, path: Path_t, depth: int) -> Any:
         from ruamel.yaml.nodes import MappingNode, ScalarNode, SequenceNode
 
         self.count += 1
         if self.count > MAX_NODES:
             raise InputError([Diagnostic(self._loc(node), "too-large",
-                                         f"document expands to more than {MAX_NODES} nodes "
-                                         "(an alias bomb?)")])
+                                         f"document expands to more than {MAX_NODES} values "
+                                         "through aliases (an alias bomb?)")])
         if depth > MAX_DEPTH:
             raise InputError([Diagnostic(self._loc(node), "too-deep",
                                          f"nesting is deeper than {MAX_DEPTH} levels")])
@@ -232,21 +327,23 @@ class _Builder:
             return self._scalar(node, tag)
         if isinstance(node, SequenceNode):
             if tag and tag != f"{_STD}seq":
-                self._error(node, "yaml-tag", f"YAML tag '{tag}' is not allowed")
+                self._error(node, "yaml-tag", f"YAML tag '{_short_tag(tag)}' is not allowed "
+                            "(tasp files are plain data)")
             if getattr(node, "flow_style", False):
                 self.doc.flow_lists.add(path)
             return [self.build(item, (*path, i), depth + 1) for i, item in enumerate(node.value)]
         if isinstance(node, MappingNode):
             if tag and tag != f"{_STD}map":
-                self._error(node, "yaml-tag", f"YAML tag '{tag}' is not allowed")
+                self._error(node, "yaml-tag", f"YAML tag '{_short_tag(tag)}' is not allowed "
+                            "(tasp files are plain data)")
             return self._mapping(node, path, depth)
         self._error(node, "yaml-syntax", "unsupported YAML node")
         return None
 
     def _scalar(self, node: Any, tag: str) -> Any:
         if tag not in _SCALAR_TAGS:
-            self._error(node, "yaml-tag", f"YAML tag '{tag}' is not allowed (tasp files are plain "
-                        "data: no tags that construct objects)")
+            self._error(node, "yaml-tag", f"YAML tag '{_short_tag(tag)}' is not allowed (tasp "
+                        "files are plain data: no tags that construct objects)")
             return node.value
         if tag == f"{_STD}timestamp":
             return node.value
@@ -263,7 +360,8 @@ class _Builder:
         first_seen: dict[str, Any] = {}
         for key_node, value_node in node.value:
             if str(key_node.tag) == f"{_STD}merge":
-                sources = value_node.value if not isinstance(value_node, MappingNode) else [value_node]
+                sources = ([value_node] if isinstance(value_node, MappingNode)
+                           else value_node.value)
                 for src in sources if isinstance(sources, list) else []:
                     if isinstance(src, MappingNode):
                         merged = self._mapping(src, path, depth + 1)

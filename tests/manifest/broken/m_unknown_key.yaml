@@ -1,4 +1,4 @@
-# Defect: a misspelt key in a skill
+# Defect: a misspelt key in a skill (did you mean 'implementation'?)
 tasp: 1
 robot:
   name: mini

@@ -1,0 +1,199 @@
+"""Friendly messages: one per pydantic error type, and "did you mean" for unknown names.
+
+Why keyed on the error type: pydantic's English wording changes between releases
+and speaks of Python ("Input should be a valid list"); users read YAML. Codes are
+stable and documented in docs/manifest.md; messages are for people.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Callable, Iterable
+from typing import Any
+
+from tasp_cli.errors import did_you_mean as _base_did_you_mean
+from tasp_cli.manifest.common import ENTRY_POINT_PATTERN, IDENT_PATTERN, REF_PATTERN
+from tasp_cli.manifest.common import SKILL_NAME_PATTERN as SKILL_PATTERN
+from tasp_cli.manifest.yamlio import Document
+
+_PATTERN_TEXT = {
+    IDENT_PATTERN: "is not a PDDL-safe name: use lower case letters, digits, '_' and '-', "
+                   "starting with a letter",
+    SKILL_PATTERN: "is not a valid skill name: use letters, digits, '_' and '-', starting "
+                   "with a letter",
+    REF_PATTERN: "is not a valid reference: use ?param or an object name (lower case "
+                 "letters, digits, '_' and '-')",
+    ENTRY_POINT_PATTERN: "is not an entry point of the form 'package.module:callable'",
+}
+
+
+def plural(n: int, word: str) -> str:
+    """'1 value', '2 values'."""
+    return f"{n} {word}" if n == 1 else f"{n} {word}s"
+
+
+def _one_edit(a: str, b: str) -> bool:
+    """True if ``a`` and ``b`` differ by one substitution, insertion, deletion or swap."""
+    if a == b or abs(len(a) - len(b)) > 1:
+        return False
+    if len(a) == len(b):
+        diff = [i for i, (x, y) in enumerate(zip(a, b, strict=True)) if x != y]
+        return len(diff) == 1 or (len(diff) == 2 and diff[1] == diff[0] + 1
+                                  and a[diff[0]] == b[diff[1]] and a[diff[1]] == b[diff[0]])
+    short, long = (a, b) if len(a) < len(b) else (b, a)
+    return any(long[:i] + long[i + 1:] == short for i in range(len(long)))
+
+
+def closest(name: str, candidates: Iterable[Any]) -> str | None:
+    """The candidate ``name`` was most likely meant to be, or None."""
+    pool = sorted({str(c) for c in candidates})
+    close = difflib.get_close_matches(name, pool, n=1, cutoff=0.6)
+    if close:
+        return close[0]
+    lowered = {c.lower(): c for c in pool}
+    if name.lower() in lowered:
+        return lowered[name.lower()]
+    edits = [c for c in pool if _one_edit(name, c)]  # short names: 'b2' for 'b1'
+    return edits[0] if len(edits) == 1 else None
+
+
+def did_you_mean(name: str, candidates: Iterable[Any], *, known: int = 6) -> str:
+    """' (did you mean 'x'?)', or the list of known names when there are few, or ''.
+
+    Extends ``tasp_cli.errors.did_you_mean`` with a one-edit fallback (difflib's ratio
+    rejects 'b2' for 'b1') and, when nothing is close, the few names that would do.
+    """
+    pool = sorted({str(c) for c in candidates})
+    hint = _base_did_you_mean(name, pool)
+    if hint:
+        return hint
+    best = closest(name, pool)
+    if best:
+        return f" (did you mean '{best}'?)"
+    if not known:
+        return ""
+    if not pool:
+        return " (none are defined)"
+    if len(pool) <= known:
+        return " (expected " + ", ".join(f"'{c}'" for c in pool) + ")"
+    return ""
+
+
+def describe(value: Any) -> str:
+    """How a YAML value reads to a person: 'thick', a mapping, a list of 2..."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return repr(value)
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return f"a list of {plural(len(value), 'item')}"
+    if value is None:
+        return "nothing (null)"
+    return repr(value)
+
+
+_BOUNDS = {"gt": "greater than", "ge": "at least", "lt": "less than", "le": "at most"}
+
+
+def message_for(err: dict[str, Any], w: Any, doc: Document,
+                field_names: Callable[[Any], list[str]]) -> tuple[str, str, str | None]:
+    """(code, message, key to point at or None) for one pydantic error."""
+    kind = err["type"]
+    ctx = err.get("ctx") or {}
+    value = err.get("input")
+    last = w.path[-1] if w.path else None
+    if kind == "extra_forbidden":
+        known = field_names(w.parent_model) if w.parent_model else []
+        return "unknown-key", f"unknown key '{last}'{did_you_mean(str(last), known)}", None
+    if kind == "missing":
+        if isinstance(last, int) and w.arity is not None:
+            have = doc.get(w.path[:-1])
+            n = len(have) if isinstance(have, list) else 0
+            return "bad-length", f"expected {w.arity} values, got {n}", None
+        return "missing-key", f"missing required key '{last}'", None
+    if kind == "string_pattern_mismatch":
+        text = _PATTERN_TEXT.get(ctx.get("pattern", ""), f"does not match {ctx.get('pattern')}")
+        return "bad-name", f"{describe(value)} {text}", None
+    if kind == "string_too_long":
+        return "bad-name", (f"{describe(value)} is longer than "
+                            f"{plural(int(ctx.get('max_length', 0)), 'character')}"), None
+    if kind == "literal_error":
+        options = [o.strip().strip("'") for o in
+                   str(ctx.get("expected", "")).replace(" or ", ",").split(",")]
+        listed = ", ".join(f"'{o}'" for o in options)
+        return "bad-value", (f"{describe(value)} is not one of {listed}"
+                             f"{did_you_mean(str(value), options, known=0)}"), None
+    if kind in ("union_tag_invalid", "union_tag_not_found"):
+        key = str(ctx.get("discriminator", "kind")).strip("'")
+        options = [o.strip().strip("'") for o in str(ctx.get("expected_tags", "")).split(",")]
+        listed = ", ".join(f"'{o}'" for o in options)
+        if kind == "union_tag_not_found":
+            return "missing-key", f"missing required key '{key}' (one of {listed})", None
+        tag = str(ctx.get("tag", ""))
+        return "bad-value", (f"unknown {key} '{tag}': expected one of {listed}"
+                             f"{did_you_mean(tag, options, known=0)}"), key
+    if kind in ("shape_kind", "change_kind"):
+        return _kind_message(kind, value)
+    if kind == "finite_number":
+        return "bad-value", f"expected a finite number, got {describe(value)}", None
+    if kind in ("float_parsing", "float_type", "int_parsing", "int_type", "int_from_float"):
+        want = "an integer" if kind.startswith("int") else "a number"
+        return "bad-type", f"expected {want}, got {describe(value)}", None
+    if kind in ("bool_parsing", "bool_type"):
+        return "bad-type", f"expected true or false, got {describe(value)}", None
+    if kind == "string_type":
+        return "bad-type", f"expected a string, got {describe(value)}", None
+    if kind in ("model_type", "dict_type", "model_attributes_type"):
+        return "bad-type", f"expected a mapping, got {describe(value)}", None
+    if kind in ("list_type", "tuple_type"):
+        return "bad-type", f"expected a list, got {describe(value)}", None
+    if kind in ("too_short", "too_long"):
+        return "bad-length", _length_message(kind, ctx), None
+    bound = next((b for b in _BOUNDS if b in ctx), None)
+    if kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal") and bound:
+        return "out-of-range", (f"expected a number {_BOUNDS[bound]} {ctx[bound]:g}, got "
+                                f"{describe(value)}"), None
+    if kind in ("literal_syntax", "literal_type", "model_rule"):
+        code = {"model_rule": "invalid"}.get(kind, kind.replace("_", "-"))
+        return code, str(ctx.get("msg", err["msg"])), ctx.get("at")
+    if kind == "range_order":
+        return "range-order", err["msg"], None
+    if kind == "value_error":
+        return "invalid", str(err["msg"]).removeprefix("Value error, "), None
+    return kind.replace("_", "-"), str(err["msg"]), None
+
+
+def _length_message(kind: str, ctx: dict[str, Any]) -> str:
+    n = int(ctx.get("actual_length") or 0)
+    what = str(ctx.get("field_type", "List"))
+    if what == "Tuple":
+        want = ctx.get("max_length") if kind == "too_long" else ctx.get("min_length")
+        return f"expected {want} values, got {n}"
+    noun = "entry" if what == "Dictionary" else "item"
+    noun_n = plural(n, noun).replace("entrys", "entries")
+    if kind == "too_short":
+        want = int(ctx.get("min_length") or 0)
+        return f"expected at least {plural(want, noun).replace('entrys', 'entries')}, got {noun_n}"
+    want = int(ctx.get("max_length") or 0)
+    return f"expected at most {plural(want, noun).replace('entrys', 'entries')}, got {noun_n}"
+
+
+_KIND_KEYS = {"shape_kind": ("shape", ("box", "cylinder", "sphere", "mesh")),
+              "change_kind": ("change", ("model", "attach", "detach", "release"))}
+
+
+def _kind_message(kind: str, value: Any) -> tuple[str, str, str | None]:
+    """A shape or change whose kind key is absent: name what was found, and point at it."""
+    what, keys = _KIND_KEYS[kind]
+    listed = ", ".join(keys[:-1]) + " or " + keys[-1]
+    if not isinstance(value, dict):
+        return "bad-type", (f"a {what} is a mapping with one of {listed}, got "
+                            f"{describe(value)}"), None
+    stray = [k for k in value if k not in ("xyz", "rpy", "color", "scale", "group", "onto",
+                                           "of", "to", "from")]
+    if stray:
+        hint = did_you_mean(str(stray[0]), keys, known=0)
+        return "bad-value", f"a {what} needs one of {listed}; found '{stray[0]}'{hint}", stray[0]
+    return "bad-value", f"a {what} needs one of {listed}", None

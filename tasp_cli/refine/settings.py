@@ -1,0 +1,31 @@
+"""Refinement settings: one frozen object passed down, never a global.
+
+Every search is bounded by counts (task plans, samples per step, backtracks, motion
+planner iterations) so the same inputs and seed give the same plan; the wall-clock
+``time_limit`` is only a failsafe, and hitting it is reported (exit 5).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class RefineSettings:
+    seed: int = 0
+    #: task plans tried before giving up (exit 4)
+    max_task_plans: int = 12
+    #: samples of continuous choices (base pose, grasp, IK solution, placement) per step
+    samples_per_step: int = 6
+    #: IK restarts per sampled target
+    ik_restarts: int = 30
+    #: total step refinements (successful or not) across backtracking, per task plan
+    max_step_attempts: int = 120
+    #: motion-planner iteration budget per query
+    motion_iterations: int = 4000
+    #: count budget for --anytime: extra task plans / refinements looking for a cheaper plan
+    anytime_plans: int = 0
+    #: learn obstruction facts from geometric failures (False: the --no-learning ablation)
+    learning: bool = True
+    #: the wall-clock failsafe in seconds (None: none)
+    time_limit: float | None = None

@@ -1,0 +1,326 @@
+"""Compile a validated (manifest, problem) pair into the task-level model of ``ir.py``.
+
+What becomes what (docs/task-level.md has the full encoding):
+- manifest types -> types with their hierarchy; predicates -> predicates; world objects
+  with a ``type``, places and typed arm groups -> objects;
+- each static model name ``s`` of an articulated object -> a predicate ``state_s(?o)``;
+  an envelope change ``{model: ?d, from: a, to: b}`` -> precondition ``state_a(?d)``,
+  effects ``not state_a(?d)``, ``state_b(?d)``;
+- the navigation skill (``navigate: {to, at}``) gets a hidden trailing ``?from`` and a
+  static link between the two places; a passage that needs a door in a state gets its own
+  copy of the schema (``goto_via_d1_open``) whose precondition is that state, so the
+  encoding stays free of disjunctions and quantifiers;
+- placement symbols (entity abstraction) only where they matter: see ``_Builder.placements``.
+
+Why skills keep their declared parameters first: plans are printed in the user's terms
+(``Erase(b1, e1, p_b1)``); hidden parameters come after and are dropped from the text.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+
+from tasp_cli.errors import UserError
+from tasp_cli.manifest.check import known_types
+from tasp_cli.manifest.check_problem import task_objects
+from tasp_cli.manifest.literals import Lit
+from tasp_cli.manifest.load import LoadedProblem
+from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Skill
+from tasp_cli.manifest.names import is_subtype
+from tasp_cli.symbolic import abstraction
+from tasp_cli.symbolic.ir import ROOT, Action, Atom, Param, Task
+
+
+@dataclass(frozen=True)
+class Vocabulary:
+    """The names the compiler chose, so that facts and states can be spoken about later.
+
+    ``state_predicates`` maps a static model name to its predicate; ``models`` each
+    articulated task object to its model names; ``at_pose`` is the pose predicate and
+    ``symbols`` maps each placement symbol to the object or surface it belongs to (both
+    empty when no placement symbols were created)."""
+
+    state_predicates: Mapping[str, str] = field(default_factory=dict)
+    models: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    at_pose: str | None = None
+    symbols: Mapping[str, str] = field(default_factory=dict)
+    names: frozenset[str] = frozenset()
+
+
+@dataclass(frozen=True)
+class Compiled:
+    task: Task
+    vocab: Vocabulary
+
+
+class Namer:
+    """Fresh names in the one lowercase PDDL namespace shared by everything."""
+
+    def __init__(self, taken: Iterable[str]) -> None:
+        self.taken = {t.lower() for t in taken}
+
+    def fresh(self, base: str) -> str:
+        name, i = base, 2
+        while name in self.taken:
+            name, i = f"{base}_{i}", i + 1
+        self.taken.add(name)
+        return name
+
+
+def _lca(types: Mapping[str, str | None], names: Iterable[str]) -> str:
+    """The most specific common ancestor of ``names`` (the root if they share none)."""
+    def chain(t: str) -> list[str]:
+        out = [t]
+        while t != ROOT:
+            t = types.get(t) or ROOT
+            out.append(t)
+        return out
+
+    chains = [chain(t) for t in sorted(set(names))]
+    if not chains:
+        return ROOT
+    common = [t for t in chains[0] if all(t in c for c in chains[1:])]
+    return common[0] if common else ROOT
+
+
+def compile_problem(lp: LoadedProblem, *, placements: bool | None = None) -> Compiled:
+    """Build the task. ``placements`` forces placement symbols on or off (default: only
+    where a skill puts objects onto a surface with more than one slot)."""
+    m, p = lp.manifest.model, lp.model
+    types = {t: (None if parent in (None, ROOT) else parent)
+             for t, parent in known_types(m).items() if t != ROOT}
+    objects = dict(sorted(task_objects(lp).items()))
+    specs = {name: m.predicate(name) for name in m.predicates}
+    predicates: dict[str, tuple[str, ...]] = {
+        name: tuple(spec.args) for name, spec in specs.items() if spec is not None}
+    namer = Namer([*types, *predicates, *(s.lower() for s in m.skills), *objects,
+                    *p.rooms, ROOT])
+    init: set[Atom] = {(lit.predicate, *lit.args) for lit in p.init}
+
+    # Rooms become objects only when a derived in_room predicate needs to name them.
+    for name in p.derive:
+        spec = specs.get(name)
+        if spec and spec.relation == "in_room" and len(spec.args) == 2:
+            objects.update({r: spec.args[1] for r in sorted(p.rooms)})
+    init |= abstraction.derive_facts(p, {k: v for k, v in specs.items() if v}, p.derive,
+                                     objects, known_types(m))
+
+    # Static models -> one state predicate per model name.
+    models = {o: tuple(obj.models) for o, obj in sorted(p.objects.items())
+              if obj.type and obj.models and o in objects}
+    state_types: dict[str, list[str]] = {}
+    for o, names in models.items():
+        for s in names:
+            state_types.setdefault(s, []).append(objects[o])
+    for skill in m.skills.values():
+        for ch in (skill.envelope.changes if skill.envelope else []):
+            if isinstance(ch, ModelChange):
+                t = _ref_type(skill, ch.model, objects)
+                for s in (ch.from_, ch.to):
+                    state_types.setdefault(s, []).append(t)
+    state_preds = {s: namer.fresh(f"state_{s}") for s in sorted(state_types)}
+    for s, pred in state_preds.items():
+        predicates[pred] = (_lca(types, state_types[s]),)
+    for o in models:
+        init.add((state_preds[str(p.objects[o].state)], o))
+
+    builder = _Builder(lp, types, objects, predicates, namer, state_preds, init)
+    at_pose, symbols = builder.placements(placements)
+    actions: list[Action] = []
+    for sname, skill in m.skills.items():
+        actions.extend(builder.skill_actions(sname, skill))
+    task = Task(
+        name=p.name,
+        types=types,
+        predicates=predicates,
+        objects=objects,
+        actions=tuple(actions),
+        init=frozenset(init),
+        goal=tuple(p.goal),
+        skill_params={s: tuple(sk.params) for s, sk in m.skills.items()},
+    )
+    vocab = Vocabulary(state_predicates=state_preds, models=models,
+                       at_pose=at_pose, symbols=symbols,
+                       names=frozenset(namer.taken))
+    return Compiled(task, vocab)
+
+
+def _ref_type(skill: Skill, ref: str, objects: Mapping[str, str]) -> str:
+    if ref.startswith("?"):
+        return skill.params.get(ref[1:], ROOT)
+    return objects.get(ref, ROOT)
+
+
+class _Builder:
+    """Per-skill translation; holds the shared tables the skills add to."""
+
+    def __init__(self, lp: LoadedProblem, types: dict[str, str | None],
+                 objects: dict[str, str], predicates: dict[str, tuple[str, ...]],
+                 namer: Namer, state_preds: dict[str, str], init: set[Atom]) -> None:
+        self.lp, self.types, self.objects = lp, types, objects
+        self.predicates, self.namer, self.state_preds, self.init = (
+            predicates, namer, state_preds, init)
+        self.pose: dict[str, str] = {}  # placement predicates and type, when enabled
+        self.links: list[tuple[str, str, str | None]] | None = None
+
+    def _is(self, t: str, sup: str) -> bool:
+        return is_subtype({**self.types, ROOT: None}, t, sup)
+
+    # ------------------------------------------------------------ skills
+
+    def skill_actions(self, sname: str, skill: Skill) -> list[Action]:
+        params = [Param(n, t) for n, t in skill.params.items()]
+        declared = len(params)
+        pre, eff = list(skill.pre), list(skill.effects)
+        taken_params = set(skill.params)
+
+        def hidden(base: str, t: str) -> str:
+            name, i = base, 2
+            while name in taken_params:
+                name, i = f"{base}{i}", i + 1
+            taken_params.add(name)
+            params.append(Param(name, t))
+            return f"?{name}"
+
+        for ch in (skill.envelope.changes if skill.envelope else []):
+            if isinstance(ch, ModelChange):
+                a, b = self.state_preds[ch.from_], self.state_preds[ch.to]
+                pre.append(Lit(predicate=a, args=(ch.model,)))
+                if a != b:
+                    eff += [Lit(predicate=a, args=(ch.model,), negated=True),
+                            Lit(predicate=b, args=(ch.model,))]
+            elif isinstance(ch, AttachChange) and self.pose:
+                at, free = self.pose["at_pose"], self.pose["slot_free"]
+                v = hidden("pose", self.pose["type"])
+                pre.append(Lit(predicate=at, args=(ch.attach, v)))
+                eff += [Lit(predicate=at, args=(ch.attach, v), negated=True),
+                        Lit(predicate=free, args=(v,))]
+            elif isinstance(ch, DetachChange) and ch.onto and self.pose:
+                at, free, on = (self.pose["at_pose"], self.pose["slot_free"],
+                                self.pose["slot_on"])
+                v = hidden("slot", self.pose["type"])
+                pre += [Lit(predicate=on, args=(v, ch.onto)), Lit(predicate=free, args=(v,))]
+                eff += [Lit(predicate=at, args=(ch.detach, v)),
+                        Lit(predicate=free, args=(v,), negated=True)]
+        base = sname.lower()
+        if skill.navigate is None:
+            return [Action(base, sname, tuple(params), declared, tuple(pre), tuple(eff))]
+        nav = skill.navigate
+        if len(self.predicates.get(nav.at, ())) != 1:
+            raise UserError(f"skill '{sname}': navigate.at '{nav.at}' must be a predicate "
+                            "with one argument (the place)")
+        origin = hidden("from", _ref_type(skill, nav.to, self.objects))
+        pre.append(Lit(predicate=nav.at, args=(origin,)))
+        eff += [Lit(predicate=nav.at, args=(origin,), negated=True),
+                Lit(predicate=nav.at, args=(nav.to,))]
+        out = []
+        for link, gate in self._navigation(sname, skill):
+            extra = [Lit(predicate=link, args=(origin, nav.to))]
+            name = base
+            if gate is not None:
+                door, state = gate
+                extra.append(Lit(predicate=self.state_preds[state], args=(door,)))
+                name = self.namer.fresh(f"{base}_via_{door}_{state}")
+            out.append(Action(name, sname, tuple(params), declared, tuple(pre + extra),
+                              tuple(eff)))
+        return out
+
+    # -------------------------------------------------------- navigation
+
+    def _navigation(self, sname: str, skill: Skill) -> list[tuple[str, tuple[str, str] | None]]:
+        """Static link predicates: one for places joined freely, one per door gate."""
+        p = self.lp.model
+        rooms = abstraction.place_rooms(p)
+        if p.rooms:
+            lost = [pl for pl, r in rooms.items() if r is None]
+            if lost:
+                raise UserError(f"place '{lost[0]}' names no room and its base lies in none of "
+                                f"the rooms ({', '.join(sorted(p.rooms))})")
+        parent = {r: r for r in p.rooms}
+
+        def zone(r: str | None) -> str:
+            if r is None:
+                return ""
+            while parent[r] != r:
+                r = parent[r]
+            return r
+
+        for ps in p.passages:
+            if ps.door is None:
+                a, b = sorted((zone(ps.between[0]), zone(ps.between[1])))
+                parent[b] = a
+        place_type = _ref_type(skill, skill.navigate.to, self.objects) if skill.navigate \
+            else ROOT
+        places = sorted(pl for pl in p.places if self._is(self.objects.get(pl, ROOT),
+                                                          place_type))
+        zones = {pl: zone(rooms[pl]) for pl in places}
+        link = self.namer.fresh("link")
+        self.predicates[link] = (place_type, place_type)
+        for a in places:
+            for b in places:
+                if a != b and zones[a] == zones[b]:
+                    self.init.add((link, a, b))
+        out: list[tuple[str, tuple[str, str] | None]] = [(link, None)]
+        gates: dict[tuple[str, str], str] = {}
+        for ps in p.passages:
+            if ps.door is None or ps.when is None or ps.door not in self.objects:
+                continue
+            za, zb = zone(ps.between[0]), zone(ps.between[1])
+            if za == zb:
+                continue
+            key = (ps.door, ps.when)
+            if key not in gates:
+                gates[key] = self.namer.fresh(f"link_via_{ps.door}_{ps.when}")
+                self.predicates[gates[key]] = (place_type, place_type)
+                out.append((gates[key], key))
+            for a in places:
+                for b in places:
+                    if {zones[a], zones[b]} == {za, zb}:
+                        self.init.add((gates[key], a, b))
+        return out
+
+    # -------------------------------------------------------- placements
+
+    def placements(self, force: bool | None) -> tuple[str | None, dict[str, str]]:
+        """Entity abstraction for placements: a symbol per surface slot and per movable
+        object's initial pose, with hidden pose/slot parameters on the skills that attach
+        and detach. Created only when asked, or when some skill detaches onto a surface
+        with ``slots > 1``: with one slot a placement symbol says nothing ``on`` does not,
+        and every symbol multiplies the groundings."""
+        m, p = self.lp.manifest.model, self.lp.model
+        surfaces = {o: obj.surface for o, obj in sorted(p.objects.items())
+                    if obj.surface is not None and o in self.objects}
+        attach_types, onto_types = [], []
+        for skill in m.skills.values():
+            for ch in (skill.envelope.changes if skill.envelope else []):
+                if isinstance(ch, AttachChange):
+                    attach_types.append(_ref_type(skill, ch.attach, self.objects))
+                elif isinstance(ch, DetachChange) and ch.onto:
+                    onto_types.append(_ref_type(skill, ch.onto, self.objects))
+        targets = [o for o in surfaces if any(self._is(self.objects[o], t) for t in onto_types)]
+        enabled = force if force is not None else any(
+            surfaces[o].slots > 1 for o in targets)
+        if not enabled or not attach_types:
+            return None, {}
+        ptype = self.namer.fresh("placement")
+        self.types[ptype] = None
+        movables = [o for o, obj in sorted(p.objects.items()) if obj.movable and o in
+                    self.objects and o not in p.robot.holding and
+                    any(self._is(self.objects[o], t) for t in attach_types)]
+        initial = {self.namer.fresh(f"{o}_pose0"): o for o in movables}
+        slots = {self.namer.fresh(f"{o}_slot{i}"): o
+                 for o in targets for i in range(1, surfaces[o].slots + 1)}
+        self.pose = {"type": ptype, "at_pose": self.namer.fresh("at_pose"),
+                     "slot_free": self.namer.fresh("slot_free"),
+                     "slot_on": self.namer.fresh("slot_on")}
+        self.predicates[self.pose["at_pose"]] = (_lca(self.types, attach_types), ptype)
+        self.predicates[self.pose["slot_free"]] = (ptype,)
+        self.predicates[self.pose["slot_on"]] = (ptype, _lca(self.types, onto_types))
+        for sym, owner in initial.items():
+            self.objects[sym] = ptype
+            self.init.add((self.pose["at_pose"], owner, sym))
+        for sym, owner in slots.items():
+            self.objects[sym] = ptype
+            self.init |= {(self.pose["slot_free"], sym), (self.pose["slot_on"], sym, owner)}
+        return self.pose["at_pose"], {**initial, **slots}

@@ -1,0 +1,190 @@
+"""The task level as plain data, and its semantics: the one model every other module shares.
+
+Why an intermediate representation of our own rather than the unified-planning objects:
+the compiler, the obstruction transform, plan shortening, the "why is there no plan"
+analysis and replanning from a mid-plan state all need to *simulate* actions, and doing so
+on small frozen dataclasses is fast, deterministic and free of unified-planning's 1 s engine
+import. unified-planning sees this model only when PDDL is written (``pddl.py``).
+
+Conventions: a ground atom is a tuple ``(predicate, arg, ...)``; a state is a frozenset of
+the atoms that hold (closed world). Lifted literals are manifest ``Lit`` objects whose
+arguments are ``?param`` or object names. Every collection that is ever emitted is ordered
+by construction or sorted, so output never depends on ``PYTHONHASHSEED``.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, field
+
+from tasp_cli.manifest.literals import Lit
+
+Atom = tuple[str, ...]
+State = frozenset[Atom]
+
+#: The root type. unified-planning writes it as ``object_`` under PDDL's own ``object``.
+ROOT = "object"
+
+
+@dataclass(frozen=True)
+class Param:
+    name: str
+    type: str
+
+
+@dataclass(frozen=True)
+class Action:
+    """One action schema. ``params[:declared]`` are the skill's own parameters in YAML order;
+    the rest are hidden symbols the compiler added (GoTo's origin, a placement slot)."""
+
+    name: str
+    skill: str
+    params: tuple[Param, ...]
+    declared: int
+    pre: tuple[Lit, ...]
+    eff: tuple[Lit, ...]
+
+    def binding(self, args: Sequence[str]) -> dict[str, str]:
+        return {f"?{p.name}": a for p, a in zip(self.params, args, strict=True)}
+
+
+@dataclass(frozen=True)
+class Task:
+    """A typed STRIPS task with negative preconditions.
+
+    ``types`` maps each type to its parent (``None`` for children of the root);
+    ``statics`` are predicates no action changes (navigation links, obstruction guards);
+    ``guards`` are the predicates the obstruction transform added, which are not part of a
+    symbolic state handed between problems.
+    """
+
+    name: str
+    types: Mapping[str, str | None]
+    predicates: Mapping[str, tuple[str, ...]]
+    objects: Mapping[str, str]
+    actions: tuple[Action, ...]
+    init: State
+    goal: tuple[Lit, ...]
+    guards: frozenset[str] = frozenset()
+    skill_params: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+
+    # ------------------------------------------------------------------ typing
+
+    def ancestors(self, t: str) -> list[str]:
+        out = [t]
+        while t != ROOT:
+            t = self.types.get(t) or ROOT
+            out.append(t)
+        return out
+
+    def is_a(self, obj: str, t: str) -> bool:
+        return t in self.ancestors(self.objects[obj])
+
+    def objects_of(self, t: str) -> list[str]:
+        """Every object of type ``t`` or a subtype, sorted by name."""
+        return sorted(o for o in self.objects if self.is_a(o, t))
+
+    def actions_of(self, skill: str) -> list[Action]:
+        return [a for a in self.actions if a.skill == skill]
+
+    def action(self, name: str) -> Action:
+        for a in self.actions:
+            if a.name == name:
+                return a
+        raise KeyError(name)
+
+    def groundings(self, action: Action) -> Iterator[tuple[str, ...]]:
+        """Type-correct argument tuples of ``action`` in a fixed (sorted) order."""
+        return itertools.product(*(self.objects_of(p.type) for p in action.params))
+
+    def static_predicates(self) -> frozenset[str]:
+        changed = {lit.predicate for a in self.actions for lit in a.eff}
+        return frozenset(p for p in self.predicates if p not in changed)
+
+
+def ground(lit: Lit, binding: Mapping[str, str]) -> Atom:
+    return (lit.predicate, *(binding.get(a, a) for a in lit.args))
+
+
+def holds(lit: Lit, state: State, binding: Mapping[str, str] | None = None) -> bool:
+    return (ground(lit, binding or {}) in state) != lit.negated
+
+
+def applicable(action: Action, args: Sequence[str], state: State) -> bool:
+    b = action.binding(args)
+    return all(holds(lit, state, b) for lit in action.pre)
+
+
+def apply(action: Action, args: Sequence[str], state: State) -> State:
+    """Deletes first, then adds (PDDL semantics: an add wins over a delete of the same atom)."""
+    b = action.binding(args)
+    dels = {ground(lit, b) for lit in action.eff if lit.negated}
+    adds = {ground(lit, b) for lit in action.eff if not lit.negated}
+    return frozenset((state - dels) | adds)
+
+
+def goal_holds(goal: Iterable[Lit], state: State) -> bool:
+    return all(holds(lit, state) for lit in goal)
+
+
+@dataclass(frozen=True)
+class GroundStep:
+    """A skill with all its arguments, declared ones first, as the simulator sees it."""
+
+    skill: str
+    args: tuple[str, ...]
+
+
+def step_action(task: Task, step: GroundStep, state: State) -> Action | None:
+    """The schema that executes ``step`` in ``state``: navigation variants and obstruction
+    copies of one skill have the same effects and partition its groundings, so at most one
+    schema's precondition matters and any applicable one is the right one."""
+    if any(a not in task.objects for a in step.args):
+        return None
+    for action in task.actions_of(step.skill):
+        if len(action.params) != len(step.args) or not all(
+                task.is_a(a, p.type) for a, p in zip(step.args, action.params, strict=True)):
+            continue
+        if applicable(action, step.args, state):
+            return action
+    return None
+
+
+def rebind(task: Task, step: GroundStep, state: State) -> tuple[Action, GroundStep] | None:
+    """``step`` as given if it applies, else the same skill with the same declared
+    arguments and other hidden symbols (GoTo from wherever the robot now is): what plan
+    shortening needs when it removes a step that fixed a later step's origin."""
+    action = step_action(task, step, state)
+    if action is not None:
+        return action, step
+    for action in task.actions_of(step.skill):
+        declared = step.args[:action.declared]
+        if len(declared) != action.declared:
+            continue
+        hidden = [task.objects_of(p.type) for p in action.params[action.declared:]]
+        for rest in itertools.product(*hidden):
+            args = (*declared, *rest)
+            if all(a in task.objects for a in declared) and all(
+                    task.is_a(a, p.type) for a, p in zip(args, action.params, strict=True)) \
+                    and applicable(action, args, state):
+                return action, GroundStep(step.skill, args)
+    return None
+
+
+def simulate(task: Task, steps: Sequence[GroundStep], state: State | None = None,
+             ) -> tuple[State, int | None]:
+    """Run ``steps`` from ``state`` (default: the initial state). Returns the state reached
+    and the index of the first inapplicable step (None when every step applied)."""
+    cur = task.init if state is None else state
+    for i, step in enumerate(steps):
+        action = step_action(task, step, cur)
+        if action is None:
+            return cur, i
+        cur = apply(action, step.args, cur)
+    return cur, None
+
+
+def valid_plan(task: Task, steps: Sequence[GroundStep]) -> bool:
+    final, failed = simulate(task, steps)
+    return failed is None and goal_holds(task.goal, final)

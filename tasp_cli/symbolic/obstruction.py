@@ -1,0 +1,161 @@
+"""Obstruction facts: "while object o is in discrete state s, grounded skill g is blocked".
+
+Semantics (DESIGN.md section 1): a fact is conditional and never deleted. When ``o`` leaves
+``s`` the condition is false and ``g`` is free again; when ``o`` returns to ``s``, ``g`` is
+blocked again. Deleting facts on a state change would make the planner forget and loop.
+
+Encoding, quantifier-free so that A* with LM-cut (no axioms, no conditional effects) and
+every other engine accept it. For each schema of the blocked skill, its type-correct
+groundings are split by *which* facts apply to them:
+- the original schema keeps the groundings no fact mentions, through a static guard
+  ``(not (guarded_erase ?board ?eraser ?at))``;
+- each distinct set of conditions gets a copy of the schema, ``erase_guarded_1``, limited
+  to its groundings by a static ``(guarded_erase_1 ...)`` and carrying the negated
+  conditions, e.g. ``(not (state_open d1))``.
+The partition is exact even when facts overlap, and the copies have the original effects,
+so a plan found with the copies means the same as one without (``ir.step_action``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any, Literal
+
+from tasp_cli.errors import UserError, did_you_mean
+from tasp_cli.manifest.literals import Lit
+from tasp_cli.symbolic.compile import Namer, Vocabulary
+from tasp_cli.symbolic.ir import Action, Atom, Task
+
+FactKind = Literal["model", "pose"]
+WILDCARD = "*"
+
+
+@dataclass(frozen=True)
+class ObstructionFact:
+    """While ``obstructer`` is in ``state`` (a static model name for kind ``model``, a
+    placement symbol for kind ``pose``), ``skill`` with leading declared arguments ``args``
+    is blocked. Trailing arguments left out, and ``*``, match any value. ``provenance``
+    records where the fact came from (plan, step, query, contacts); it does not take part
+    in equality, so the same fact learned twice is kept once."""
+
+    obstructer: str
+    state: str
+    kind: FactKind
+    skill: str
+    args: tuple[str, ...] = ()
+    provenance: Mapping[str, Any] = field(default_factory=dict, compare=False, hash=False)
+
+    def __str__(self) -> str:
+        where = f"at {self.state}" if self.kind == "pose" else self.state
+        return f"while {self.obstructer} is {where}, {self.skill}({', '.join(self.args)}) " \
+               "is blocked"
+
+    def to_json(self) -> dict[str, Any]:
+        return {"obstructer": self.obstructer, "state": self.state, "kind": self.kind,
+                "skill": self.skill, "args": list(self.args),
+                "provenance": dict(self.provenance)}
+
+    @classmethod
+    def from_json(cls, data: Mapping[str, Any]) -> ObstructionFact:
+        return cls(obstructer=data["obstructer"], state=data["state"], kind=data["kind"],
+                   skill=data["skill"], args=tuple(data.get("args", ())),
+                   provenance=dict(data.get("provenance", {})))
+
+
+def check_fact(task: Task, vocab: Vocabulary, fact: ObstructionFact) -> ObstructionFact:
+    """Reject a fact that names something the task does not have; return it with the
+    skill spelled as in the manifest."""
+    skills = {s.lower(): s for s in task.skill_params}
+    skill = skills.get(fact.skill.lower())
+    if skill is None:
+        raise UserError(f"obstruction fact: unknown skill '{fact.skill}'"
+                        f"{did_you_mean(fact.skill, task.skill_params)}")
+    if fact.obstructer not in task.objects:
+        raise UserError(f"obstruction fact: unknown object '{fact.obstructer}'"
+                        f"{did_you_mean(fact.obstructer, task.objects)}")
+    if fact.kind == "model":
+        models = vocab.models.get(fact.obstructer)
+        if not models:
+            raise UserError(f"obstruction fact: '{fact.obstructer}' has no static models")
+        if fact.state not in models:
+            raise UserError(f"obstruction fact: '{fact.obstructer}' has no static model "
+                            f"'{fact.state}'{did_you_mean(fact.state, models)}")
+    elif fact.kind == "pose":
+        if vocab.at_pose is None:
+            raise UserError("obstruction fact of kind 'pose': this task has no placement "
+                            "symbols (compile with placements enabled)")
+        if fact.state not in vocab.symbols:
+            raise UserError(f"obstruction fact: unknown placement symbol '{fact.state}'"
+                            f"{did_you_mean(fact.state, vocab.symbols)}")
+    else:
+        raise UserError(f"obstruction fact: kind must be 'model' or 'pose', not '{fact.kind}'")
+    declared = task.skill_params[skill]
+    if len(fact.args) > len(declared):
+        raise UserError(f"obstruction fact: {skill} takes {len(declared)} argument(s), "
+                        f"got {len(fact.args)}")
+    sample = task.actions_of(skill)[0]
+    for arg, param in zip(fact.args, sample.params, strict=False):
+        if arg == WILDCARD:
+            continue
+        if arg not in task.objects:
+            raise UserError(f"obstruction fact: unknown object '{arg}'"
+                            f"{did_you_mean(arg, task.objects)}")
+        if not task.is_a(arg, param.type):
+            raise UserError(f"obstruction fact: {skill} expects a {param.type} for "
+                            f"'{param.name}', but '{arg}' is a {task.objects[arg]}")
+    return replace(fact, skill=skill)
+
+
+def condition(vocab: Vocabulary, fact: ObstructionFact) -> Atom:
+    """The atom that is true exactly while the obstructer is in the fact's state."""
+    if fact.kind == "pose":
+        assert vocab.at_pose is not None
+        return (vocab.at_pose, fact.obstructer, fact.state)
+    return (vocab.state_predicates[fact.state], fact.obstructer)
+
+
+def matches(fact: ObstructionFact, args: Sequence[str]) -> bool:
+    return all(f in (WILDCARD, a) for f, a in zip(fact.args, args, strict=False))
+
+
+def apply_facts(task: Task, vocab: Vocabulary, facts: Iterable[ObstructionFact]) -> Task:
+    """The task with every fact encoded (see the module docstring)."""
+    facts = list(facts)
+    if not facts:
+        return task
+    namer = Namer([*vocab.names, *task.predicates, *(a.name for a in task.actions)])
+    predicates = dict(task.predicates)
+    init = set(task.init)
+    guards = set(task.guards)
+    actions: list[Action] = []
+    for action in task.actions:
+        relevant = [f for f in facts if f.skill == action.skill]
+        groups: dict[frozenset[Atom], list[tuple[str, ...]]] = {}
+        if relevant:
+            for args in task.groundings(action):
+                conds = frozenset(condition(vocab, f) for f in relevant if matches(f, args))
+                if conds:
+                    groups.setdefault(conds, []).append(args)
+        if not groups:
+            actions.append(action)
+            continue
+        types = tuple(p.type for p in action.params)
+        pargs = tuple(f"?{p.name}" for p in action.params)
+        guarded = namer.fresh(f"guarded_{action.name}")
+        predicates[guarded] = types
+        guards.add(guarded)
+        actions.append(replace(action, pre=(*action.pre,
+                                            Lit(predicate=guarded, args=pargs, negated=True))))
+        for k, conds in enumerate(sorted(groups, key=sorted), start=1):
+            member = namer.fresh(f"guarded_{action.name}_{k}")
+            predicates[member] = types
+            guards.add(member)
+            for args in groups[conds]:
+                init |= {(guarded, *args), (member, *args)}
+            extra = [Lit(predicate=member, args=pargs)]
+            extra += [Lit(predicate=c[0], args=c[1:], negated=True) for c in sorted(conds)]
+            actions.append(replace(action, name=namer.fresh(f"{action.name}_guarded_{k}"),
+                                   pre=(*action.pre, *extra)))
+    return replace(task, predicates=predicates, init=frozenset(init), actions=tuple(actions),
+                   guards=frozenset(guards))

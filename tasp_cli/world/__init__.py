@@ -1,0 +1,35 @@
+"""The geometric world: PyBullet scenes built from problems, collision checks, kinematics.
+
+Modules (each with one job; details in their docstrings):
+
+- ``scene``: :class:`World`, the PyBullet DIRECT world of one problem (robot, objects,
+  static models, attachments, snapshots).
+- ``collision``: :class:`CollisionChecker` (``world.checker``): validity hot path,
+  contacts, blame.
+- ``kinematics``: FK, IK with tolerances and tool frames, base-pose sampling.
+- ``transforms``: pose math in numpy only.
+
+Nothing here imports PyBullet until a name is used, so ``tasp validate`` stays fast:
+the names below resolve lazily.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+_EXPORTS = {
+    "World": "scene", "Snapshot": "scene",
+    "CollisionChecker": "collision", "Contact": "collision", "Blame": "collision",
+    "ik": "kinematics", "IKResult": "kinematics", "IKStatus": "kinematics",
+    "fk": "kinematics", "sample_base": "kinematics", "base_and_arm_ik": "kinematics",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'tasp_cli.world' has no attribute '{name}'")
+    return getattr(importlib.import_module(f"tasp_cli.world.{module}"), name)

@@ -1,0 +1,16 @@
+# Defect: an unsupported format version
+tasp: 2
+robot:
+  name: mini
+  urdf: ../fixtures/mini.urdf
+  base: {kind: fixed}
+  groups:
+    arm: {joints: [shoulder, elbow], tip: tip}
+types: {movable: object}
+predicates:
+  holding: [movable]
+skills:
+  Pick:
+    params: {obj: movable}
+    effects: [holding(?obj)]
+    implementation: {class: motion_planned}

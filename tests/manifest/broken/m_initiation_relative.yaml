@@ -1,0 +1,19 @@
+# Defect: 'relative_to: initiation' in an initiation
+tasp: 1
+robot:
+  name: mini
+  urdf: ../fixtures/mini.urdf
+  base: {kind: fixed}
+  groups:
+    arm: {joints: [shoulder, elbow], tip: tip}
+types: {movable: object}
+predicates:
+  holding: [movable]
+skills:
+  Pick:
+    params: {obj: movable}
+    effects: [holding(?obj)]
+    envelope:
+      initiation:
+        tip: {relative_to: initiation}
+    implementation: {class: motion_planned}

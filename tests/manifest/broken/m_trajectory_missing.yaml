@@ -1,0 +1,16 @@
+# Defect: a playback trajectory file that does not exist
+tasp: 1
+robot:
+  name: mini
+  urdf: ../fixtures/mini.urdf
+  base: {kind: fixed}
+  groups:
+    arm: {joints: [shoulder, elbow], tip: tip}
+types: {movable: object}
+predicates:
+  holding: [movable]
+skills:
+  Pick:
+    params: {obj: movable}
+    effects: [holding(?obj)]
+    implementation: {class: trajectory_playback, trajectory: pick.csv}

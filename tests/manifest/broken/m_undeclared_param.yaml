@@ -1,0 +1,16 @@
+# Defect: a literal using a parameter that is not declared
+tasp: 1
+robot:
+  name: mini
+  urdf: ../fixtures/mini.urdf
+  base: {kind: fixed}
+  groups:
+    arm: {joints: [shoulder, elbow], tip: tip}
+types: {movable: object}
+predicates:
+  holding: [movable]
+skills:
+  Pick:
+    params: {obj: movable}
+    effects: [holding(?ob)]
+    implementation: {class: motion_planned}

@@ -1,0 +1,19 @@
+# Defect: a tail ending in an unknown configuration
+tasp: 1
+robot:
+  name: mini
+  urdf: ../fixtures/mini.urdf
+  base: {kind: fixed}
+  groups:
+    arm: {joints: [shoulder, elbow], tip: tip}
+  configurations:
+    stow: {arm: [0.0, 2.0]}
+types: {movable: object}
+predicates:
+  holding: [movable]
+skills:
+  Pick:
+    params: {obj: movable}
+    effects: [holding(?obj)]
+    tail: {then: stowed}
+    implementation: {class: motion_planned}

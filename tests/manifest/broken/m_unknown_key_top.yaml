@@ -1,0 +1,16 @@
+# Defect: a misspelt top-level key
+tasp: 1
+robot:
+  name: mini
+  urdf: ../fixtures/mini.urdf
+  base: {kind: fixed}
+  groups:
+    arm: {joints: [shoulder, elbow], tip: tip}
+typse: {movable: object}
+predicates:
+  holding: [movable]
+skills:
+  Pick:
+    params: {obj: movable}
+    effects: [holding(?obj)]
+    implementation: {class: motion_planned}

@@ -28,6 +28,7 @@ from tasp_cli.manifest.model import (
 from tasp_cli.manifest.names import RESERVED, is_subtype
 from tasp_cli.manifest.report import Reporter, check_limits, literal_offset, missing_file
 from tasp_cli.manifest.urdf import UrdfError, UrdfInfo, read_urdf
+from tasp_cli.manifest.yamlio import is_file
 
 __all__ = ["Reporter", "check_manifest", "known_types", "literal_offset", "robot_urdf"]
 
@@ -60,7 +61,7 @@ def robot_urdf(lm: LoadedManifest) -> UrdfInfo | None:
     """The robot's URDF skeleton, or None when it is missing or unreadable (reported by
     check_manifest); cached by path and mtime, so the problem checks reuse it."""
     path = lm.resolve(lm.model.robot.urdf)
-    if not path.is_file():
+    if not is_file(path):
         return None
     try:
         return read_urdf(path)
@@ -120,7 +121,7 @@ def _check_robot(r: Reporter, lm: LoadedManifest) -> UrdfInfo | None:
     robot = lm.model.robot
     urdf_path = lm.resolve(robot.urdf)
     info: UrdfInfo | None = None
-    if not urdf_path.is_file():
+    if not is_file(urdf_path):
         r.error(("robot", "urdf"), "file-not-found", missing_file("URDF file", robot.urdf,
                                                                    lm.base_dir))
     else:
@@ -287,7 +288,7 @@ def _check_skill(r: Reporter, m: Manifest, types: dict[str, str | None],
     if skill.tail and skill.tail.then and skill.tail.then not in m.robot.configurations:
         r.unknown((*sp, "tail", "then"), "configuration", skill.tail.then, m.robot.configurations)
     impl = skill.implementation
-    if impl.trajectory and not (r.doc.path.parent / impl.trajectory).is_file():
+    if impl.trajectory and not is_file(r.doc.path.parent / impl.trajectory):
         r.error((*sp, "implementation", "trajectory"), "file-not-found",
                 missing_file("trajectory file", impl.trajectory, r.doc.path.parent))
 

@@ -24,6 +24,7 @@ from tasp_cli.manifest.model import PlanarBase
 from tasp_cli.manifest.names import RESERVED, is_subtype
 from tasp_cli.manifest.report import Reporter, check_limits, literal_offset, missing_file
 from tasp_cli.manifest.urdf import UrdfError, read_urdf
+from tasp_cli.manifest.yamlio import is_file
 
 
 def task_objects(lp: LoadedProblem) -> dict[str, str]:
@@ -99,7 +100,7 @@ def _object(r: Reporter, lp: LoadedProblem, types: dict[str, str | None], name: 
     for pname, part in obj.parts.items():
         shapes += [((*op, "parts", pname, "shapes", i), s) for i, s in enumerate(part.shapes)]
     for sp, s in shapes:
-        if isinstance(s, MeshShape) and not lp.resolve(s.mesh).is_file():
+        if isinstance(s, MeshShape) and not is_file(lp.resolve(s.mesh)):
             r.error((*sp, "mesh"), "file-not-found", missing_file("mesh file", s.mesh,
                                                                    lp.base_dir))
     if obj.models is not None and obj.state not in obj.models:
@@ -138,7 +139,7 @@ def _sim_model(r: Reporter, lp: LoadedProblem, op: tuple[Any, ...], obj: Any) ->
     sm = obj.sim_model
     path = lp.resolve(sm.urdf)
     joint = None
-    if not path.is_file():
+    if not is_file(path):
         r.error((*op, "sim_model", "urdf"), "file-not-found",
                 missing_file("URDF file", sm.urdf, lp.base_dir))
     else:

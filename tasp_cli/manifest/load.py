@@ -18,7 +18,7 @@ from tasp_cli.manifest.common import SUPPORTED_VERSIONS
 from tasp_cli.manifest.diagnose import diagnostics
 from tasp_cli.manifest.model import Manifest
 from tasp_cli.manifest.problem import Problem
-from tasp_cli.manifest.yamlio import Document, load
+from tasp_cli.manifest.yamlio import Document, is_file, load
 
 
 @dataclass
@@ -125,7 +125,7 @@ def load_problem(path: str | Path | Document, *, check: bool = True) -> LoadedPr
                                      "expected")])
     problem = _validate(doc, Problem)
     mpath = (doc.path.parent / problem.manifest)
-    if not mpath.is_file():
+    if not is_file(mpath):
         from tasp_cli.manifest.report import missing_file
 
         raise InputError([Diagnostic(doc.location(("manifest",)), "file-not-found",

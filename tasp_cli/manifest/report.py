@@ -15,7 +15,7 @@ from tasp_cli.errors import Diagnostic
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.messages import closest, did_you_mean
 from tasp_cli.manifest.urdf import UrdfInfo
-from tasp_cli.manifest.yamlio import Document
+from tasp_cli.manifest.yamlio import Document, is_dir, is_file
 
 
 class Reporter:
@@ -62,9 +62,9 @@ def missing_file(what: str, rel: str, base: Path) -> str:
     target = base / rel
     folder = target.parent
     near: list[str] = []
-    if folder.is_dir():
+    if is_dir(folder):
         try:
-            near = sorted(p.name for p in folder.iterdir() if p.is_file())
+            near = sorted(p.name for p in folder.iterdir() if is_file(p))
         except OSError:
             near = []
     prefix = rel[: len(rel) - len(target.name)]
@@ -72,7 +72,7 @@ def missing_file(what: str, rel: str, base: Path) -> str:
     hint = ""
     if best:
         hint = f" (did you mean '{prefix}{best}'?)"
-    elif not folder.is_dir():
+    elif not is_dir(folder):
         hint = f" (there is no folder '{prefix.rstrip('/')}')"
     return f"{what} '{rel}' not found{hint}"
 

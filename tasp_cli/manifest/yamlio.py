@@ -98,19 +98,42 @@ def max_bytes() -> int:
     return DEFAULT_MAX_BYTES
 
 
+def is_file(path: Path) -> bool:
+    """``path.is_file()`` that answers False instead of raising (a name too long for the
+    file system, an embedded NUL): user-written paths are input, not trusted."""
+    try:
+        return path.is_file()
+    except (OSError, ValueError):
+        return False
+
+
+def is_dir(path: Path) -> bool:
+    try:
+        return path.is_dir()
+    except (OSError, ValueError):
+        return False
+
+
 def _fail(path: Path, code: str, message: str, line: int = 0, col: int = 0) -> InputError:
     return InputError([Diagnostic(Location(display_path(path), line, col), code, message)])
 
 
 def read_text(path: Path) -> str:
     """Read a UTF-8 text file with the checks that must come before parsing."""
-    if not path.exists():
+    try:
+        exists = path.exists()
+    except (OSError, ValueError) as exc:
+        raise _fail(path, "unreadable", f"cannot use this path: {exc}") from None
+    if not exists:
         raise _fail(path, "file-not-found", "no such file")
-    if path.is_dir():
+    if is_dir(path):
         raise _fail(path, "not-a-file", "is a directory, expected a YAML file")
-    if not path.is_file():
+    if not is_file(path):
         raise _fail(path, "not-a-file", "is not a regular file")
-    size = path.stat().st_size
+    try:
+        size = path.stat().st_size
+    except OSError as exc:
+        raise _fail(path, "unreadable", f"cannot read file: {exc.strerror}") from None
     cap = max_bytes()
     if size > cap:
         raise _fail(path, "file-too-large", f"file is {size} bytes, over the {cap}-byte limit "

@@ -122,8 +122,14 @@ def band_outline(points: Points, z_lo: float, z_hi: float,
     return convex_hull(pts) if len(pts) else None
 
 
+#: What lies no higher than this above the bottom of the robot is floor: the world
+#: allows the base links to touch objects below them within the same margin.
+FLOOR_MARGIN = 0.02
+
+
 def robot_band(world: Any) -> tuple[float, float]:
-    """z range of the robot's collision geometry (and of what it holds) as posed now."""
+    """z range of the robot's collision geometry (and of what it holds) as posed now,
+    its bottom raised by FLOOR_MARGIN (the floor, padded, touches the feet)."""
     p = _pb()
     cid, robot = world.client, world.robot
     lo, hi = math.inf, -math.inf
@@ -139,7 +145,7 @@ def robot_band(world: Any) -> tuple[float, float]:
             lo, hi = min(lo, a[2]), max(hi, z[2])
     if not math.isfinite(lo):
         raise ValueError("the robot has no collision geometry")
-    return lo, hi
+    return lo + FLOOR_MARGIN, hi
 
 
 def world_occupancy(world: Any, *, resolution: float = 0.05,

@@ -23,12 +23,15 @@ from tasp_cli.motion.result import MotionError
 from tasp_cli.motion.seeding import ompl, reseed
 from tasp_cli.motion.space import Array, JointSpace
 
-#: Planners selectable by name (ompl.geometric classes). RRTConnect is the default:
-#: bidirectional, fast on the narrow passages of manipulation, and its only
-#: randomness is the state sampler, so it is reproducible under re-seeding.
+#: Planners selectable by name (ompl.geometric classes), each measured here to give
+#: identical paths for identical seeds. RRTConnect is the default: bidirectional and
+#: fast on the narrow passages of manipulation. The asymptotically optimal ones
+#: (RRTstar, BITstar, AORRTC...) use their whole iteration budget. PRM and PRMstar
+#: are left out: they grow the roadmap in a second thread, which deadlocks on a
+#: Python termination condition.
 PLANNERS: tuple[str, ...] = (
-    "RRTConnect", "RRT", "RRTstar", "InformedRRTstar", "PRM", "PRMstar", "BITstar",
-    "FMT", "BFMT", "KPIECE1", "BKPIECE1", "LBKPIECE1", "AORRTC",
+    "RRTConnect", "RRT", "RRTstar", "InformedRRTstar", "BITstar", "AORRTC",
+    "FMT", "BFMT", "KPIECE1", "BKPIECE1", "LBKPIECE1",
 )
 
 Validity = Callable[[Array], bool]

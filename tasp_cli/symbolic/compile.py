@@ -97,6 +97,9 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None) -> Com
     namer = Namer([*types, *predicates, *(s.lower() for s in m.skills), *objects,
                     *p.rooms, ROOT])
     init: set[Atom] = {(lit.predicate, *lit.args) for lit in p.init}
+    for skill in m.skills.values():  # the robot's start place, also when init omits it
+        if skill.navigate and p.robot.place:
+            init.add((skill.navigate.at, p.robot.place))
 
     # Rooms become objects only when a derived in_room predicate needs to name them.
     for name in p.derive:
@@ -162,7 +165,6 @@ class _Builder:
         self.predicates, self.namer, self.state_preds, self.init = (
             predicates, namer, state_preds, init)
         self.pose: dict[str, str] = {}  # placement predicates and type, when enabled
-        self.links: list[tuple[str, str, str | None]] | None = None
 
     def _is(self, t: str, sup: str) -> bool:
         return is_subtype({**self.types, ROOT: None}, t, sup)

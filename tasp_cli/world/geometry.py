@@ -55,11 +55,27 @@ class _Meshes:
 
 
 def _hull_vertices(mesh: Any, padding: float) -> Array:
+    """Convex hull vertices, each moved so that every face through it moves out by
+    ``padding`` (a box grows by padding on every side, as a padded primitive does;
+    vertex normals would grow a corner by padding/sqrt(3) only)."""
     hull = mesh.convex_hull
     verts = np.asarray(hull.vertices, dtype=float)
-    if padding > 0:
-        verts = verts + padding * np.asarray(hull.vertex_normals, dtype=float)
-    return verts
+    if padding <= 0:
+        return verts
+    normals = np.asarray(hull.face_normals, dtype=float)
+    incident: list[list[int]] = [[] for _ in range(len(verts))]
+    for f, face in enumerate(np.asarray(hull.faces)):
+        for v in face:
+            incident[v].append(f)
+    out = verts.copy()
+    for v, faces in enumerate(incident):
+        n = normals[faces]
+        delta = np.linalg.lstsq(n, np.full(len(faces), padding), rcond=None)[0]
+        norm = float(np.linalg.norm(delta))
+        if norm > 3 * padding:  # a needle-sharp vertex: cap the growth
+            delta *= 3 * padding / norm
+        out[v] += delta
+    return out
 
 
 def _extent(shape: Any, padding: float, meshes: _Meshes) -> tuple[Array, Array]:

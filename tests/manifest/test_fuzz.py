@@ -29,7 +29,8 @@ TEXTS = {p: p.read_text() for p in SOURCES}
 DATA = {p: loads(TEXTS[p], p).data for p in SOURCES}
 
 SWAPS: list[Any] = [0, -1, 1.5, 1e9, "", "junk", "?nope", "Not-Safe", None, True, [], {},
-                    [1, 2], ["a", "b", "c"], {"a": 1}, {"box": [1, 2, 3]}, "a(b", "not x()"]
+                    [1, 2], ["a", "b", "c"], {"a": 1}, {"box": [1, 2, 3]}, "a(b", "not x()",
+                    "a" * 300, "x/" * 600, "nul\x00byte", float("nan"), -0.0, 10**30]
 JUNK = ["", ":", ": ", "[", "]", "{", "}", ",", "- ", "\t", "\n", "  ", "&a ", "*a", "!tag ",
         "!!python/object:os.system ", "? ", "#", "'", '"', "|", ">", "%", "@", "`", "\x00",
         "\x85", "\u2028", "\ufeff", "é", "<<: *a", "---\n", "...\n", "tasp: 2\n", "0x1F"]
@@ -69,9 +70,14 @@ def mutated_data(draw: st.DrawFn, source: Path) -> str:
     for _ in range(draw(st.integers(1, 3))):
         paths = _paths(data)
         path = draw(st.sampled_from(paths))
-        op = draw(st.sampled_from(["delete", "swap", "rename", "copy"]))
+        op = draw(st.sampled_from(["delete", "swap", "rename", "rekey", "copy"]))
         if op == "delete" and path:
             del _get(data, path[:-1])[path[-1]]
+        elif op == "rekey" and path and isinstance(_get(data, path[:-1]), dict):
+            parent = _get(data, path[:-1])
+            new_key = draw(st.sampled_from([f"{path[-1]}x", str(path[-1]).upper(),
+                                            *(_strings(data) or ["x"])[:20]]))
+            parent[new_key] = parent.pop(path[-1])
         elif op == "swap":
             data = _set(data, path, copy.deepcopy(draw(st.sampled_from(SWAPS))))
         elif op == "rename":

@@ -1,6 +1,7 @@
 # yaml-language-server: $schema=../../../docs/tasp.schema.json
 # TEST VARIANT of problems/spot_erase_board.yaml: the cabinet f1 offers two placement
-# slots, so the compiler creates placement symbols (f1_slot1, f1_slot2, e1_pose0).
+# slots, so the compiler creates placement symbols (f1_slot1, f1_slot2, c1_slot1 and
+# e1_pose0, the eraser's initial pose).
 #
 # The TASP paper's mobile-manipulation task: erase the board in room B with the eraser
 # that lies in a closed drawer in room A. The door d1 swings into room B; when open it

@@ -1,0 +1,312 @@
+"""Hierarchical refinement, ATAM-style, with obstruction discovery.
+
+The loop (DESIGN.md sections 1 and 3):
+1. solve the task level (with the obstruction facts learned so far);
+2. refine the task plan step by step as CIPs, backtracking over samples: a step gets
+   a few sample rounds; when they are exhausted, jump back to the latest earlier step
+   that changed an object in the way (a placement that now blocks a reach), else stop;
+3. on failure, blame: find the changeable objects whose other state frees the failing
+   step, add "while o is in s, step g is blocked" facts, and replan;
+4. keep refined prefixes (the refinement graph): a later task plan that starts with
+   the same steps reuses them, so nothing refined is thrown away;
+5. return the cheapest fully refined plan (steps, then motion length).
+
+Every budget is a count, so the same inputs and seed give the same result; the
+wall-clock limit is a failsafe reported as such.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from tasp_cli.errors import NoTaskPlanError, TimeLimitError
+from tasp_cli.manifest.load import LoadedProblem
+from tasp_cli.refine.blame import find_obstructions
+from tasp_cli.refine.cip import StepContext, refine_manipulation
+from tasp_cli.refine.navstep import refine_navigation
+from tasp_cli.refine.result import StepFailure, StepRefinement
+from tasp_cli.refine.settings import RefineSettings
+
+Progress = Callable[[str], None]
+
+
+@dataclass
+class Failure:
+    step: int
+    skill: str
+    args: tuple[str, ...]
+    reason: str
+    blamed: list[str] = field(default_factory=list)
+    fixed: list[str] = field(default_factory=list)
+
+    def describe(self) -> str:
+        who = f"step {self.step + 1}, {self.skill}({', '.join(self.args)})"
+        extra = ""
+        if self.blamed:
+            extra = f"; in the way: {', '.join(self.blamed)}"
+        elif self.fixed:
+            extra = f"; blocked by fixed geometry: {', '.join(self.fixed)}"
+        return f"{who}: {self.reason}{extra}"
+
+
+@dataclass
+class Outcome:
+    """A refined plan (``status`` solved) or what was learned on the way."""
+
+    status: str                                   # solved | refinement_failed
+    plan: tuple[Any, ...] = ()                    # PlanSteps
+    refinements: list[StepRefinement] = field(default_factory=list)
+    task: Any = None                              # the final TaskProblem
+    facts: list[Any] = field(default_factory=list)
+    failure: Failure | None = None
+    stats: dict[str, Any] = field(default_factory=dict)
+    cost_curve: list[dict[str, float]] = field(default_factory=list)
+
+    @property
+    def cost(self) -> tuple[int, float]:
+        return len(self.plan), sum(r.motion_length for r in self.refinements)
+
+
+class _Clock:
+    def __init__(self, limit: float | None) -> None:
+        self.t0 = time.perf_counter()
+        self.limit = limit
+        self.phases: dict[str, float] = {}
+
+    def check(self) -> None:
+        if self.limit is not None and time.perf_counter() - self.t0 > self.limit:
+            raise TimeLimitError(f"time limit of {self.limit:g} s reached during refinement")
+
+    def remaining(self) -> float | None:
+        if self.limit is None:
+            return None
+        return max(1e-3, self.limit - (time.perf_counter() - self.t0))
+
+    def add(self, phase: str, dt: float) -> None:
+        self.phases[phase] = self.phases.get(phase, 0.0) + dt
+
+
+class Refiner:
+    def __init__(self, lp: LoadedProblem, world: Any, settings: RefineSettings,
+                 progress: Progress | None = None) -> None:
+        self.lp = lp
+        self.world = world
+        self.settings = settings
+        self.ctx = StepContext(world, lp, settings)
+        self.progress = progress or (lambda _msg: None)
+        self.cache: dict[tuple[Any, ...], tuple[StepRefinement, Any]] = {}
+        self.clock = _Clock(settings.time_limit)
+        self.steps_refined = 0
+
+    # ----------------------------------------------------------------- one step
+    def refine_step(self, plan: Sequence[Any], i: int, key: tuple[Any, ...]
+                    ) -> StepRefinement | StepFailure:
+        skills = self.lp.manifest.model.skills
+        step = plan[i]
+        skill = skills[step.skill]
+        t0 = time.perf_counter()
+        try:
+            if skill.navigate is not None:
+                names = list(skill.params)
+                to = step.args[names.index(skill.navigate.to[1:])]
+                nxt = plan[i + 1] if i + 1 < len(plan) else None
+                return refine_navigation(self.ctx, to, skills[nxt.skill] if nxt else None,
+                                         nxt.args if nxt else None, key)
+            return refine_manipulation(self.ctx, skill, step.args, key)
+        finally:
+            self.clock.add("motion", time.perf_counter() - t0)
+
+    # ----------------------------------------------------------------- one plan
+    def refine_plan(self, plan: Sequence[Any], round_: int
+                    ) -> tuple[list[StepRefinement] | None, int, StepFailure | None]:
+        """Refine every step; (refinements, -, None) or (None, failing step, failure)."""
+        w = self.world
+        root = w.snapshot()
+        n = len(plan)
+        snaps: list[Any] = [root] + [None] * n
+        refs: list[StepRefinement | None] = [None] * n
+        attempt = [0] * n
+        rounds = max(1, self.settings.samples_per_step // 3)
+        i, total, last_fail = 0, 0, (0, StepFailure("not started"))
+        while i < n:
+            self.clock.check()
+            if total >= self.settings.max_step_attempts:
+                break
+            key = (round_, tuple(str(s) for s in plan[: i + 1]), attempt[i])
+            w.restore(snaps[i])
+            cached = self.cache.get(key)
+            if cached is not None:
+                res: StepRefinement | StepFailure = cached[0]
+                w.restore(cached[1])
+            else:
+                res = self.refine_step(plan, i, key)
+                total += 1
+                if isinstance(res, StepRefinement):
+                    self.cache[key] = (res, w.snapshot())
+            if isinstance(res, StepRefinement):
+                refs[i] = res
+                snaps[i + 1] = w.snapshot()
+                self.steps_refined += 1
+                self.progress(f"refined step {i + 1}/{n}: {plan[i]}")
+                i += 1
+                continue
+            last_fail = (i, res)
+            attempt[i] += 1
+            if attempt[i] < rounds:
+                continue
+            j = self._backjump(plan, refs, i, res)
+            if j is None:
+                break
+            self.progress(f"step {i + 1} failed ({res.reason}); back to step {j + 1}")
+            attempt[i] = 0
+            attempt[j] += 1
+            i = j
+        w.restore(root)
+        if i == n:
+            return [r for r in refs if r is not None], n, None
+        return None, last_fail[0], last_fail[1]
+
+    @staticmethod
+    def _backjump(plan: Sequence[Any], refs: Sequence[StepRefinement | None], i: int,
+                  failure: StepFailure) -> int | None:
+        """The latest earlier step that changed an object in the way (moved it, switched
+        its model), if it still has samples to try."""
+        culprits = set(failure.colliders)
+        for j in range(i - 1, -1, -1):
+            r = refs[j]
+            if r is not None and culprits.intersection(r.changed):
+                return j
+        return None
+
+    # ---------------------------------------------------------------- blame
+    def blame(self, plan: Sequence[Any], i: int, failure: StepFailure, round_: int
+              ) -> tuple[int, list[Any], list[str]]:
+        """Re-run the prefix to step i, then retest it with candidates changed."""
+        from tasp_cli.refine.blame import Obstruction
+
+        w = self.world
+        root = w.snapshot()
+        t0 = time.perf_counter()
+        try:
+            ok = self._replay(plan, i, round_)
+            if not ok:
+                return i, [], []
+            skill_step = i + 1 if failure.blame_next and i + 1 < len(plan) else i
+            exclude = list(plan[i].args) + list(plan[skill_step].args)
+
+            def retest() -> bool:
+                snap = w.snapshot()
+                res = self.refine_step(plan, i, (round_, "blame", str(plan[i])))
+                w.restore(snap)
+                return isinstance(res, StepRefinement)
+
+            found: list[Obstruction]
+            found, fixed = find_obstructions(w, failure, exclude, retest)
+            return skill_step, found, fixed
+        finally:
+            w.restore(root)
+            self.clock.add("blame", time.perf_counter() - t0)
+
+    def _replay(self, plan: Sequence[Any], i: int, round_: int) -> bool:
+        """Bring the world to the state before step i using cached refinements."""
+        for k in range(i):
+            hit = [v for key, v in self.cache.items()
+                   if key[0] == round_ and key[1] == tuple(str(s) for s in plan[: k + 1])]
+            if not hit:
+                return False
+            self.world.restore(hit[-1][1])
+        return True
+
+
+def refine_problem(lp: LoadedProblem, settings: RefineSettings,
+                   progress: Progress | None = None) -> Outcome:
+    """The whole TASP loop on a loaded problem (see the module docstring)."""
+    from tasp_cli.symbolic.obstruction import ObstructionFact
+    from tasp_cli.symbolic.results import SolveStatus
+    from tasp_cli.symbolic.task import TaskProblem
+    from tasp_cli.world.scene import World
+
+    say = progress or (lambda _m: None)
+    clock = _Clock(settings.time_limit)
+    t0 = time.perf_counter()
+    tp = TaskProblem.from_loaded(lp)
+    clock.add("task_compile", time.perf_counter() - t0)
+    best: Outcome | None = None
+    last_failure: Failure | None = None
+    curve: list[dict[str, float]] = []
+    plans_tried = 0
+    round_ = 0
+    budget = settings.max_task_plans + (settings.anytime_plans if best is None else 0)
+    with World.from_problem(lp) as world:
+        ref = Refiner(lp, world, settings, say)
+        ref.clock = clock
+        while plans_tried < budget:
+            clock.check()
+            t1 = time.perf_counter()
+            res = tp.solve(time_limit=clock.remaining())
+            clock.add("task_planning", time.perf_counter() - t1)
+            if res.status is SolveStatus.TIMEOUT:
+                raise TimeLimitError(f"time limit reached while task planning: {res.reason}")
+            if res.status is not SolveStatus.SOLVED:
+                if plans_tried == 0 and not tp.facts:
+                    raise NoTaskPlanError(res.reason or "no task plan exists")
+                break
+            plans_tried += 1
+            plan = res.plan
+            say(f"task plan {plans_tried}: {len(plan)} steps, {len(tp.facts)} facts")
+            refs, i, failure = ref.refine_plan(plan, round_)
+            if refs is not None:
+                out = Outcome("solved", plan, refs, tp, list(tp.facts))
+                curve.append({"plan": plans_tried, "steps": len(plan),
+                              "motion_length": round(out.cost[1], 4),
+                              "elapsed_s": round(time.perf_counter() - clock.t0, 3)})
+                if best is None or out.cost < best.cost:
+                    best = out
+                if settings.anytime_plans <= 0 or plans_tried >= budget:
+                    break
+                round_ += 1           # look for a cheaper refinement with fresh samples
+                continue
+            assert failure is not None
+            skill_step, found, fixed = (i, [], [])
+            if settings.learning:
+                skill_step, found, fixed = ref.blame(plan, i, failure, round_)
+            target = plan[skill_step]
+            last_failure = Failure(skill_step, target.skill, tuple(target.args),
+                                   failure.reason, [o.obstructer for o in found],
+                                   fixed or [c for c in failure.colliders
+                                             if c not in world.movable_or_articulated()])
+            say(f"refinement failed at {last_failure.describe()}")
+            new = 0
+            for o in found:
+                if o.kind != "model":
+                    continue   # movable obstructers: pose symbols need placement entities
+                fact = ObstructionFact(
+                    obstructer=o.obstructer, state=o.state, kind="model", skill=target.skill,
+                    args=tuple(target.args),
+                    provenance={"plan": [str(s) for s in plan], "step": skill_step,
+                                "step_refined": i, "reason": failure.reason,
+                                "freed_by": o.freed_by, "contacts": o.evidence.get(
+                                    "colliders", []), "query": [list(map(list, q)) for q in
+                                                                failure.query]})
+                before = len(tp.facts)
+                tp.add_fact(fact)
+                if len(tp.facts) > before:
+                    new += 1
+                    say(f"learned: {fact}")
+            if new == 0:
+                round_ += 1           # nothing learned: fresh samples next time
+                if round_ > 2:
+                    break
+    stats = {"task_plans": plans_tried, "facts": len(tp.facts),
+             "steps_refined": ref.steps_refined,
+             "phases_s": {k: round(v, 4) for k, v in sorted(clock.phases.items())}}
+    if best is not None:
+        best.stats = stats
+        best.cost_curve = curve
+        best.facts = list(tp.facts)
+        return best
+    return Outcome("refinement_failed", task=tp, facts=list(tp.facts), failure=last_failure,
+                   stats=stats)

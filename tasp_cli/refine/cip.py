@@ -1,0 +1,335 @@
+"""Refine one grounded manipulation skill as a Composable Interaction Primitive.
+
+head (planned, free space -> a pre-pose -> a straight approach into the initiation
+envelope) | the black-box skill (its nominal motion from the envelope: initiation to
+termination) | tail (a straight retreat, then a planned motion to a named
+configuration). The skill's nominal geometric effects (attach, detach, static model
+switches) are applied to the world between the segments, so the next step sees them.
+
+Every choice is sampled from the step's own random stream and the number of samples
+is a count, so a given seed always gives the same refinement. A failure says why and
+names what was in the way, for blame.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from tasp_cli.manifest.load import LoadedProblem
+from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Skill
+from tasp_cli.motion import envelope as env
+from tasp_cli.motion.planner import PlannerSettings
+from tasp_cli.refine.arm import allowing, from_motion, plan_free, straight
+from tasp_cli.refine.result import EventOut, SegmentOut, StepFailure, StepRefinement
+from tasp_cli.refine.seeding import sub_seed
+from tasp_cli.refine.settings import RefineSettings
+from tasp_cli.world.kinematics import ik
+from tasp_cli.world.scene import World
+from tasp_cli.world.transforms import compose, invert
+
+
+@dataclass
+class StepContext:
+    world: World
+    lp: LoadedProblem
+    settings: RefineSettings
+    planner: PlannerSettings = field(default_factory=PlannerSettings)
+
+    @property
+    def manifest(self) -> Any:
+        return self.lp.manifest.model
+
+
+def _target_json(goal: env.TipGoal) -> dict[str, Any]:
+    return {"kind": "tip", "group": goal.group, "relative_to": goal.relative_to,
+            "frame": goal.frame, "tool": list(goal.tool) if goal.tool else None,
+            "xyz": list(goal.xyz), "rpy": list(goal.rpy), "tol_xyz": goal.tol_xyz,
+            "tol_rpy": goal.tol_rpy, "world_xyz": goal.pos.tolist(),
+            "world_quat": goal.quat.tolist()}
+
+
+def _aabb_of(goal: env.TipGoal, r: float = 0.3) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    return tuple((goal.pos - r).tolist()), tuple((goal.pos + r).tolist())
+
+
+def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
+                     rng: np.random.Generator) -> list[env.TipGoal]:
+    """Candidate initiation targets, in the order they will be tried."""
+    w, m = ctx.world, ctx.manifest
+    if skill.grasps is not None:
+        goals = env.grasp_goals(w, m, skill.grasps, binding)
+        order = rng.permutation(len(goals))
+        return [goals[i] for i in order]
+    targets = env.tip_targets(skill.envelope.initiation.tip if skill.envelope else None)
+    if targets:
+        return [env.resolve_tip(w, m, t, binding) for t in targets[:1]]
+    detach = _change(skill, DetachChange)
+    if detach is not None and detach.onto is not None:
+        obj, surface = env.ref(detach.detach, binding), env.ref(detach.onto, binding)
+        spec = ctx.lp.model.objects[surface].surface
+        if spec is None:
+            return []
+        group = w.attached().get(obj)
+        if group is None:
+            return []
+        grasp = w.grasp_of(obj)   # object in tip frame
+        poses = env.placement_poses(w, surface, obj, rng, ctx.settings.samples_per_step,
+                                    region=(spec.size, spec.xyz, spec.margin))
+        approach = None
+        if skill.head and skill.head.approach:
+            d = np.asarray(skill.head.approach.direction, dtype=float)
+            approach = tuple((d / (np.linalg.norm(d) or 1.0) * skill.head.approach.distance
+                              ).tolist())
+        out = []
+        for pos, quat in poses:
+            tip = compose((pos, quat), invert(grasp))
+            out.append(env.TipGoal(group, tip[0], tip[1], 0.005, 0.05, None, surface, None,
+                                   tuple(pos.tolist()), (0.0, 0.0, 0.0), approach))
+        return out
+    return []
+
+
+def _change(skill: Skill, kind: type) -> Any:
+    for ch in (skill.envelope.changes if skill.envelope else []):
+        if isinstance(ch, kind):
+            return ch
+    return None
+
+
+def _touching(ctx: StepContext, skill: Skill, binding: dict[str, str], group: str
+              ) -> list[tuple[str, str]]:
+    """Contacts a skill may make: its hand on the objects it names, and what it holds on
+    them (the eraser on the board); never fixed scenery the skill does not name."""
+    w = ctx.world
+    named = sorted({v for v in binding.values() if v in w.object_names()})
+    hand = w.hand_links(group)
+    pairs = [(o, link) for o in named for link in hand]
+    for held in w.attached():
+        pairs += [(held, o) for o in named if o != held]
+    return pairs
+
+
+def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
+                        key: tuple[Any, ...]) -> StepRefinement | StepFailure:
+    """Try up to ``samples_per_step`` initiation samples; the first full CIP wins."""
+    from tasp_cli.refine.seeding import stream
+
+    w = ctx.world
+    binding = env.bind(skill, args)
+    rng = stream(ctx.settings.seed, *key, "init")
+    goals = initiation_goals(ctx, skill, binding, rng)
+    if not goals:
+        return _no_arm_motion(ctx, skill, binding)
+    colliders: list[str] = []
+    reasons: list[str] = []
+    snap = w.snapshot()
+    for i, goal in enumerate(goals[: ctx.settings.samples_per_step]):
+        out = _try(ctx, skill, binding, goal, (*key, i))
+        if isinstance(out, StepRefinement):
+            return out
+        w.restore(snap)
+        reasons.append(out.reason)
+        colliders += [c for c in out.colliders if c not in colliders]
+    query = tuple(_aabb_of(g) for g in goals[:4])
+    return StepFailure(reason=_summary(reasons), colliders=tuple(colliders), query=query)
+
+
+def _summary(reasons: list[str]) -> str:
+    counts: dict[str, int] = {}
+    for r in reasons:
+        counts[r] = counts.get(r, 0) + 1
+    return "; ".join(f"{r} ({n}x)" if n > 1 else r for r, n in counts.items())
+
+
+def _ik(ctx: StepContext, goal: env.TipGoal, key: tuple[Any, ...], seed_q: Any = None,
+        ignore: frozenset[str] = frozenset()) -> Any:
+    from tasp_cli.refine.seeding import stream
+
+    return ik(ctx.world, goal.group, goal.pos, goal.quat, goal.tol_xyz, goal.tol_rpy,
+              stream(ctx.settings.seed, *key, "ik"), tool=goal.tool,
+              max_restarts=ctx.settings.ik_restarts, seed=seed_q, ignore=ignore)
+
+
+def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipGoal,
+         key: tuple[Any, ...]) -> StepRefinement | StepFailure:
+    w, m = ctx.world, ctx.manifest
+    group = goal.group
+    joints = w.group_joints(group)
+    named = frozenset(v for v in binding.values() if v in w.object_names())
+    touching = _touching(ctx, skill, binding, group)
+    q_start = w.get_positions(joints)
+    with allowing(w, touching):
+        final = _ik(ctx, goal, key, ignore=named)
+    if not final.ok:
+        hit = sorted({n for c in final.contacts for n in (c.body_a, c.body_b)}
+                     - {w.robot_name, *w.attached()})
+        return StepFailure(f"no IK solution at the initiation target ({final.status.value})",
+                           tuple(hit))
+    q_init = final.q
+    segments: list[SegmentOut] = []
+    q_pre = q_init
+    if goal.approach is not None:
+        pre = env.TipGoal(**{**goal.__dict__, "pos": env.offset_pose(goal.pose,
+                                                                     goal.approach)[0]})
+        pre_ik = _ik(ctx, pre, (*key, "pre"), seed_q=q_init)
+        if not pre_ik.ok:
+            hit = sorted({n for c in pre_ik.contacts for n in (c.body_a, c.body_b)}
+                         - {w.robot_name, *w.attached()})
+            return StepFailure(f"no IK solution at the pre-pose ({pre_ik.status.value})",
+                               tuple(hit))
+        q_pre = pre_ik.q
+    head = plan_free(w, joints, q_start, q_pre, seed=sub_seed(ctx.settings.seed, *key, "head"),
+                     settings=ctx.planner)
+    if not head.solved:
+        return StepFailure(f"head motion: {head.status.value}", tuple(head.blame))
+    segments.append(from_motion(head, "head"))
+    if goal.approach is not None:
+        with allowing(w, touching):
+            seg, hit = straight(w, joints, q_pre, q_init, "head")
+        if seg is None:
+            return StepFailure("the straight approach collides", tuple(hit))
+        segments.append(seg)
+    w.set_positions(joints, q_init)
+    init_tool = _tool_pose(w, goal)
+    targets = [_target_json(goal)]
+    # the skill's nominal motion: initiation -> termination
+    q_term = q_init
+    term_targets = env.tip_targets(skill.envelope.termination.tip if skill.envelope else None)
+    if term_targets:
+        tgoal = env.resolve_tip(w, m, term_targets[0], binding,
+                                initiation={group: init_tool})
+        with allowing(w, touching):
+            res = _ik(ctx, tgoal, (*key, "term"), seed_q=q_init, ignore=named)
+        if not res.ok:
+            return StepFailure(f"no IK solution at the termination ({res.status.value})")
+        with allowing(w, touching):
+            seg, hit = straight(w, joints, q_init, res.q, "skill", step=0.01)
+        if seg is None:
+            return StepFailure("the skill's nominal motion collides", tuple(hit))
+        segments.append(seg)
+        q_term = res.q
+        targets.append(_target_json(tgoal))
+    else:
+        segments.append(SegmentOut("skill", tuple(joints), np.array([q_init]), np.zeros(1)))
+    blocked = _sweep_blocked(ctx, skill, binding, init_tool)
+    if blocked:
+        return StepFailure("the skill's sweep volume is occupied", tuple(blocked))
+    events, changed = _apply_changes(ctx, skill, binding, group, goal, len(segments) - 1)
+    w.set_positions(joints, q_term)
+    tail = _tail(ctx, skill, group, joints, q_term, touching, key)
+    if isinstance(tail, StepFailure):
+        return tail
+    segments += tail
+    return StepRefinement(segments=segments, events=events, targets=targets,
+                          initiation=dict(zip(joints, map(float, q_init), strict=True)),
+                          termination=dict(zip(joints, map(float, q_term), strict=True)),
+                          changed=changed)
+
+
+def _tool_pose(w: World, goal: env.TipGoal) -> Any:
+    from tasp_cli.world.kinematics import tool_pose
+
+    return tool_pose(w, goal.group, goal.tool)
+
+
+def _sweep_blocked(ctx: StepContext, skill: Skill, binding: dict[str, str],
+                   init_tool: Any) -> list[str]:
+    if skill.envelope is None or not skill.envelope.sweep:
+        return []
+    w = ctx.world
+    boxes = [b.aabb() for b in env.sweep_boxes(w, skill.envelope.sweep, binding, init_tool)]
+    named = set(binding.values()) | set(w.attached())
+    others = [n for n in w.object_names() if n not in named]
+    return w.overlapping(boxes, others, margin=-0.01, all_models=False)
+
+
+def _apply_changes(ctx: StepContext, skill: Skill, binding: dict[str, str], group: str,
+                   goal: env.TipGoal, after: int) -> tuple[list[EventOut], tuple[str, ...]]:
+    w = ctx.world
+    events: list[EventOut] = []
+    changed: list[str] = []
+    for ch in (skill.envelope.changes if skill.envelope else []):
+        if isinstance(ch, ModelChange):
+            obj = env.ref(ch.model, binding)
+            w.set_model(obj, ch.to)
+            events.append(EventOut(after, "model", obj, state=ch.to))
+            changed.append(obj)
+        elif isinstance(ch, AttachChange):
+            obj = env.ref(ch.attach, binding)
+            g = env.tip_group(ctx.manifest, ch.group, binding) if ch.group else group
+            w.attach(obj, g, goal.grasp)
+            events.append(EventOut(after, "attach", obj, group=g))
+            changed.append(obj)
+        elif isinstance(ch, DetachChange):
+            obj = env.ref(ch.detach, binding)
+            if obj in w.attached():
+                w.detach(obj)
+            pos, quat = w.object_pose(obj)
+            events.append(EventOut(after, "detach", obj,
+                                   pose=(tuple(pos.tolist()), tuple(quat.tolist()))))
+            changed.append(obj)
+        else:  # a released part (a lid): recorded for execution; its geometry goes with
+            # the object's static model switch
+            obj = env.ref(ch.of, binding)
+            events.append(EventOut(after, "release", obj, state=ch.release))
+    return events, tuple(changed)
+
+
+def _tail(ctx: StepContext, skill: Skill, group: str, joints: list[str], q_term: Any,
+          touching: list[tuple[str, str]], key: tuple[Any, ...]
+          ) -> list[SegmentOut] | StepFailure:
+    w = ctx.world
+    out: list[SegmentOut] = []
+    q = q_term
+    if skill.tail and skill.tail.retreat and skill.tail.retreat.distance > 0:
+        d = np.asarray(skill.tail.retreat.direction, dtype=float)
+        d = d / (np.linalg.norm(d) or 1.0) * skill.tail.retreat.distance
+        tip = w.link_pose(w.tip_link(group))
+        target = env.offset_pose(tip, tuple(d.tolist()), backwards=False)
+        goal = env.TipGoal(group, target[0], target[1], 0.01, 0.1, None, "initiation", None,
+                           tuple(d.tolist()), (0.0, 0.0, 0.0))
+        res = _ik(ctx, goal, (*key, "retreat"), seed_q=q)
+        if res.ok:
+            with allowing(w, touching):
+                seg, hit = straight(w, joints, q, res.q, "tail")
+            if seg is None:
+                return StepFailure("the straight retreat collides", tuple(hit))
+            out.append(seg)
+            q = res.q
+        else:
+            return StepFailure(f"no IK solution for the retreat ({res.status.value})")
+    then = skill.tail.then if skill.tail else None
+    if then:
+        named = w.named_configuration(then)
+        goal_q = np.array([named.get(j, float(v)) for j, v in zip(joints, q, strict=True)])
+        w.set_positions(joints, q)
+        res = plan_free(w, joints, np.asarray(q), goal_q,
+                        seed=sub_seed(ctx.settings.seed, *key, "tail"), settings=ctx.planner)
+        if not res.solved:
+            return StepFailure(f"tail motion to '{then}': {res.status.value}", tuple(res.blame))
+        out.append(from_motion(res, "tail"))
+        q = goal_q
+    w.set_positions(joints, q)
+    return out
+
+
+def _no_arm_motion(ctx: StepContext, skill: Skill, binding: dict[str, str]
+                   ) -> StepRefinement | StepFailure:
+    """A skill whose envelope puts no constraint on the tip: its effects only."""
+    w = ctx.world
+    group = env.tip_group(ctx.manifest, None, binding) if len(
+        [g for g, s in ctx.manifest.robot.groups.items() if s.tip]) == 1 else next(
+        iter(ctx.manifest.robot.groups))
+    joints = w.group_joints(group)
+    q = w.get_positions(joints)
+    dummy = env.TipGoal(group, np.zeros(3), np.array([0, 0, 0, 1.0]), 0, 0, None, "world",
+                        None, (0, 0, 0), (0, 0, 0))
+    seg = SegmentOut("skill", tuple(joints), np.array([q]), np.zeros(1))
+    events, changed = _apply_changes(ctx, skill, binding, group, dummy, 0)
+    v = dict(zip(joints, map(float, q), strict=True))
+    return StepRefinement(segments=[seg], events=events, initiation=v, termination=v,
+                          changed=changed)

@@ -58,7 +58,8 @@ def _once(lp: Any, facts: tuple[ObstructionFact, ...], planner: str) -> dict[str
         raise SystemExit(f"{planner}: {result.status}: {result.reason}")
     return {"compile_s": result.stats.compile_s, "solve_s": result.stats.solve_s,
             "length": len(result.plan), "calls": result.stats.calls,
-            "optimal": result.stats.optimal}
+            "optimal": result.stats.optimal,
+            "shortened_from": result.stats.shortened_from}
 
 
 def _median(runs: list[dict[str, Any]], key: str) -> Any:
@@ -87,19 +88,21 @@ def run(repeat: int) -> dict[str, Any]:
                          "solve_s": _median(runs, "solve_s"),
                          "length": _median(runs, "length"),
                          "calls": _median(runs, "calls"),
-                         "optimal": all(r["optimal"] for r in runs)})
+                         "optimal": all(r["optimal"] for r in runs),
+                         "shortened_from": runs[0]["shortened_from"]})
     return {"repeat": repeat, "python": sys.version.split()[0],
             "up_environment_s": up_environment_s(), "rows": rows}
 
 
 def table(data: dict[str, Any]) -> str:
     head = f"{'scenario':<16}{'planner':<19}{'route':<9}{'compile ms':>11}{'solve ms':>10}" \
-           f"{'length':>8}{'calls':>7}  optimal"
+           f"{'length':>8}{'calls':>7}  optimal  shortened from"
     lines = [head, "-" * len(head)]
     for r in data["rows"]:
         lines.append(f"{r['scenario']:<16}{r['planner']:<19}{r['route']:<9}"
                      f"{r['compile_s'] * 1000:>11.1f}{r['solve_s'] * 1000:>10.1f}"
-                     f"{r['length']:>8}{r['calls']:>7}  {'yes' if r['optimal'] else 'no'}")
+                     f"{r['length']:>8}{r['calls']:>7}  {'yes' if r['optimal'] else 'no ':<7}"
+                     f"  {r['shortened_from'] or ''}")
     lines.append(f"\nmedian of {data['repeat']} runs after one warm-up; creating "
                  "unified-planning's environment (paid once per process by the oneshot "
                  f"route) takes {data['up_environment_s'] * 1000:.0f} ms more")

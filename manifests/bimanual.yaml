@@ -62,8 +62,9 @@ skills:
     grasps:
       object: ?obj
       group: ?hand
+      frame: grasp                  # each object's grasp frame: where and from where it is held
       poses:
-        - {xyz: [0.0, 0.0, 0.0], rpy: [3.1416, 0.0, 0.0]}     # from above, tip +z down
+        - {xyz: [0.0, 0.0, 0.0], rpy: [3.1416, 0.0, 0.0]}     # tip +z along the frame's -z
       symmetry: {axis: z, count: 2}
       approach: {direction: [0.0, 0.0, 1.0], distance: 0.1}
       tol: {xyz: 0.005, rpy: 0.05}

@@ -32,12 +32,14 @@ objects:
         frames:
           lid: {xyz: [0.0, 0.0, 0.15]}
           mouth: {xyz: [0.0, 0.0, 0.12]}
+          grasp: {xyz: [0.0, 0.0, 0.07], rpy: [0.0, -1.5708, 0.0]}   # from the side
       open:
         shapes:
           - {cylinder: {radius: 0.035, length: 0.12}, xyz: [0.0, 0.0, 0.06],
              color: [0.8, 0.6, 0.3, 1]}
         frames:
           mouth: {xyz: [0.0, 0.0, 0.12]}
+          grasp: {xyz: [0.0, 0.0, 0.07], rpy: [0.0, -1.5708, 0.0]}   # from the side
     parts:
       lid:
         shapes: [{cylinder: {radius: 0.038, length: 0.03}, color: [0.9, 0.1, 0.1, 1]}]
@@ -51,6 +53,7 @@ objects:
       - {box: [0.1, 0.02, 0.004], xyz: [0.05, 0.0, -0.013], color: [0.8, 0.8, 0.85, 1]}
     frames:
       blade: {xyz: [0.09, 0.0, -0.013]}
+      grasp: {xyz: [-0.05, 0.0, 0.012]}
   b0:
     type: food
     movable: true

@@ -178,7 +178,7 @@ def plan(
     fmt: Annotated[Format, typer.Option("--format", help="text (one step a line) or json.")]
     = Format.text,
 ) -> None:
-    """Plan a problem. With --task-only, print the task plan, one skill a line.
+    """Plan a problem; with --task-only, print its task plan, one skill a line.
 
     Steps use the manifest's skill names and declared arguments, e.g. Erase(b1, e1, p_b1);
     --format json gives {status, plan: [{skill, args, symbols, pddl}], length, stats}.

@@ -298,10 +298,13 @@ class GraspPose(Strict):
 
 class GraspSet(Strict):
     """The grasps a skill may use on ``object``: poses, symmetric alternatives and the
-    approach; they become the skill's initiation tip targets."""
+    approach; they become the skill's initiation tip targets. With ``frame``, poses are
+    relative to that named frame of the object when it has one (a jar's body, a knife's
+    handle), so one skill grasps objects of different shapes; else the object frame."""
 
     object: Ref
     group: Ref | None = None
+    frame: Ident | None = None
     poses: list[GraspPose] = Field(min_length=1)
     symmetry: Symmetry = Field(default_factory=Symmetry)
     approach: Approach | None = None

@@ -25,6 +25,7 @@ def json_schema() -> dict[str, Any]:
     for name in ("Manifest", "Problem"):
         props = defs[name]["properties"]
         props["tasp"] = {"const": 1, "description": "format version", "title": "Tasp"}
+    _constrain_keys(defs)
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "$id": SCHEMA_ID,
@@ -34,6 +35,25 @@ def json_schema() -> dict[str, Any]:
         "anyOf": [refs[(Manifest, "validation")], refs[(Problem, "validation")]],
         "$defs": defs,
     }
+
+
+def _constrain_keys(node: Any) -> None:
+    """Make mapping keys obey their pattern (``types: {Tool: object}`` is refused).
+
+    Why: pydantic writes ``dict[Ident, X]`` as ``patternProperties``, which only says
+    what the values of matching keys look like; a key that does not match would be
+    accepted. ``propertyNames`` states the rule on the keys themselves.
+    """
+    if isinstance(node, dict):
+        patterns = node.get("patternProperties")
+        if isinstance(patterns, dict) and len(patterns) == 1:
+            node["propertyNames"] = {**node.get("propertyNames", {}), "pattern": next(iter(
+                patterns))}
+        for value in node.values():
+            _constrain_keys(value)
+    elif isinstance(node, list):
+        for value in node:
+            _constrain_keys(value)
 
 
 def json_schema_text() -> str:

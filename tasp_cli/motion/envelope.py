@@ -153,6 +153,8 @@ def grasp_goals(world: World, manifest: Manifest, grasps: GraspSet, binding: Bin
     obj = ref(grasps.object, binding)
     group = tip_group(manifest, grasps.group, binding)
     obj_pose = world.object_pose(obj)
+    if grasps.frame is not None and grasps.frame in world.frames(obj):
+        obj_pose = world.frame_pose(obj, grasps.frame)
     approach = None
     if grasps.approach is not None:
         d = np.asarray(grasps.approach.direction, dtype=float)
@@ -165,8 +167,9 @@ def grasp_goals(world: World, manifest: Manifest, grasps: GraspSet, binding: Bin
             sym = (np.zeros(3), _axis_rotation(grasps.symmetry.axis, 2 * math.pi * k / n))
             tip_in_obj = compose(sym, pose_from(gp.xyz, gp.rpy))
             pos, quat = compose(obj_pose, tip_in_obj)
+            grasp = invert(compose(invert(world.object_pose(obj)), (pos, quat)))
             out.append(TipGoal(group, pos, quat, grasps.tol.xyz, grasps.tol.rpy, None, obj,
-                               None, gp.xyz, gp.rpy, approach, invert(tip_in_obj)))
+                               grasps.frame, gp.xyz, gp.rpy, approach, grasp))
     return out
 
 

@@ -18,12 +18,6 @@ def _fields(c: Contact) -> tuple[str, str, str, str, float]:
     return (c.body_a, c.link_a, c.body_b, c.link_b, c.depth)
 
 
-def _pick_grasp(lp: LoadedProblem) -> tuple[np.ndarray, np.ndarray]:
-    """The manifest's Pick grasp, as the object pose in the tip frame."""
-    g = lp.manifest.model.skills["Pick"].grasps.poses[0]
-    return invert(pose_from(g.xyz, g.rpy))
-
-
 @pytest.mark.parametrize("which", ["spot", "bimanual"])
 def test_start_and_named_configurations_are_free(which: str,
                                                  request: pytest.FixtureRequest) -> None:
@@ -57,32 +51,37 @@ def test_acm_allows_only_designed_contacts(bimanual: World) -> None:
 
 def test_held_object_is_carried_and_collides_with_the_world(spot: World,
                                                             spot_lp: LoadedProblem) -> None:
-    """e1 in the hand above the cabinet: free; lowered into the top, only e1 touches f1."""
+    """e1 held 10 cm in front of the tip, pointing down over the cabinet: free; lowered
+    into its top, e1 and only e1 touches f1 (the jaws stay 8 cm above)."""
     base, arm = spot.group_joints("base"), spot.group_joints("arm")
     spot.set_positions(base, spot_lp.model.places["p_f1"].base)
-    grasp = _pick_grasp(spot_lp)
+    grasp = (np.array([0.10, 0.0, 0.0]), np.array([0.0, 0.0, 0.0, 1.0]))
     spot.attach("e1", "arm", grasp)
-    top = spot.pose_in("f1", (0.0, 0.0, 0.8))
+    down = pose_from((0, 0, 0), (0.0, 1.5708, 0.0))[1]  # tip +x (and e1 +x) pointing down
     rng = np.random.default_rng(3)
-    above = ik(spot, "arm", *compose(compose(top, pose_from((0, 0, 0.04))), invert(grasp)),
-               0.002, 0.05, rng)
-    assert above.ok
-    assert spot.checker.is_valid(arm, above.q)
+
+    def reach(height: float) -> np.ndarray:
+        e1 = (spot.pose_in("f1", (0.0, -0.15, 0.8 + height))[0], down)
+        r = ik(spot, "arm", *compose(e1, invert(grasp)), 0.002, 0.05, rng,
+               check_collisions=False)
+        assert r.ok
+        return r.q
+
+    above, into = reach(0.08), reach(0.04)  # e1's lower end 2 cm above / 2 cm into the top
+    assert spot.checker.is_valid(arm, above)
     want = compose(spot.link_pose("gripper_tip"), grasp)
     assert spot.object_pose("e1")[0] == pytest.approx(want[0], abs=1e-6)
-    into = ik(spot, "arm", *compose(compose(top, pose_from((0, 0, 0.01))), invert(grasp)),
-              0.002, 0.05, rng, check_collisions=False)
-    assert into.ok
-    assert not spot.checker.is_valid(arm, into.q)
+    assert spot.object_pose("e1")[0][2] == pytest.approx(0.88, abs=0.002)
+    assert not spot.checker.is_valid(arm, into)
     contacts = spot.checker.contacts()
-    assert {(c.body_a, c.body_b) for c in contacts} == {("e1", "f1")}
-    assert contacts[0].link_b == "shape0" and contacts[0].depth > 0.005
+    assert [_fields(c)[:4] for c in contacts] == [("e1", "shape0", "f1", "shape0")]
+    assert contacts[0].depth == pytest.approx(0.03, abs=0.003)  # 2 cm + f1's padding
     assert spot.checker.contacts(ignore=frozenset({"f1"})) == []
     with spot.checker.allowed([("e1", "f1")]):
-        assert spot.checker.is_valid(arm, into.q)
-    assert not spot.checker.is_valid(arm, into.q)
-    spot.detach("e1")  # now e1 is world geometry resting in f1's top: not the robot's business
-    assert spot.checker.is_valid(arm, READY)
+        assert spot.checker.is_valid(arm, into)
+    assert not spot.checker.is_valid(arm, into)
+    spot.detach("e1")  # now e1 is world geometry stuck in f1: not the robot's business
+    assert spot.checker.is_valid(arm, into)
 
 
 def test_held_object_touching_the_robot_is_a_self_collision(spot: World) -> None:

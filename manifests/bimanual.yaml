@@ -65,7 +65,7 @@ skills:
       frame: grasp                  # each object's grasp frame: where and from where it is held
       poses:
         - {xyz: [0.0, 0.0, 0.0], rpy: [3.1416, 0.0, 0.0]}     # tip +z along the frame's -z
-      symmetry: {axis: z, count: 2}
+      symmetry: {axis: z, count: 8}
       approach: {direction: [0.0, 0.0, 1.0], distance: 0.1}
       tol: {xyz: 0.005, rpy: 0.05}
     envelope:

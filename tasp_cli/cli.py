@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import json
 import sys
-from enum import Enum
+from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -32,7 +32,7 @@ app = typer.Typer(
 )
 
 
-class Format(str, Enum):
+class Format(StrEnum):
     text = "text"
     json = "json"
 
@@ -177,8 +177,26 @@ def plan(
                                                      "(exit 5 when reached).")] = None,
     fmt: Annotated[Format, typer.Option("--format", help="text (one step a line) or json.")]
     = Format.text,
+    out: Annotated[Path | None, typer.Option("-o", "--out", help="Bundle directory "
+                                             "(default: out/<problem file stem>).")] = None,
+    seed: Annotated[int, typer.Option("--seed", help="Seed of every sampler and planner.")]
+    = 0,
+    anytime: Annotated[bool, typer.Option("--anytime", help="Spend a further count budget "
+                                          "on cheaper refinements.")] = False,
+    no_learning: Annotated[bool, typer.Option("--no-learning", help="Do not learn "
+                                              "obstruction facts (an ablation).")] = False,
 ) -> None:
-    """Plan a problem; with --task-only, print its task plan, one skill a line.
+    """Plan a problem: a task plan refined into an executable plan bundle.
+
+    Writes the bundle atomically and prints its path (or, with --format json, a summary)
+    on stdout; progress goes to stderr. With --task-only, print the task plan only, one
+    skill a line. Exit 3 when no task plan exists, 4 when none can be refined
+    geometrically (the step, the skill and the blamed objects are named), 5 at the time
+    limit.
+
+    Example: tasp plan problems/spot_erase_board.yaml -o out/spot --seed 0
+
+    With --task-only:
 
     Steps use the manifest's skill names and declared arguments, e.g. Erase(b1, e1, p_b1);
     --format json gives {status, plan: [{skill, args, symbols, pddl}], length, stats}.
@@ -189,14 +207,14 @@ def plan(
     """
     import time
 
-    from tasp_cli.errors import InternalError, NoTaskPlanError, TimeLimitError, UserError
+    from tasp_cli.errors import InternalError, NoTaskPlanError, TimeLimitError
     from tasp_cli.symbolic.results import SolveStatus
     from tasp_cli.symbolic.task import TaskProblem
 
     start = time.perf_counter()
     if not task_only:
-        raise UserError("geometric refinement is not available yet: run 'tasp plan "
-                        "--task-only' for the task plan")
+        _refine(problem, out, seed, time_limit, anytime, no_learning, fmt)
+        return
     tp = TaskProblem.from_file(problem)
     left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.0)
     result = tp.solve(planner, time_limit=left)
@@ -217,6 +235,32 @@ def plan(
     _stderr().print(f"task plan: {len(result.plan)} steps ({quality}; planner {s.planner}, "
                     f"{s.calls} call{'s' if s.calls != 1 else ''}, "
                     f"{s.compile_s + s.solve_s:.2f} s)", markup=False)
+
+
+def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None,
+            anytime: bool, no_learning: bool, fmt: Format) -> None:
+    """The full TASP pipeline: one request, one library call, the bundle path out."""
+    from tasp_cli.refine.run import PlanRequest, run
+    from tasp_cli.refine.settings import RefineSettings
+
+    console = _stderr()
+    settings = RefineSettings(seed=seed, time_limit=time_limit, learning=not no_learning,
+                              anytime_plans=4 if anytime else 0)
+    req = PlanRequest(problem=problem, out=out, settings=settings)
+    with console.status("planning...") as status:
+        def progress(msg: str) -> None:
+            status.update(msg)
+            if msg.startswith(("task plan", "learned", "refinement failed")):
+                console.print(msg, markup=False)
+
+        report = run(req, progress)
+    st = report.summary["statistics"]
+    console.print(f"plan: {report.summary['length']} steps, {st['task_plans']} task plan(s), "
+                  f"{st['facts']} fact(s) learned, {st['wall_s']:.2f} s", markup=False)
+    if fmt is Format.json:
+        _emit_json(report.summary)
+    else:
+        sys.stdout.write(f"{report.bundle}\n")
 
 
 def _run(argv: list[str] | None = None) -> int:

@@ -43,11 +43,13 @@ def _has_frame(obj: WorldObject, frame: str, model: str | None) -> bool:
     return any(frame in m.frames for m in models.values())
 
 
-def _frame_path(name: str, obj: WorldObject, model: str | None) -> tuple[Any, ...]:
-    """Where to point: the model's (or the object's) 'frames' key, else the nearest parent."""
-    if model is not None and obj.models and model in obj.models:
-        return ("objects", name, "models", model, "frames")
-    return ("objects", name, "frames")
+def _frame_path(r: Reporter, name: str, model: str | None) -> tuple[Any, ...]:
+    """Where to point: the model's (or the object's) 'frames' key, else the nearest key."""
+    base = ("objects", name, "models", model) if model is not None else ("objects", name)
+    for path in ((*base, "frames"), base, ("objects", name)):
+        if path in r.doc.key_positions:
+            return path
+    return ("objects", name)
 
 
 def check_pose_frames(r: Reporter, lp: LoadedProblem) -> None:
@@ -148,7 +150,7 @@ def _need_frame(r: Reporter, oname: str, obj: WorldObject, frame: str, model: st
         known = set(obj.frames) | set(obj.models[model].frames)
     else:
         model, in_model, known = None, "", _all_frames(obj)
-    path = _frame_path(oname, obj, model)
+    path = _frame_path(r, oname, model)
     r.error(path, "missing-frame", f"'{oname}' has no frame '{frame}'{in_model}"
             f"{did_you_mean(frame, known, known=0)}: {why}", key=True)
 

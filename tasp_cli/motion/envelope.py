@@ -153,8 +153,9 @@ def grasp_goals(world: World, manifest: Manifest, grasps: GraspSet, binding: Bin
     obj = ref(grasps.object, binding)
     group = tip_group(manifest, grasps.group, binding)
     obj_pose = world.object_pose(obj)
+    local = (np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
     if grasps.frame is not None and grasps.frame in world.frames(obj):
-        obj_pose = world.frame_pose(obj, grasps.frame)
+        local = world.frame_local(obj, grasps.frame)
     approach = None
     if grasps.approach is not None:
         d = np.asarray(grasps.approach.direction, dtype=float)
@@ -164,12 +165,12 @@ def grasp_goals(world: World, manifest: Manifest, grasps: GraspSet, binding: Bin
     n = grasps.symmetry.count
     for gp in grasps.poses:
         for k in range(n):
+            # symmetric alternatives turn the grasp frame about the *object's* axis
             sym = (np.zeros(3), _axis_rotation(grasps.symmetry.axis, 2 * math.pi * k / n))
-            tip_in_obj = compose(sym, pose_from(gp.xyz, gp.rpy))
+            tip_in_obj = compose(compose(sym, local), pose_from(gp.xyz, gp.rpy))
             pos, quat = compose(obj_pose, tip_in_obj)
-            grasp = invert(compose(invert(world.object_pose(obj)), (pos, quat)))
             out.append(TipGoal(group, pos, quat, grasps.tol.xyz, grasps.tol.rpy, None, obj,
-                               grasps.frame, gp.xyz, gp.rpy, approach, grasp))
+                               grasps.frame, gp.xyz, gp.rpy, approach, invert(tip_in_obj)))
     return out
 
 

@@ -182,8 +182,11 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
             return StepFailure(f"no IK solution at the pre-pose ({pre_ik.status.value})",
                                tuple(hit))
         q_pre = pre_ik.q
-    head = plan_free(w, joints, q_start, q_pre, seed=sub_seed(ctx.settings.seed, *key, "head"),
-                     settings=ctx.planner)
+    # Without a straight approach the head itself ends touching the skill's objects
+    # (a hand on a lid): those contacts, and only those, are allowed along it.
+    with allowing(w, touching if goal.approach is None else []):
+        head = plan_free(w, joints, q_start, q_pre,
+                         seed=sub_seed(ctx.settings.seed, *key, "head"), settings=ctx.planner)
     if not head.solved:
         return StepFailure(f"head motion: {head.status.value}", tuple(head.blame))
     segments.append(from_motion(head, "head"))

@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
+from tasp_cli.world import acm
 from tasp_cli.world._pb import p
 
 if TYPE_CHECKING:
@@ -160,7 +161,7 @@ class CollisionChecker:
         """Allow contacts between pairs of named things (objects, the robot, robot
         links) inside the block: a tool pressed on its target, fingers on a table."""
         w = self.world
-        keys = w.pairs.allow([kp for a, b in pairs for kp in w._body_pairs(a, b)])
+        keys = w.pairs.allow([kp for a, b in pairs for kp in acm.body_pairs(w, a, b)])
         try:
             yield
         finally:
@@ -186,6 +187,29 @@ class CollisionChecker:
         return None
 
     # ------------------------------------------------------------------ blame
+    def overlapping(self, boxes: Iterable[tuple[ArrayLike, ArrayLike]],
+                    names: Iterable[str] | None = None, *, margin: float = 0.0,
+                    all_models: bool = True) -> list[str]:
+        """Objects (default: the blame candidates) whose AABB, in the current or, with
+        ``all_models``, any static model, overlaps one of ``boxes``: the cheap pre-filter
+        of blame, also for queries that are not one configuration (a swept box, a
+        failed path's bounding boxes)."""
+        w = self.world
+        bl = [np.asarray(b[0], dtype=float) - margin for b in boxes]
+        bh = [np.asarray(b[1], dtype=float) + margin for b in boxes]
+        if not bl:
+            return []
+        lo_b, hi_b = np.array(bl), np.array(bh)
+        out = []
+        for name in (w.movable_or_articulated() if names is None else names):
+            models = w.models(name) if all_models and w.model_of(name) else [None]
+            for m in models:
+                lo, hi = w.aabb(name, m)
+                if np.any(np.all((lo <= hi_b) & (hi >= lo_b), axis=1)):
+                    out.append(name)
+                    break
+        return out
+
     def blame(self, joints: Sequence[str], values: ArrayLike,
               candidates: list[str] | None = None) -> Blame:
         """Blame at a configuration: see :class:`Blame`. Candidates default to the
@@ -201,7 +225,7 @@ class CollisionChecker:
         boxes = w.robot_link_aabbs() + [w.aabb(h) for h in w.attached()]
         pool = [c for c in (w.movable_or_articulated() if candidates is None else candidates)
                 if c not in robot_side]
-        cands = set(w.overlapping(boxes, pool))
+        cands = set(self.overlapping(boxes, pool))
         touched = {n for c in contacts for n in (c.body_a, c.body_b)} - robot_side
         blocking = tuple(sorted(touched & cands))
         sufficient = tuple(x for x in blocking

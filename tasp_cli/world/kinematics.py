@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from enum import Enum
+from enum import StrEnum
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -43,7 +43,7 @@ from tasp_cli.world.transforms import (
 Resolver = Callable[[str], str] | Mapping[str, str] | None
 
 
-class IKStatus(str, Enum):
+class IKStatus(StrEnum):
     SOLVED = "solved"
     UNREACHABLE = "unreachable"     # no restart came within tolerance
     COLLISION = "collision"         # within tolerance, but every such solution collided
@@ -147,7 +147,7 @@ class _Solver:
                 best, stall = (q.copy(), ep, er), 0
             else:
                 stall += 1
-            if ep <= conv_p and (self.pos_only or er <= conv_r) or stall > 12:
+            if (ep <= conv_p and (self.pos_only or er <= conv_r)) or stall > 12:
                 break
             self.full[self.cols] = q
             jl, ja = p.calculateJacobian(self.robot, self.tip, self.local, self.full.tolist(),

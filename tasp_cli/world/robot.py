@@ -177,7 +177,8 @@ def set_joints(rb: RobotBody, values: Mapping[str, float]) -> None:
                                    physicsClientId=rb.cid)
 
 
-def self_collision_pairs(rb: RobotBody, configs: Iterable[Mapping[str, float]]) -> set[tuple[int, int]]:
+def self_collision_pairs(rb: RobotBody, configs: Iterable[Mapping[str, float]],
+                         ) -> set[tuple[int, int]]:
     """Link pairs (a < b) whose contact is allowed; see the module docstring."""
     geo = set(rb.geometric)
     pairs: set[tuple[int, int]] = set()

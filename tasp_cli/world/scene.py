@@ -27,61 +27,26 @@ API (the motion layer codes against it)::
 
 from __future__ import annotations
 
+import contextlib
 import weakref
-from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from tasp_cli.world import acm
 from tasp_cli.world._pb import p, quiet
 from tasp_cli.world.filters import ROLE_HELD, ROLE_ROBOT, ROLE_WORLD, PairFilter, set_role
 from tasp_cli.world.geometry import BodyBuilder
-from tasp_cli.world.objects import Anchor, Objects, WorldObj
-from tasp_cli.world.robot import (
-    RobotBody,
-    load_robot,
-    named_configuration,
-    self_collision_pairs,
-    start_configuration,
-)
+from tasp_cli.world.objects import Objects
+from tasp_cli.world.robot import RobotBody, load_robot, named_configuration, start_configuration
+from tasp_cli.world.snapshot import Attachment, ObjectState, Snapshot, restore, take
 from tasp_cli.world.transforms import Array, PoseT, as_pose, compose, invert, pose_from
 
 if TYPE_CHECKING:
     from tasp_cli.manifest.load import LoadedProblem
     from tasp_cli.world.collision import CollisionChecker
-
-
-@dataclass(frozen=True)
-class ObjectState:
-    name: str
-    model: str | None
-    pos: tuple[float, ...]
-    quat: tuple[float, ...]
-    anchor: Anchor | None
-
-
-@dataclass(frozen=True)
-class Attachment:
-    obj: str
-    group: str
-    grasp_pos: tuple[float, ...]   # object pose in the tip frame
-    grasp_quat: tuple[float, ...]
-
-
-@dataclass(frozen=True)
-class Snapshot:
-    """The whole geometric state; cheap to take, immutable, JSON-friendly via as_dict."""
-
-    joints: tuple[float, ...]       # every movable DoF, in World.movable_joints() order
-    objects: tuple[ObjectState, ...]
-    attached: tuple[Attachment, ...]
-
-    def as_dict(self) -> dict[str, Any]:
-        from dataclasses import asdict
-
-        return asdict(self)
 
 
 class World:
@@ -107,7 +72,7 @@ class World:
         self._att_fast: list[tuple[int, int, tuple[float, ...], tuple[float, ...]]] = []
         self._index_cache: dict[tuple[str, ...], list[int]] = {}
         self._place_robot(lp)
-        self._allow_permanent(lp)
+        self.pairs.allow(acm.permanent_pairs(self, self._start))
         for obj, held in lp.model.robot.holding.items():
             g = held.grasp
             self.attach(obj, held.group, pose_from(g.xyz, g.rpy, g.quat))
@@ -130,58 +95,6 @@ class World:
                                               physicsClientId=self.client)
         self._start = start_configuration(self._rb.spec, start)
         self.set_positions(list(self._start), list(self._start.values()))
-
-    def _allow_permanent(self, lp: LoadedProblem) -> None:
-        rb, cid = self._rb, self.client
-        configs = [named_configuration(rb.spec, n) for n in rb.spec.configurations]
-        pairs = [((rb.body, a), (rb.body, b))
-                 for a, b in self_collision_pairs(rb, [*configs, self._start])]
-        # The part of the robot that only the base moves never leaves the floor: links
-        # fixed to the root (or to the planar yaw joint) may touch what lies below them
-        # or, for a fixed base, whatever they touch at the start.
-        base_links = self._base_links()
-        for obj in self._objects.by_name.values():
-            if obj.candidate:
-                continue
-            lo_o, hi_o = self._objects.aabb(obj)
-            for link in base_links:
-                lo_l = np.array(p.getAABB(rb.body, link, physicsClientId=cid)[0])
-                below = hi_o[2] <= lo_l[2] + 0.02
-                touching = not rb.planar and p.getClosestPoints(
-                    rb.body, obj.body, 1e-3, link, physicsClientId=cid)
-                if below or touching:
-                    pairs += [((rb.body, link), (b.body, k)) for b in obj.bodies.values()
-                              for k in range(-1, b.n_shapes - 1)]
-        for a, b in lp.model.allowed_contacts:
-            pairs += self._body_pairs(a, b)
-        self.pairs.allow(pairs)
-
-    def _base_links(self) -> list[int]:
-        rb = self._rb
-        roots = {-1}
-        if rb.base_joints:
-            roots = {rb.joint_index[rb.base_joints[2]]}  # the yaw joint's child link
-        out = []
-        for link in rb.geometric:
-            cur = link
-            while cur not in roots and cur != -1 and rb.fixed_joint.get(cur, False):
-                cur = rb.parent[cur]
-            if cur in roots:
-                out.append(link)
-        return out
-
-    def _body_pairs(self, a: str, b: str) -> list[tuple[tuple[int, int], tuple[int, int]]]:
-        """All (body, link) pairs between two named things: objects (every static
-        model), the robot (every link), or single robot links."""
-        return [(x, y) for x in self._link_keys(a) for y in self._link_keys(b)]
-
-    def _link_keys(self, name: str) -> list[tuple[int, int]]:
-        if name in self._objects.by_name:
-            obj = self._objects.by_name[name]
-            return [(g.body, k) for g in obj.bodies.values() for k in range(-1, g.n_shapes - 1)]
-        if name == self.robot_name:
-            return [(self.robot, k) for k in self._rb.geometric]
-        return [(self.robot, self._rb.link(name))]
 
     # ------------------------------------------------------------------ lifecycle
     def close(self) -> None:
@@ -389,7 +302,7 @@ class World:
         else:
             gpose = as_pose(*grasp)
         hand = [(self.robot, self._rb.link(n)) for n in self.hand_links(group)]
-        keys = self.pairs.allow([(x, h) for x in self._link_keys(obj) for h in hand])
+        keys = self.pairs.allow([(x, h) for x in acm.link_keys(self, obj) for h in hand])
         att = Attachment(obj, group, tuple(gpose[0].tolist()), tuple(gpose[1].tolist()))
         self._attached[obj] = (att, keys)
         o.held, o.anchor = True, None
@@ -433,69 +346,17 @@ class World:
 
     # ------------------------------------------------------------------ snapshots
     def snapshot(self) -> Snapshot:
-        rb = self._rb
-        q = tuple(s[0] for s in p.getJointStates(self.robot, rb.movable,
-                                                 physicsClientId=self.client))
-        for name in self._attached:
-            self._objects.sync_pose(self._objects.by_name[name])
-        objs = tuple(ObjectState(o.name, o.model if o.articulated else None,
-                                 tuple(o.pos.tolist()), tuple(o.quat.tolist()), o.anchor)
-                     for o in self._objects.by_name.values())
-        return Snapshot(q, objs, tuple(a for a, _ in self._attached.values()))
+        """The whole geometric state, as immutable plain data (snapshot.py)."""
+        return take(self)
 
     def restore(self, s: Snapshot) -> None:
-        want = {a.obj: a for a in s.attached}
-        for name in list(self._attached):
-            if self._attached[name][0] != want.get(name):
-                self.detach(name)
-        for st in s.objects:
-            obj = self._objects.by_name[st.name]
-            if st.model is not None and st.model != obj.model:
-                before = obj.body
-                self._objects.switch(obj, st.model)
-                if obj.held and obj.body != before:
-                    self._refresh_fast()
-            if st.name not in want and (tuple(obj.pos.tolist()) != st.pos
-                                        or tuple(obj.quat.tolist()) != st.quat):
-                self._objects.place(obj, np.array(st.pos), np.array(st.quat))
-            obj.anchor = st.anchor
-        for name, att in want.items():
-            if name not in self._attached:
-                self.attach(name, att.group, (att.grasp_pos, att.grasp_quat))
-        p.resetJointStatesMultiDof(self.robot, self._rb.movable, [[v] for v in s.joints],
-                                   physicsClientId=self.client)
-        if self._att_fast:
-            self._follow()
-
-    # ------------------------------------------------------------------ helpers
-    def overlapping(self, boxes: Iterable[tuple[ArrayLike, ArrayLike]],
-                    names: Iterable[str] | None = None, *, margin: float = 0.0,
-                    all_models: bool = True) -> list[str]:
-        """Objects (default: the blame candidates) whose AABB, in the current or, with
-        ``all_models``, any static model, overlaps one of ``boxes``: the cheap pre-filter
-        of blame."""
-        bl = [np.asarray(b[0], dtype=float) - margin for b in boxes]
-        bh = [np.asarray(b[1], dtype=float) + margin for b in boxes]
-        if not bl:
-            return []
-        lo_b, hi_b = np.array(bl), np.array(bh)
-        out = []
-        for name in (self.movable_or_articulated() if names is None else names):
-            obj = self._objects.get(name)
-            models = (obj.spec.models or {}) if all_models and obj.articulated else [None]
-            for m in models:
-                lo, hi = self._objects.aabb(obj, m)
-                if np.any(np.all((lo <= hi_b) & (hi >= lo_b), axis=1)):
-                    out.append(name)
-                    break
-        return out
+        """Return to a snapshot, touching only what differs."""
+        restore(self, s)
 
 
 def _disconnect(cid: int) -> None:
-    try:
+    with contextlib.suppress(Exception):  # interpreter shutting down, client gone
         p.disconnect(physicsClientId=cid)
-    except Exception:  # interpreter shutting down, or the client is already gone
-        pass
 
 
 __all__ = ["Attachment", "ObjectState", "Snapshot", "World"]

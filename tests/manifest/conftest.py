@@ -1,4 +1,4 @@
-"""Shared paths and a CLI runner for the manifest-language tests.
+"""A CLI runner shared by the manifest-language tests.
 
 Validation runs through ``tasp_cli.cli._run`` (the function ``main`` wraps), so the
 tests see exactly what a user sees: exit code, stdout (data only) and stderr.
@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import pytest
+
 
 @dataclass
 class Outcome:
@@ -32,7 +32,7 @@ def tasp(capsys: pytest.CaptureFixture[str]) -> Any:
     """Run ``tasp ARGS...`` in-process and capture exit code, stdout and stderr."""
     from tasp_cli.cli import _run
 
-    def run(*args: str | Path) -> Outcome:
+    def run(*args: object) -> Outcome:
         capsys.readouterr()
         code = _run([str(a) for a in args])
         captured = capsys.readouterr()

@@ -133,7 +133,8 @@ import sys
 sys.path.insert(0, {str(Path(__file__).parent)!r})
 from test_kinematics import _solve_series_fresh
 from tasp_cli.manifest.load import load_problem
-print(repr(_solve_series_fresh(load_problem({str(ROOT / 'problems' / 'bimanual_peanut_butter.yaml')!r}), 5)))
+lp = load_problem({str(ROOT / 'problems' / 'bimanual_peanut_butter.yaml')!r})
+print(repr(_solve_series_fresh(lp, 5)))
 """
 
 

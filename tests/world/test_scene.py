@@ -57,8 +57,8 @@ def test_pose_relative_to_a_frame_follows_the_model(spot: World) -> None:
     spot.set_model("c1", "open")
     assert spot.model_of("c1") == "open"
     assert spot.frame_pose("c1", "handle")[0] == pytest.approx([-3.2 + 0.39, 0.0, 0.65])
-    assert spot.object_pose("e1")[0] == pytest.approx(closed_pos + [0.35, 0, 0])
-    assert _body_pose(spot, "e1")[0] == pytest.approx(closed_pos + [0.35, 0, 0])
+    assert spot.object_pose("e1")[0] == pytest.approx(closed_pos + np.array([0.35, 0, 0]))
+    assert _body_pose(spot, "e1")[0] == pytest.approx(closed_pos + np.array([0.35, 0, 0]))
     spot.set_model("c1", "closed")
     assert spot.object_pose("e1")[0] == pytest.approx(closed_pos)
     with pytest.raises(KeyError, match="no static model 'ajar'"):

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from tasp_cli.manifest.load import LoadedProblem
+from tasp_cli.manifest.model import Initiation
 from tasp_cli.world.kinematics import base_and_arm_ik, base_grid, ik, tool_pose
 from tasp_cli.world.scene import World
 from tasp_cli.world.transforms import angle_between, compose, invert, pose_from
@@ -18,7 +19,7 @@ from tasp_cli.world.transforms import angle_between, compose, invert, pose_from
 BIND = {"?board": "b1", "?eraser": "e1"}  # Erase(b1, e1)
 
 
-def _erase(lp: LoadedProblem):  # noqa: ANN202 - the manifest's Initiation model
+def _erase(lp: LoadedProblem) -> Initiation:
     return lp.manifest.model.skills["Erase"].envelope.initiation
 
 

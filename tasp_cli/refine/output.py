@@ -1,0 +1,144 @@
+"""Turn a refined plan into a bundle: plan.json, PDDL, learned facts, copies of inputs.
+
+Why rounding: plan.json must be byte-identical for the same inputs and seed, and it is
+read by people and exporters; positions are rounded to 1e-6 (a micrometre, a
+microradian), far below any robot's repeatability, so the file is compact and stable.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+from tasp_cli import __version__
+from tasp_cli.bundle.format import (
+    BundleInfo,
+    Implementation,
+    InputFile,
+    Plan,
+    SceneEvent,
+    Segment,
+    Step,
+    Target,
+    TrajectoryPoint,
+)
+from tasp_cli.bundle.writer import canonical_json, sha256, write_bundle
+from tasp_cli.manifest.load import LoadedProblem
+from tasp_cli.refine.atam import Outcome
+from tasp_cli.refine.settings import RefineSettings
+
+DIGITS = 6
+
+
+def _r(x: float) -> float:
+    v = round(float(x), DIGITS)
+    return 0.0 if v == 0 else v
+
+
+def input_files(lp: LoadedProblem) -> list[tuple[str, Path]]:
+    """Every file the plan depends on: problem, manifest, URDFs, meshes, trajectories."""
+    files: list[tuple[str, Path]] = [("problem", lp.path.resolve()),
+                                     ("manifest", lp.manifest.path.resolve())]
+    m, p = lp.manifest.model, lp.model
+    files.append(("urdf", lp.manifest.resolve(m.robot.urdf)))
+    for skill in m.skills.values():
+        if skill.implementation.trajectory:
+            files.append(("trajectory", lp.manifest.resolve(skill.implementation.trajectory)))
+    for obj in p.objects.values():
+        if obj.sim_model:
+            files.append(("urdf", lp.resolve(obj.sim_model.urdf)))
+        shapes = [obj.shape] if obj.shape else list(obj.shapes or [])
+        for model in (obj.models or {}).values():
+            shapes += model.shapes
+        for part in obj.parts.values():
+            shapes += part.shapes
+        for s in shapes:
+            mesh = getattr(s, "mesh", None)
+            if mesh:
+                files.append(("mesh", lp.resolve(mesh)))
+    seen: set[Path] = set()
+    out = []
+    for role, path in files:
+        if path not in seen:
+            seen.add(path)
+            out.append((role, path))
+    return out
+
+
+def build_plan(lp: LoadedProblem, outcome: Outcome, seed: int) -> Plan:
+    skills = lp.manifest.model.skills
+    steps = []
+    for i, (ps, ref) in enumerate(zip(outcome.plan, outcome.refinements, strict=True)):
+        impl = skills[ps.skill].implementation
+        segs = [Segment(kind=s.kind, joint_names=list(s.joint_names),
+                        points=[TrajectoryPoint(positions=[_r(v) for v in row],
+                                                time_from_start=_r(t))
+                                for row, t in zip(s.positions, s.times, strict=True)])
+                for s in ref.segments]
+        events = [SceneEvent(after=e.after, kind=e.kind, object=e.object, group=e.group,
+                             state=e.state,
+                             pose_xyz=tuple(_r(v) for v in e.pose[0]) if e.pose else None,
+                             pose_quat=tuple(_r(v) for v in e.pose[1]) if e.pose else None)
+                  for e in ref.events]
+        targets = [Target(kind=t["kind"], group=t["group"], relative_to=t["relative_to"],
+                          frame=t["frame"], tool=tuple(t["tool"]) if t["tool"] else None,
+                          xyz=tuple(_r(v) for v in t["xyz"]),
+                          rpy=tuple(_r(v) for v in t["rpy"]),
+                          tol_xyz=_r(t["tol_xyz"]), tol_rpy=_r(t["tol_rpy"]),
+                          world_xyz=tuple(_r(v) for v in t["world_xyz"]),
+                          world_quat=tuple(_r(v) for v in t["world_quat"]))
+                   for t in ref.targets]
+        steps.append(Step(
+            index=i, skill=ps.skill, args=list(ps.args),
+            implementation=Implementation.model_validate(
+                {"class": impl.class_, "sim": impl.sim, "params": impl.params}),
+            initiation={k: _r(v) for k, v in sorted(ref.initiation.items())},
+            termination={k: _r(v) for k, v in sorted(ref.termination.items())},
+            targets=targets, segments=segs, events=events))
+    n, length = outcome.cost
+    return Plan(problem=lp.model.name, robot=lp.manifest.model.robot.name, seed=seed,
+                steps=steps, cost={"steps": float(n), "motion_length": _r(length)})
+
+
+def plan_pddl(outcome: Outcome) -> str:
+    return "".join(f"({s.pddl()})\n" for s in outcome.plan) + \
+        f"; cost = {len(outcome.plan)} (unit cost)\n"
+
+
+def write(lp: LoadedProblem, outcome: Outcome, settings: RefineSettings, out: Path,
+          *, wall_s: float, extra_files: dict[str, bytes] | None = None) -> Path:
+    """Write the bundle for a solved outcome, atomically."""
+    plan = build_plan(lp, outcome, settings.seed)
+    tp = outcome.task
+    files: dict[str, bytes] = {
+        "domain.pddl": tp.domain_pddl().encode(),
+        "problem.pddl": tp.problem_pddl().encode(),
+        "plan.pddl": plan_pddl(outcome).encode(),
+        "facts.json": canonical_json([f.to_json() for f in outcome.facts]),
+    }
+    inputs = input_files(lp)
+    root = Path(os.path.commonpath([str(p.parent) for _, p in inputs]))
+    records = []
+    for role, path in inputs:
+        data = path.read_bytes()
+        rel = "inputs/" + path.relative_to(root).as_posix()
+        files[rel] = data
+        original = os.path.relpath(path) if not os.path.isabs(str(path)) else str(path)
+        records.append(InputFile(role=role, path=rel, original=_display(original),
+                                 sha256=sha256(data)))
+    files.update(extra_files or {})
+    info = BundleInfo(
+        tasp_version=__version__, problem=lp.model.name, status="solved", seed=settings.seed,
+        settings=json.loads(json.dumps({k: v for k, v in vars(settings).items()})),
+        statistics={**outcome.stats, "wall_s": round(wall_s, 3),
+                    "cost_curve": outcome.cost_curve},
+        inputs=records)
+    return write_bundle(out, info, plan, files)
+
+
+def _display(path: str) -> str:
+    try:
+        return os.path.relpath(path)
+    except ValueError:
+        return path

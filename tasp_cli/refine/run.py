@@ -1,0 +1,67 @@
+"""``tasp plan`` without --task-only, as one library call: load, refine, write a bundle.
+
+Why a request object: the command stays thin (options -> PlanRequest -> run), and tests
+and benchmarks call exactly what the CLI calls.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from tasp_cli.errors import RefinementError
+from tasp_cli.refine.settings import RefineSettings
+
+
+@dataclass(frozen=True)
+class PlanRequest:
+    problem: Path
+    out: Path | None
+    settings: RefineSettings
+    storyboard: bool = False
+
+
+@dataclass
+class PlanReport:
+    bundle: Path
+    summary: dict[str, Any]
+
+
+def default_out(problem: Path) -> Path:
+    return Path("out") / problem.stem
+
+
+def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> PlanReport:
+    """Plan and write the bundle; raise the UserError that maps to the exit code."""
+    from tasp_cli.manifest.load import load_problem
+    from tasp_cli.refine import output
+    from tasp_cli.refine.atam import refine_problem
+
+    t0 = time.perf_counter()
+    lp = load_problem(req.problem)
+    outcome = refine_problem(lp, req.settings, progress)
+    if outcome.status != "solved":
+        f = outcome.failure
+        facts = "; ".join(str(x) for x in outcome.facts)
+        raise RefinementError(
+            "no task plan could be refined geometrically within the limits"
+            + (f": {f.describe()}" if f else "")
+            + (f" (learned: {facts})" if facts else "")
+            + ("" if req.settings.learning else " [learning disabled: --no-learning]"))
+    extra: dict[str, bytes] = {}
+    out = req.out or default_out(req.problem)
+    bundle = output.write(lp, outcome, req.settings, out, wall_s=time.perf_counter() - t0,
+                          extra_files=extra)
+    summary = {
+        "status": "solved", "bundle": str(bundle), "problem": lp.model.name,
+        "seed": req.settings.seed,
+        "plan": [{"skill": s.skill, "args": list(s.args)} for s in outcome.plan],
+        "length": len(outcome.plan),
+        "facts": [f.to_json() for f in outcome.facts],
+        "statistics": {**outcome.stats, "wall_s": round(time.perf_counter() - t0, 3)},
+        "cost_curve": outcome.cost_curve,
+    }
+    return PlanReport(bundle, summary)

@@ -1,0 +1,18 @@
+# Defect: a change with a misspelt kind
+tasp: 1
+robot:
+  name: mini
+  urdf: ../fixtures/mini.urdf
+  base: {kind: fixed}
+  groups:
+    arm: {joints: [shoulder, elbow], tip: tip}
+types: {movable: object}
+predicates:
+  holding: [movable]
+skills:
+  Pick:
+    params: {obj: movable}
+    effects: [holding(?obj)]
+    envelope:
+      changes: [{attatch: ?obj}]
+    implementation: {class: motion_planned}

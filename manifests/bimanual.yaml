@@ -28,6 +28,10 @@ robot:
   allowed_contacts:                     # the finger pads touch whenever a gripper is closed
     - [left_finger_l_link, left_finger_r_link]
     - [right_finger_l_link, right_finger_r_link]
+    # the primitive wrist is conservative: link 5 and link 7 "meet" past |j6| = 1.87,
+    # where the real iiwa still folds freely (to 2.09)
+    - [left_link_5, left_link_7]
+    - [right_link_5, right_link_7]
   padding: 0.005
 
 types:
@@ -124,7 +128,7 @@ skills:
           rpy: [0.0, 1.5708, 0.0]
           tol: {xyz: 0.01, rpy: 0.15}
       termination:
-        tip: {group: ?hand, relative_to: initiation, xyz: [0.0, 0.0, -0.1],
+        tip: {group: ?hand, relative_to: initiation, xyz: [-0.1, 0.0, 0.0],    # blade up
               tol: {xyz: 0.02, rpy: 0.2}}
       sweep: [{relative_to: ?jar, box: [0.1, 0.1, 0.2], xyz: [0.0, 0.0, 0.15]}]
     implementation:
@@ -149,8 +153,8 @@ skills:
           relative_to: ?bread
           tool: {object: ?knife, frame: blade}
           xyz: [0.0, -0.04, 0.01]
-          rpy: [0.0, 1.5708, 0.0]
-          tol: {xyz: 0.01, rpy: 0.15}
+          rpy: [0.0, 0.0, 0.0]                 # the blade flat on the bread
+          tol: {xyz: 0.01, rpy: 0.3}
       termination:
         tip: {group: ?hand, relative_to: initiation, xyz: [0.0, 0.08, 0.0],
               tol: {xyz: 0.02, rpy: 0.2}}

@@ -1,8 +1,9 @@
 # yaml-language-server: $schema=../docs/tasp.schema.json
 # Spread peanut butter on bread with two arms (TASP paper, DESIGN.md section 2).
-# The jar stands in the middle of the table, the knife on the far left, the bread on
-# the right. The arm that holds the jar sits between the other arm and the knife, so
-# the free arm's straight joint-space path to the knife passes through it.
+# The jar stands in the middle of the table, the knife on the far right, the bread on
+# the left. The right arm holds the jar (the task planner's choice), so the free left
+# arm must reach across it for the knife: its straight joint-space path to the knife
+# passes through the arm that holds the jar.
 tasp: 1
 name: bimanual_peanut_butter
 description: Grasp the jar, open it, grasp the knife, scoop, spread.
@@ -47,7 +48,7 @@ objects:
     type: knife
     movable: true
     mass: 0.05
-    pose: {xyz: [0.55, 0.4, 0.765]}
+    pose: {xyz: [0.55, -0.4, 0.765]}
     shapes:
       - {box: [0.1, 0.025, 0.03], xyz: [-0.05, 0.0, 0.0], color: [0.1, 0.1, 0.1, 1]}
       - {box: [0.1, 0.02, 0.004], xyz: [0.05, 0.0, -0.013], color: [0.8, 0.8, 0.85, 1]}
@@ -58,7 +59,7 @@ objects:
     type: food
     movable: true
     mass: 0.03
-    pose: {xyz: [0.6, -0.35, 0.76]}
+    pose: {xyz: [0.6, 0.35, 0.76]}
     shape: {box: [0.1, 0.1, 0.02], color: [0.9, 0.8, 0.55, 1]}
 
 robot:

@@ -317,9 +317,6 @@ def _facts(r: Reporter, lp: LoadedProblem, types: dict[str, str | None], objs: d
         if key == "init" and lit.negated:
             r.error(path, "negated-init", "initial facts are positive: whatever is not listed "
                     "is false (closed world)")
-        if key == "init" and lit.predicate in lp.model.derive:
-            r.error(path, "derived-in-init", f"'{lit.predicate}' facts come from geometry "
-                    "('derive'): do not list them in 'init'")
         for k, (arg, want) in enumerate(zip(lit.args, spec.args, strict=True)):
             off = literal_offset(r.doc, path, lit, k)
             if arg.startswith("?"):

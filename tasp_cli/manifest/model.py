@@ -22,88 +22,21 @@ from tasp_cli.manifest.common import (
     RelPath,
     SkillName,
     Strict,
-    Vec2,
     Vec3,
     rule,
 )
 from tasp_cli.manifest.literals import LiteralExpr
+from tasp_cli.manifest.robot import Base, FixedBase, Footprint, Gripper, Group, PlanarBase, Robot
 
-# --------------------------------------------------------------------------- robot
-
-
-class Footprint(Strict):
-    """The base's outline on the floor, in the base frame: a ``box: [length, width]``
-    centred on the base origin, or a ``polygon`` of [x, y] vertices."""
-
-    box: Vec2 | None = None
-    polygon: list[Vec2] | None = Field(default=None, min_length=3)
-    padding: NonNegative = Field(default=0.0, description="grown into every side for navigation")
-
-    @model_validator(mode="after")
-    def _one(self) -> Footprint:
-        if (self.box is None) == (self.polygon is None):
-            raise rule("a footprint needs exactly one of 'box' or 'polygon'",
-                       None if self.box is None else "polygon")
-        return self
-
-
-class PlanarBase(Strict):
-    """A mobile base moving in the plane through three virtual URDF joints (x, y, yaw)."""
-
-    kind: Literal["planar"]
-    joints: tuple[str, str, str] = Field(description="the URDF joints for x, y and yaw, in order")
-    footprint: Footprint
-
-
-class FixedBase(Strict):
-    """A base bolted to the world at the problem's robot pose (default: the origin)."""
-
-    kind: Literal["fixed"]
-
-
-Base = Annotated[PlanarBase | FixedBase, Field(discriminator="kind")]
-
-
-class Gripper(Strict):
-    """Gripper joints with their open and closed values (same order as ``joints``)."""
-
-    joints: list[str] = Field(min_length=1)
-    open: list[float]
-    closed: list[float]
-
-    @model_validator(mode="after")
-    def _lengths(self) -> Gripper:
-        for key in ("open", "closed"):
-            if len(getattr(self, key)) != len(self.joints):
-                n = len(self.joints)
-                raise rule(f"gripper '{key}' needs {n} value{'s' if n != 1 else ''}, one per "
-                           f"gripper joint, got {len(getattr(self, key))}", key)
-        return self
-
-
-class Group(Strict):
-    """A joint group (an arm): its joints, the tip link that skills position, a gripper.
-
-    ``type`` makes the group a task-level object of that type, so a skill can take
-    a hand as a parameter (``Grasp(?obj, ?hand)`` on a bimanual robot)."""
-
-    joints: list[str] = Field(min_length=1)
-    tip: str | None = Field(default=None, description="URDF link positioned by envelopes")
-    gripper: Gripper | None = None
-    type: Ident | None = None
-
-
-class Robot(Strict):
-    name: Ident
-    urdf: RelPath = Field(description="URDF file, relative to the manifest")
-    base: Base
-    groups: dict[Ident, Group] = Field(min_length=1)
-    configurations: dict[Ident, dict[Ident, list[float]]] = Field(
-        default_factory=dict, description="named configurations: group -> joint values")
-    allowed_contacts: list[tuple[str, str]] = Field(
-        default_factory=list, description="URDF link pairs allowed to touch (self-contacts)")
-    padding: NonNegative = Field(default=0.0, description="collision padding of the robot, m")
-
+#: The robot side lives in robot.py; it is re-exported here with the skill side.
+__all__ = [
+    "Approach", "AttachChange", "Base", "BaseDisplacement", "BaseRegion", "Change", "DetachChange",
+    "Envelope", "FaceYaw", "FixedBase", "Footprint", "GraspPose", "GraspSet", "Gripper", "Group",
+    "Head", "Implementation", "Initiation", "Manifest", "ModelChange", "Navigate", "PlanarBase",
+    "PoseSpec", "PredicateKind", "PredicateSpec", "Relation", "ReleaseChange", "Retreat", "Robot",
+    "Skill", "SkillClass", "SweepBox", "Symmetry", "Tail", "Termination", "TipTarget", "Tolerance",
+    "ToolFrame",
+]
 
 # ---------------------------------------------------------------------- predicates
 
@@ -117,10 +50,14 @@ class PredicateSpec(Strict):
     ``classifier`` (``module:callable``)."""
 
     args: list[Ident] = Field(default_factory=list, description="argument types")
-    kind: PredicateKind = "symbolic"
-    relation: Relation | None = None
-    classifier: EntryPoint | None = None
-    description: str | None = None
+    kind: PredicateKind = Field(default="symbolic", description="symbolic | derived | "
+                                "classifier")
+    relation: Relation | None = Field(default=None, description="for derived predicates: the "
+                                      "geometric relation (on, in, in_room, near)")
+    classifier: EntryPoint | None = Field(default=None, description="for classifier "
+                                          "predicates: module:callable deciding it at "
+                                          "execution time (never imported by validate)")
+    description: str | None = Field(default=None, description="free text for people")
 
     @model_validator(mode="after")
     def _kind_fields(self) -> PredicateSpec:
@@ -128,6 +65,8 @@ class PredicateSpec(Strict):
             raise rule("a derived predicate needs 'relation' (on, in, in_room or near)", "kind")
         if self.kind != "derived" and self.relation is not None:
             raise rule("'relation' is only for predicates of kind 'derived'", "relation")
+        if self.kind == "classifier" and self.classifier is None:
+            raise rule("a classifier predicate needs 'classifier' (module:callable)", "kind")
         if self.kind != "classifier" and self.classifier is not None:
             raise rule("'classifier' is only for predicates of kind 'classifier'", "classifier")
         return self
@@ -135,25 +74,30 @@ class PredicateSpec(Strict):
 
 # ------------------------------------------------------------------------ envelope
 
+_REL = "an object name, ?param or 'world'"
+
 
 class FaceYaw(Strict):
     """The base yaw that points the robot's +x axis at ``face``, within ``tol`` radians."""
 
-    face: Ref
-    tol: NonNegative = 0.3
+    face: Ref = Field(description="the object (or ?param) the robot's +x axis points at")
+    tol: NonNegative = Field(default=0.3, description="allowed yaw error, rad")
 
 
 class BaseRegion(Strict):
     """Where the base may stand: a box of x, y in the frame of ``relative_to`` and a yaw,
     either a range in that frame or ``{face: obj, tol}``."""
 
-    relative_to: Ref
-    x: Range
-    y: Range
-    yaw: Range | FaceYaw = (-3.141592653589793, 3.141592653589793)
+    relative_to: Ref = Field(description=f"frame of the region: {_REL}")
+    x: Range = Field(description="[min, max] of the base x in that frame, m")
+    y: Range = Field(description="[min, max] of the base y in that frame, m")
+    yaw: Range | FaceYaw = Field(default=(-3.141592653589793, 3.141592653589793),
+                                 description="[min, max] in that frame, rad, or {face, tol}")
 
 
 class Tolerance(Strict):
+    """How close a tip must come to its target."""
+
     xyz: NonNegative = Field(default=0.01, description="position tolerance, m")
     rpy: NonNegative = Field(default=0.05, description="orientation tolerance, rad (pi: any)")
 
@@ -162,8 +106,9 @@ class ToolFrame(Strict):
     """A frame on a held object (the eraser's face, the knife's blade) that is
     positioned instead of the tip."""
 
-    object: Ref
-    frame: Ident
+    object: Ref = Field(description="the held object (usually a ?param)")
+    frame: Ident = Field(description="a frame of that object (its 'frames'), +x out of the "
+                         "tool surface")
 
 
 class TipTarget(Strict):
@@ -174,17 +119,23 @@ class TipTarget(Strict):
 
     group: Ref | None = Field(default=None, description="group name or ?hand parameter; "
                               "default: the robot's only group with a tip")
-    relative_to: Ref
-    frame: Ident | None = None
-    tool: ToolFrame | None = None
-    xyz: Vec3 = (0.0, 0.0, 0.0)
-    rpy: Vec3 = (0.0, 0.0, 0.0)
-    tol: Tolerance = Field(default_factory=Tolerance)
+    relative_to: Ref = Field(description=f"{_REL}; in a termination also 'initiation'")
+    frame: Ident | None = Field(default=None, description="a named frame of the relative_to "
+                                "object (per static model)")
+    tool: ToolFrame | None = Field(default=None, description="position this frame of a held "
+                                   "object instead of the tip")
+    xyz: Vec3 = Field(default=(0.0, 0.0, 0.0), description="target position, m")
+    rpy: Vec3 = Field(default=(0.0, 0.0, 0.0), description="target orientation, rad (URDF "
+                      "fixed axes X, Y, Z)")
+    tol: Tolerance = Field(default_factory=Tolerance, description="how close is close enough")
 
 
 class Initiation(Strict):
-    base: BaseRegion | None = None
-    tip: TipTarget | list[TipTarget] | None = None
+    """Where the skill may start: the kinematic part of its initiation condition."""
+
+    base: BaseRegion | None = Field(default=None, description="where the base may stand")
+    tip: TipTarget | list[TipTarget] | None = Field(default=None, description="where the tip "
+                                                    "(one per arm) must be")
     configuration: dict[Ident, Ident] | None = Field(
         default=None, description="named configuration a group must start in")
 
@@ -196,53 +147,61 @@ class BaseDisplacement(Strict):
 
 
 class Termination(Strict):
-    base: BaseDisplacement | BaseRegion | None = None
-    tip: TipTarget | list[TipTarget] | None = None
+    """Where the skill nominally ends, often given the initiation."""
+
+    base: BaseDisplacement | BaseRegion | None = Field(default=None, description="a base "
+                                                       "displacement or region")
+    tip: TipTarget | list[TipTarget] | None = Field(default=None, description="where the tip "
+                                                    "ends; relative_to: initiation for 'from "
+                                                    "where it started'")
 
 
 class SweepBox(Strict):
     """A box the skill sweeps while it runs; it must be free of obstacles."""
 
-    relative_to: Ref
-    box: Vec3
-    xyz: Vec3 = (0.0, 0.0, 0.0)
-    rpy: Vec3 = (0.0, 0.0, 0.0)
+    relative_to: Ref = Field(description=f"{_REL} or 'initiation' (the tip at the start)")
+    box: Vec3 = Field(description="full extents [sx, sy, sz], m, centred on xyz")
+    xyz: Vec3 = Field(default=(0.0, 0.0, 0.0), description="box centre in that frame, m")
+    rpy: Vec3 = Field(default=(0.0, 0.0, 0.0), description="box orientation, rad")
 
 
 class PoseSpec(Strict):
-    relative_to: Ref = "world"
-    xyz: Vec3 = (0.0, 0.0, 0.0)
-    rpy: Vec3 = (0.0, 0.0, 0.0)
+    """A pose in the frame of ``relative_to``."""
+
+    relative_to: Ref = Field(default="world", description=_REL)
+    xyz: Vec3 = Field(default=(0.0, 0.0, 0.0), description="position, m")
+    rpy: Vec3 = Field(default=(0.0, 0.0, 0.0), description="orientation, rad")
 
 
 class ModelChange(Strict):
     """An articulated object switches static model (a door's closed slab becomes open)."""
 
-    model: Ref
-    from_: Ident = Field(alias="from")
-    to: Ident
+    model: Ref = Field(description="the articulated object (usually a ?param)")
+    from_: Ident = Field(alias="from", description="its static model before the skill")
+    to: Ident = Field(description="its static model after the skill")
 
 
 class AttachChange(Strict):
     """The object becomes rigidly attached to the group's tip (a grasp)."""
 
-    attach: Ref
-    group: Ref | None = None
+    attach: Ref = Field(description="the object grasped")
+    group: Ref | None = Field(default=None, description="group name or ?hand; default: the "
+                              "only group with a tip")
 
 
 class DetachChange(Strict):
     """The held object is released; with ``onto`` at a placement sampled on that surface."""
 
-    detach: Ref
-    onto: Ref | None = None
+    detach: Ref = Field(description="the held object released")
+    onto: Ref | None = Field(default=None, description="the object whose 'surface' receives it")
 
 
 class ReleaseChange(Strict):
     """A part of an object (a jar's lid) comes off and goes to ``to``."""
 
     release: Ident = Field(description="part name, declared in the object's 'parts'")
-    of: Ref
-    to: PoseSpec
+    of: Ref = Field(description="the object the part comes off")
+    to: PoseSpec = Field(description="where the part ends up")
 
 
 def _change_tag(v: Any) -> str | None:
@@ -268,10 +227,12 @@ class Envelope(Strict):
     """The kinematic projection of the skill's initiation and termination, plus the
     volume it sweeps and its nominal geometric effects."""
 
-    initiation: Initiation = Field(default_factory=Initiation)
-    termination: Termination = Field(default_factory=Termination)
-    sweep: list[SweepBox] = Field(default_factory=list)
-    changes: list[Change] = Field(default_factory=list)
+    initiation: Initiation = Field(default_factory=Initiation, description="where it may start")
+    termination: Termination = Field(default_factory=Termination, description="where it ends")
+    sweep: list[SweepBox] = Field(default_factory=list, description="boxes it sweeps (kept "
+                                  "free of obstacles)")
+    changes: list[Change] = Field(default_factory=list, description="its nominal geometric "
+                                  "effects: model, attach, detach, release")
 
 
 # ------------------------------------------------------------- grasps, head, tail
@@ -280,20 +241,23 @@ class Envelope(Strict):
 class Symmetry(Strict):
     """``count`` alternatives rotated evenly about the object's ``axis``."""
 
-    axis: Literal["x", "y", "z"] = "z"
-    count: Annotated[int, Field(ge=1, le=64)] = 1
+    axis: Literal["x", "y", "z"] = Field(default="z", description="axis of the object frame")
+    count: Annotated[int, Field(ge=1, le=64)] = Field(default=1, description="number of "
+                                                      "alternatives over a full turn")
 
 
 class Approach(Strict):
+    """A straight final motion into the pose: along ``direction``, over ``distance``."""
+
     direction: Vec3 = Field(default=(0.0, 0.0, 1.0), description="in the tip frame")
-    distance: NonNegative = 0.1
+    distance: NonNegative = Field(default=0.1, description="length of the straight motion, m")
 
 
 class GraspPose(Strict):
     """The tip pose in the grasped object's frame."""
 
-    xyz: Vec3 = (0.0, 0.0, 0.0)
-    rpy: Vec3 = (0.0, 0.0, 0.0)
+    xyz: Vec3 = Field(default=(0.0, 0.0, 0.0), description="tip position, m")
+    rpy: Vec3 = Field(default=(0.0, 0.0, 0.0), description="tip orientation, rad")
 
 
 class GraspSet(Strict):
@@ -302,31 +266,34 @@ class GraspSet(Strict):
     relative to that named frame of the object when it has one (a jar's body, a knife's
     handle), so one skill grasps objects of different shapes; else the object frame."""
 
-    object: Ref
-    group: Ref | None = None
-    frame: Ident | None = None
-    poses: list[GraspPose] = Field(min_length=1)
-    symmetry: Symmetry = Field(default_factory=Symmetry)
-    approach: Approach | None = None
-    tol: Tolerance = Field(default_factory=Tolerance)
+    object: Ref = Field(description="the object grasped (usually a ?param)")
+    group: Ref | None = Field(default=None, description="group name or ?hand")
+    frame: Ident | None = Field(default=None, description="grasp relative to this frame of the "
+                                "object when it has one, else the object frame")
+    poses: list[GraspPose] = Field(min_length=1, description="tip poses in that frame")
+    symmetry: Symmetry = Field(default_factory=Symmetry, description="rotated alternatives")
+    approach: Approach | None = Field(default=None, description="straight final approach")
+    tol: Tolerance = Field(default_factory=Tolerance, description="tip tolerance")
 
 
 class Head(Strict):
     """The head motion: a planned motion ending with an optional straight ``approach``."""
 
-    approach: Approach | None = None
+    approach: Approach | None = Field(default=None, description="straight final approach")
 
 
 class Retreat(Strict):
+    """A straight motion out of the termination: along ``direction``, over ``distance``."""
+
     direction: Vec3 = Field(default=(0.0, 0.0, -1.0), description="in the tip frame")
-    distance: NonNegative = 0.1
+    distance: NonNegative = Field(default=0.1, description="length of the straight motion, m")
 
 
 class Tail(Strict):
     """The tail motion: an optional straight ``retreat``, ``then`` a named configuration."""
 
-    retreat: Retreat | None = None
-    then: Ident | None = None
+    retreat: Retreat | None = Field(default=None, description="straight motion out first")
+    then: Ident | None = Field(default=None, description="named configuration to end in")
 
 
 SkillClass = Literal["motion_planned", "trajectory_playback", "force_control",
@@ -337,46 +304,56 @@ class Implementation(Strict):
     """How the black box is realised. ``sim`` names its simulated implementation
     (checked for form only; never imported by validate or plan)."""
 
-    class_: SkillClass = Field(alias="class")
-    sim: EntryPoint | None = None
+    class_: SkillClass = Field(alias="class", description="motion_planned | "
+                               "trajectory_playback | force_control | learned_policy | builtin")
+    sim: EntryPoint | None = Field(default=None, description="module:callable of the simulated "
+                                   "implementation (used by tasp simulate only)")
     trajectory: RelPath | None = Field(default=None, description="playback file, relative "
                                        "to the manifest")
-    params: dict[str, Any] = Field(default_factory=dict)
+    params: dict[str, Any] = Field(default_factory=dict, description="passed to the "
+                                   "implementation as they are")
 
 
 class Navigate(Strict):
     """Marks a navigation skill: the base moves to place ``to``; ``at`` is the predicate
     that tracks the robot's place. Room connectivity becomes preconditions."""
 
-    to: Ref
-    at: Ident
+    to: Ref = Field(description="the destination parameter (?place)")
+    at: Ident = Field(description="the one-argument predicate that holds at the robot's place")
 
 
 class Skill(Strict):
-    description: str | None = None
+    """One black-box skill: its symbolic operator, its envelope and how it runs."""
+
+    description: str | None = Field(default=None, description="free text for people")
     params: dict[Ident, Ident] = Field(default_factory=dict, description="name -> type")
-    pre: list[LiteralExpr] = Field(default_factory=list)
-    effects: list[LiteralExpr] = Field(default_factory=list)
-    navigate: Navigate | None = None
-    envelope: Envelope | None = None
-    grasps: GraspSet | None = None
-    head: Head | None = None
-    tail: Tail | None = None
-    implementation: Implementation
-    cost: Positive = 1.0
+    pre: list[LiteralExpr] = Field(default_factory=list, description="preconditions "
+                                   "(literals over ?params)")
+    effects: list[LiteralExpr] = Field(default_factory=list, description="effects (literals; "
+                                       "'not' deletes)")
+    navigate: Navigate | None = Field(default=None, description="makes this the navigation "
+                                      "skill")
+    envelope: Envelope | None = Field(default=None, description="its kinematic envelope")
+    grasps: GraspSet | None = Field(default=None, description="grasps it may use")
+    head: Head | None = Field(default=None, description="how the head motion ends")
+    tail: Tail | None = Field(default=None, description="the tail motion after it")
+    implementation: Implementation = Field(description="how the black box is realised")
+    cost: Positive = Field(default=1.0, description="action cost for plan quality")
 
 
 class Manifest(Strict):
     """A robot and its skill inventory (``tasp: 1``)."""
 
-    tasp: int
-    name: Ident | None = None
-    description: str | None = None
-    robot: Robot
+    tasp: int = Field(description="format version: 1")
+    name: Ident | None = Field(default=None, description="the manifest's name")
+    description: str | None = Field(default=None, description="free text for people")
+    robot: Robot = Field(description="the robot")
     types: dict[Ident, Ident | None] = Field(default_factory=dict,
                                              description="type -> parent type (object)")
-    predicates: dict[Ident, list[Ident] | PredicateSpec] = Field(default_factory=dict)
-    skills: dict[SkillName, Skill] = Field(min_length=1)
+    predicates: dict[Ident, list[Ident] | PredicateSpec] = Field(
+        default_factory=dict, description="name -> argument types, or a full spec")
+    skills: dict[SkillName, Skill] = Field(min_length=1, description="skill name -> skill "
+                                           "(CamelCase allowed)")
 
     def predicate(self, name: str) -> PredicateSpec | None:
         spec = self.predicates.get(name)

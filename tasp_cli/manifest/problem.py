@@ -32,55 +32,65 @@ DEFAULT_MOVABLE_MASS = 0.1
 class Frame(Strict):
     """A named frame on an object (a tool frame, a handle), in the object's frame."""
 
-    xyz: Vec3 = (0.0, 0.0, 0.0)
-    rpy: Vec3 = (0.0, 0.0, 0.0)
+    xyz: Vec3 = Field(default=(0.0, 0.0, 0.0), description="origin in the object frame, m")
+    rpy: Vec3 = Field(default=(0.0, 0.0, 0.0), description="orientation, rad (a tool frame's "
+                      "+x points out of the tool surface)")
 
 
 class StaticModel(Strict):
     """One discrete geometric state of an articulated object (a door's closed slab).
     ``frames`` here override the object's frames while this model is current."""
 
-    shapes: list[Shape] = Field(min_length=1)
-    frames: dict[Ident, Frame] = Field(default_factory=dict)
+    shapes: list[Shape] = Field(min_length=1, description="the geometry in this state")
+    frames: dict[Ident, Frame] = Field(default_factory=dict, description="named frames in this "
+                                       "state (override the object's)")
 
 
 class SimModel(Strict):
     """An articulated URDF for simulation; ``states`` maps each static model to the
     joint value at which the URDF matches it."""
 
-    urdf: RelPath
-    joint: str
-    states: dict[Ident, float] = Field(min_length=1)
+    urdf: RelPath = Field(description="articulated URDF, relative to the problem")
+    joint: str = Field(description="the URDF joint that moves between the states")
+    states: dict[Ident, float] = Field(min_length=1, description="static model -> joint value "
+                                       "(within the joint's limits)")
 
 
 class Surface(Strict):
     """A placement region on the object's top: ``size`` [sx, sy] centred at ``xyz`` in
     the object frame (z at the top face). ``slots`` placement symbols are created."""
 
-    size: Vec2
-    xyz: Vec3 = (0.0, 0.0, 0.0)
-    margin: NonNegative = 0.02
-    slots: Annotated[int, Field(ge=1, le=32)] = 1
+    size: Vec2 = Field(description="[sx, sy] of the region, m, within the object's footprint")
+    xyz: Vec3 = Field(default=(0.0, 0.0, 0.0), description="region centre in the object frame, "
+                      "z at the supporting face, m")
+    margin: NonNegative = Field(default=0.02, description="kept free along every edge, m")
+    slots: Annotated[int, Field(ge=1, le=32)] = Field(default=1, description="placement "
+                                                      "symbols created on it")
 
 
 class WorldObject(Strict):
     """A body in the world. ``type`` makes it a task-level object; without it the body is
     plain geometry (walls, floor). Exactly one of ``shape``, ``shapes``, ``models``."""
 
-    type: Ident | None = None
-    pose: Pose = Field(default_factory=Pose)
-    shape: Shape | None = None
-    shapes: list[Shape] | None = Field(default=None, min_length=1)
-    models: dict[Ident, StaticModel] | None = Field(default=None, min_length=1)
+    type: Ident | None = Field(default=None, description="a manifest type: makes the body a "
+                               "task-level object")
+    pose: Pose = Field(default_factory=Pose, description="where the object frame is")
+    shape: Shape | None = Field(default=None, description="one shape")
+    shapes: list[Shape] | None = Field(default=None, min_length=1, description="several shapes")
+    models: dict[Ident, StaticModel] | None = Field(default=None, min_length=1,
+                                                    description="static models by name "
+                                                    "(articulated objects)")
     state: Ident | None = Field(default=None, description="current static model")
-    sim_model: SimModel | None = None
-    movable: bool = False
+    sim_model: SimModel | None = Field(default=None, description="articulated URDF for "
+                                       "simulation, agreeing with the static models")
+    movable: bool = Field(default=False, description="a skill may pick it up and move it")
     mass: NonNegative = Field(default=0.0, description="kg, for simulation. Movable objects "
                               f"default to {DEFAULT_MOVABLE_MASS} kg and need a mass > 0; fixed "
                               "objects are static (mass 0) and take no mass")
     padding: NonNegative = Field(default=0.0, description="collision padding, m")
-    frames: dict[Ident, Frame] = Field(default_factory=dict)
-    surface: Surface | None = None
+    frames: dict[Ident, Frame] = Field(default_factory=dict, description="named frames "
+                                       "(handles, tool faces)")
+    surface: Surface | None = Field(default=None, description="where objects may be placed")
     parts: dict[Ident, StaticModel] = Field(default_factory=dict,
                                             description="parts a skill may release (a lid)")
 
@@ -128,26 +138,28 @@ class WorldObject(Strict):
 class Room(Strict):
     """An axis-aligned floor region, in world coordinates."""
 
-    x: Range
-    y: Range
+    x: Range = Field(description="[min, max] in world x, m")
+    y: Range = Field(description="[min, max] in world y, m")
 
 
 class PlaceSpec(Strict):
     """A task-level location for the base. ``base`` is a nominal pose (x, y, yaw); the
     room may be derived from it; ``near`` lists objects reachable from here."""
 
-    room: Ident | None = None
-    base: Vec3 | None = None
-    near: list[Ident] = Field(default_factory=list)
+    room: Ident | None = Field(default=None, description="the room it is in")
+    base: Vec3 | None = Field(default=None, description="nominal base pose [x, y, yaw] in the "
+                              "world, inside the room")
+    near: list[Ident] = Field(default_factory=list, description="objects reachable from here")
 
 
 class Passage(Strict):
     """Rooms joined by a passage; with ``door`` it is passable only while the door is
     in state ``when``."""
 
-    between: tuple[Ident, Ident]
-    door: Ident | None = None
-    when: Ident | None = None
+    between: tuple[Ident, Ident] = Field(description="the two rooms it joins")
+    door: Ident | None = Field(default=None, description="an articulated object gating it")
+    when: Ident | None = Field(default=None, description="the door's static model that lets "
+                               "the robot through")
 
     @model_validator(mode="after")
     def _door(self) -> Passage:
@@ -159,33 +171,44 @@ class Passage(Strict):
 
 
 class Held(Strict):
-    group: Ident
+    """An object in a hand at the start."""
+
+    group: Ident = Field(description="the group holding it")
     grasp: Pose = Field(default_factory=Pose, description="object pose in the tip frame")
 
 
 class RobotStart(Strict):
+    """The robot at the start of the task."""
+
     base: Vec3 | None = Field(default=None, description="x, y, yaw (planar bases)")
     pose: Pose | None = Field(default=None, description="fixed bases: robot pose in world")
-    configuration: Ident | dict[Ident, list[float] | Ident] | None = None
+    configuration: Ident | dict[Ident, list[float] | Ident] | None = Field(
+        default=None, description="a named configuration, or group -> values or name")
     place: Ident | None = Field(default=None, description="the place the robot starts at")
-    holding: dict[Ident, Held] = Field(default_factory=dict)
+    holding: dict[Ident, Held] = Field(default_factory=dict, description="object -> how it is "
+                                       "held")
 
 
 class Problem(Strict):
     """A world and a task (``tasp: 1``) for the robot and skills of ``manifest``."""
 
-    tasp: int
-    name: Ident
-    description: str | None = None
-    manifest: RelPath
-    objects: dict[Ident, WorldObject] = Field(min_length=1)
-    rooms: dict[Ident, Room] = Field(default_factory=dict)
-    places: dict[Ident, PlaceSpec] = Field(default_factory=dict)
-    passages: list[Passage] = Field(default_factory=list)
-    robot: RobotStart = Field(default_factory=RobotStart)
-    allowed_contacts: list[tuple[Ident, Ident]] = Field(default_factory=list)
-    init: list[LiteralExpr] = Field(default_factory=list)
+    tasp: int = Field(description="format version: 1")
+    name: Ident = Field(description="the problem's name")
+    description: str | None = Field(default=None, description="free text for people")
+    manifest: RelPath = Field(description="the manifest (robot and skills), relative to the "
+                              "problem")
+    objects: dict[Ident, WorldObject] = Field(min_length=1, description="world objects by name")
+    rooms: dict[Ident, Room] = Field(default_factory=dict, description="floor regions by name")
+    places: dict[Ident, PlaceSpec] = Field(default_factory=dict, description="base locations "
+                                           "by name")
+    passages: list[Passage] = Field(default_factory=list, description="how rooms connect")
+    robot: RobotStart = Field(default_factory=RobotStart, description="the robot's start")
+    allowed_contacts: list[tuple[Ident, Ident]] = Field(default_factory=list, description=
+                                                        "object pairs allowed to touch")
+    init: list[LiteralExpr] = Field(default_factory=list, description="initial facts (closed "
+                                    "world: the rest is false)")
     derive: list[Ident] = Field(default_factory=list,
                                 description="predicates whose initial facts come from geometry")
-    goal: list[LiteralExpr] = Field(default_factory=list)
-    goal_configuration: dict[Ident, list[float] | Ident] | None = None
+    goal: list[LiteralExpr] = Field(default_factory=list, description="facts to reach")
+    goal_configuration: dict[Ident, list[float] | Ident] | None = Field(
+        default=None, description="group -> values or named configuration to end in")

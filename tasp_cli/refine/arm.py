@@ -84,3 +84,52 @@ def from_motion(result: MotionResult, kind: str) -> SegmentOut:
     traj = result.trajectory
     assert traj is not None
     return SegmentOut(kind, tuple(traj.joint_names), traj.positions, traj.time_from_start)
+
+
+def _slerp(q0: np.ndarray, q1: np.ndarray, t: float) -> np.ndarray:
+    d = float(np.dot(q0, q1))
+    if d < 0:
+        q1, d = -q1, -d
+    if d > 0.9995:
+        q = q0 + t * (q1 - q0)
+        return q / np.linalg.norm(q)
+    th = np.arccos(d)
+    return (np.sin((1 - t) * th) * q0 + np.sin(t * th) * q1) / np.sin(th)
+
+
+def cartesian(world: World, group: str, q0: np.ndarray, pose0: Any, pose1: Any, kind: str,
+              *, tool: tuple[str, str] | None, rng: np.random.Generator,
+              step: float = 0.01, tol_xyz: float = 0.003, tol_rpy: float = 0.03
+              ) -> tuple[SegmentOut | None, list[str], np.ndarray | None]:
+    """Follow the straight line (and slerp) from pose0 to pose1 with the tip or tool,
+    IK seeded from the previous waypoint (so the arm does not swing between solutions).
+    Returns (segment, [], final q) or (None, objects hit or [], None)."""
+    from tasp_cli.world.kinematics import ik
+
+    joints = world.group_joints(group)
+    dist = float(np.linalg.norm(np.asarray(pose1[0]) - np.asarray(pose0[0])))
+    ang = float(np.arccos(min(1.0, abs(float(np.dot(pose0[1], pose1[1]))))) * 2)
+    n = max(2, int(np.ceil(max(dist / step, ang / 0.05))))
+    q = np.asarray(q0, dtype=float)
+    path = [q]
+    robot_side = {world.robot_name, *world.attached()}
+    for k in range(1, n + 1):
+        t = k / n
+        pos = (1 - t) * np.asarray(pose0[0]) + t * np.asarray(pose1[0])
+        quat = _slerp(np.asarray(pose0[1]), np.asarray(pose1[1]), t)
+        res = ik(world, group, pos, quat, tol_xyz, tol_rpy, rng, tool=tool, max_restarts=1,
+                 seed=q)
+        if not res.ok:
+            names = sorted({x for c in res.contacts for x in (c.body_a, c.body_b)} - robot_side)
+            return None, names, None
+        if np.max(np.abs(res.q - q)) > 0.35:      # a jump: the arm would swing
+            return None, [], None
+        q = res.q
+        path.append(q)
+    arr = np.array(path)
+    hit = world.checker.first_collision(joints, arr[0], arr[-1], step=0.02) \
+        if len(arr) == 2 else None
+    if hit is not None:
+        return None, sorted({x for c in hit[1] for x in (c.body_a, c.body_b)} - robot_side), None
+    world.set_positions(joints, q)
+    return segment(world, joints, arr, kind), [], q

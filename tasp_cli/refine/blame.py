@@ -35,7 +35,7 @@ def candidates(world: World, failure: StepFailure, exclude: Sequence[str]) -> li
     pool = [c for c in world.movable_or_articulated()
             if c not in exclude and c not in world.attached()]
     first = [c for c in failure.colliders if c in pool]
-    near = world.overlapping(failure.query, [c for c in pool if c not in first]) \
+    near = world.checker.overlapping(failure.query, [c for c in pool if c not in first]) \
         if failure.query else []
     return first + sorted(near)
 

@@ -23,7 +23,7 @@ from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Skill
 from tasp_cli.motion import envelope as env
 from tasp_cli.motion.planner import PlannerSettings
-from tasp_cli.refine.arm import allowing, from_motion, plan_free, straight
+from tasp_cli.refine.arm import allowing, cartesian, from_motion, plan_free
 from tasp_cli.refine.result import EventOut, SegmentOut, StepFailure, StepRefinement
 from tasp_cli.refine.seeding import sub_seed
 from tasp_cli.refine.settings import RefineSettings
@@ -191,11 +191,15 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         return StepFailure(f"head motion: {head.status.value}", tuple(head.blame))
     segments.append(from_motion(head, "head"))
     if goal.approach is not None:
+        w.set_positions(joints, q_pre)
+        pre_pose = _tool_pose(w, goal)
         with allowing(w, touching):
-            seg, hit = straight(w, joints, q_pre, q_init, "head")
+            seg, hit, q_end = cartesian(w, group, q_pre, pre_pose, goal.pose, "head",
+                                        tool=goal.tool, rng=_rng(ctx, key, "approach"))
         if seg is None:
             return StepFailure("the straight approach collides", tuple(hit))
         segments.append(seg)
+        q_init = q_end
     w.set_positions(joints, q_init)
     init_tool = _tool_pose(w, goal)
     targets = [_target_json(goal)]
@@ -206,15 +210,13 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         tgoal = env.resolve_tip(w, m, term_targets[0], binding,
                                 initiation={group: init_tool})
         with allowing(w, touching):
-            res = _ik(ctx, tgoal, (*key, "term"), seed_q=q_init, ignore=named)
-        if not res.ok:
-            return StepFailure(f"no IK solution at the termination ({res.status.value})")
-        with allowing(w, touching):
-            seg, hit = straight(w, joints, q_init, res.q, "skill", step=0.01)
+            seg, hit, q_end = cartesian(w, group, q_init, init_tool, tgoal.pose, "skill",
+                                        tool=goal.tool, rng=_rng(ctx, key, "skill"))
         if seg is None:
-            return StepFailure("the skill's nominal motion collides", tuple(hit))
+            return StepFailure("the skill's nominal motion cannot follow its envelope"
+                               + (f" (hits {', '.join(hit)})" if hit else ""), tuple(hit))
         segments.append(seg)
-        q_term = res.q
+        q_term = q_end
         targets.append(_target_json(tgoal))
     else:
         segments.append(SegmentOut("skill", tuple(joints), np.array([q_init]), np.zeros(1)))
@@ -233,6 +235,12 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                           changed=changed)
 
 
+def _rng(ctx: StepContext, key: tuple[Any, ...], what: str) -> np.random.Generator:
+    from tasp_cli.refine.seeding import stream
+
+    return stream(ctx.settings.seed, *key, what)
+
+
 def _tool_pose(w: World, goal: env.TipGoal) -> Any:
     from tasp_cli.world.kinematics import tool_pose
 
@@ -247,7 +255,7 @@ def _sweep_blocked(ctx: StepContext, skill: Skill, binding: dict[str, str],
     boxes = [b.aabb() for b in env.sweep_boxes(w, skill.envelope.sweep, binding, init_tool)]
     named = set(binding.values()) | set(w.attached())
     others = [n for n in w.object_names() if n not in named]
-    return w.overlapping(boxes, others, margin=-0.01, all_models=False)
+    return w.checker.overlapping(boxes, others, margin=-0.01, all_models=False)
 
 
 def _apply_changes(ctx: StepContext, skill: Skill, binding: dict[str, str], group: str,
@@ -291,20 +299,17 @@ def _tail(ctx: StepContext, skill: Skill, group: str, joints: list[str], q_term:
     if skill.tail and skill.tail.retreat and skill.tail.retreat.distance > 0:
         d = np.asarray(skill.tail.retreat.direction, dtype=float)
         d = d / (np.linalg.norm(d) or 1.0) * skill.tail.retreat.distance
+        w.set_positions(joints, q)
         tip = w.link_pose(w.tip_link(group))
         target = env.offset_pose(tip, tuple(d.tolist()), backwards=False)
-        goal = env.TipGoal(group, target[0], target[1], 0.01, 0.1, None, "initiation", None,
-                           tuple(d.tolist()), (0.0, 0.0, 0.0))
-        res = _ik(ctx, goal, (*key, "retreat"), seed_q=q)
-        if res.ok:
-            with allowing(w, touching):
-                seg, hit = straight(w, joints, q, res.q, "tail")
-            if seg is None:
-                return StepFailure("the straight retreat collides", tuple(hit))
-            out.append(seg)
-            q = res.q
-        else:
-            return StepFailure(f"no IK solution for the retreat ({res.status.value})")
+        with allowing(w, touching):
+            seg, hit, q_end = cartesian(w, group, np.asarray(q), tip, target, "tail",
+                                        tool=None, rng=_rng(ctx, key, "retreat"))
+        if seg is None:
+            return StepFailure("the straight retreat is blocked"
+                               + (f" (hits {', '.join(hit)})" if hit else ""), tuple(hit))
+        out.append(seg)
+        q = q_end
     then = skill.tail.then if skill.tail else None
     if then:
         named = w.named_configuration(then)

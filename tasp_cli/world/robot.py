@@ -20,9 +20,12 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from tasp_cli.manifest.model import Group, PlanarBase, Robot
 from tasp_cli.manifest.problem import RobotStart
 from tasp_cli.world._pb import p, quiet
+from tasp_cli.world.transforms import PoseT
 
 #: Two links closer than this at a known-free configuration may always touch.
 TOUCH = 1e-4
@@ -45,6 +48,9 @@ class RobotBody:
     upper: dict[str, float] = field(default_factory=dict)
     velocity: dict[str, float] = field(default_factory=dict)
     geometric: list[int] = field(default_factory=list)         # links with collision shapes
+    #: the base link's centre of mass in its URDF frame (PyBullet poses bases by it)
+    base_inertial: PoseT = field(default_factory=lambda: (np.zeros(3), np.array([0, 0, 0, 1.0])))
+    _joint_names: dict[int, str] = field(default_factory=dict, repr=False)
 
     @property
     def name(self) -> str:
@@ -104,7 +110,6 @@ class RobotBody:
             links |= self.descendants(self.joint_index[j])
         return links
 
-    _joint_names: dict[int, str] = field(default_factory=dict, repr=False)
 
 
 def load_robot(cid: int, urdf: Path, spec: Robot) -> RobotBody:
@@ -112,6 +117,8 @@ def load_robot(cid: int, urdf: Path, spec: Robot) -> RobotBody:
     with quiet():
         body = p.loadURDF(str(urdf), useFixedBase=True, flags=flags, physicsClientId=cid)
     rb = RobotBody(cid, body, spec)
+    dyn = p.getDynamicsInfo(body, -1, physicsClientId=cid)
+    rb.base_inertial = (np.array(dyn[3], dtype=float), np.array(dyn[4], dtype=float))
     base_link = p.getBodyInfo(body, physicsClientId=cid)[0].decode()
     rb.link_index[base_link] = -1
     rb.link_name[-1] = base_link

@@ -65,7 +65,7 @@ class World:
         for link in self._rb.geometric:
             p.setCollisionFilterGroupMask(self.robot, link, *ROLE_ROBOT,
                                           physicsClientId=self.client)
-        self._objects = Objects(self.client, BodyBuilder(self.client, lambda r: lp.resolve(r)),
+        self._objects = Objects(self.client, BodyBuilder(self.client, lp.resolve),
                                 lp.model.objects, spec.padding)
         self._attached: dict[str, tuple[Attachment, list[Any]]] = {}
         #: (body, tip link, grasp pos, grasp quat) per held object: the hot path's view.
@@ -91,7 +91,9 @@ class World:
             if start.pose.relative_to != "world":
                 ref = self._objects.get(start.pose.relative_to)
                 pose = compose((ref.pos, ref.quat), pose)
-            p.resetBasePositionAndOrientation(self.robot, pose[0].tolist(), pose[1].tolist(),
+            # PyBullet places a base by its centre of mass, not by its URDF frame
+            com = compose(pose, self._rb.base_inertial)
+            p.resetBasePositionAndOrientation(self.robot, com[0].tolist(), com[1].tolist(),
                                               physicsClientId=self.client)
         self._start = start_configuration(self._rb.spec, start)
         self.set_positions(list(self._start), list(self._start.values()))
@@ -183,13 +185,11 @@ class World:
     def link_pose(self, link: str) -> PoseT:
         """A robot link's frame (URDF frame, not its centre of mass) in the world."""
         i = self._rb.link(link)
-        if i == -1:
-            pos, orn = p.getBasePositionAndOrientation(self.robot, physicsClientId=self.client)
-        else:
-            s = p.getLinkState(self.robot, i, computeForwardKinematics=1,
-                               physicsClientId=self.client)
-            pos, orn = s[4], s[5]
-        return np.array(pos), np.array(orn)
+        if i == -1:  # the base's pose is its centre of mass: take the inertial offset off
+            com = p.getBasePositionAndOrientation(self.robot, physicsClientId=self.client)
+            return compose(as_pose(*com), invert(self._rb.base_inertial))
+        s = p.getLinkState(self.robot, i, computeForwardKinematics=1, physicsClientId=self.client)
+        return np.array(s[4]), np.array(s[5])
 
     # ------------------------------------------------------------------ objects
     def object_names(self) -> list[str]:

@@ -143,3 +143,46 @@ def test_first_collision_on_a_segment(spot: World) -> None:
     # the body's side (y + 0.25) meets the padded north wall (y = 3.0 - 0.01) at y = 2.74
     assert 2.0 + 1.5 * t == pytest.approx(2.74, abs=0.011)
     assert {c.body_b for c in contacts} == {"wall_north"}
+
+
+def _reference_valid(w: World) -> bool:
+    """A stateless check: closest points pair by pair, under the same ACM and roles."""
+    from tasp_cli.world._pb import p
+
+    cid, robot, held = w.client, w.robot, set(w.held_bodies())
+
+    def keys(body: int) -> list[tuple[int, int]]:
+        return [(body, k) for k in range(-1, p.getNumJoints(body, physicsClientId=cid))]
+
+    mine = [(robot, k) for k in w._rb.geometric] + [k for b in held for k in keys(b)]
+    world = [k for n in w.object_names() if w.body_of(n) not in held for k in keys(w.body_of(n))]
+    for i, a in enumerate(mine):
+        for b in mine[i + 1:] + world:
+            if w.pairs.allowed(a, b) or (a[0] == b[0] != robot):
+                continue
+            pts = p.getClosestPoints(a[0], b[0], 0.0, a[1], b[1], physicsClientId=cid)
+            if any(pt[8] < -1e-5 for pt in pts):
+                return False
+    return True
+
+
+@pytest.mark.parametrize(("which", "groups", "hold"), [
+    ("spot", ["base", "arm"], ("e1", "arm", "Pick")),
+    ("bimanual", ["left", "right"], ("k0", "right", "Grasp"))])
+def test_checker_agrees_with_a_stateless_reference(which: str, groups: list[str],
+                                                   hold: tuple[str, str, str],
+                                                   request: pytest.FixtureRequest) -> None:
+    """Bullet keeps contact manifolds between calls; the verdicts must not depend on it."""
+    w: World = request.getfixturevalue(which)
+    g = w.problem.manifest.model.skills[hold[2]].grasps.poses[0]
+    w.attach(hold[0], hold[1], invert(pose_from(g.xyz, g.rpy)))
+    joints = [j for grp in groups for j in w.group_joints(grp)]
+    lo, hi = w.joint_limits(joints)
+    if "base" in groups:  # inside room A rather than across the whole URDF range
+        lo[:2], hi[:2] = (-3.5, -0.8), (-0.8, 2.6)
+    verdicts = []
+    for q in np.random.default_rng(1).uniform(lo, hi, size=(100, len(joints))):
+        valid = w.checker.is_valid(joints, q)
+        assert valid == _reference_valid(w), q
+        verdicts.append(valid)
+    assert 0.1 < np.mean(verdicts) < 0.9

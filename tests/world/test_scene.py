@@ -203,3 +203,28 @@ def test_import_is_lazy_and_quiet() -> None:
                          check=True, timeout=60)
     assert out.stdout == "ok\n"
     assert out.stderr == ""
+
+
+def test_fixed_base_pose_and_objects_held_at_the_start(tmp_path: Path) -> None:
+    text = (ROOT / "problems" / "bimanual_peanut_butter.yaml").read_text()
+    text = text.replace("manifest: ../manifests/bimanual.yaml",
+                        f"manifest: {ROOT / 'manifests' / 'bimanual.yaml'}")
+    assert "robot:\n  configuration: home\n" in text
+    text = text.replace("robot:\n  configuration: home\n", textwrap.dedent("""\
+        robot:
+          configuration: home
+          pose: {xyz: [-0.05, 0.0, 0.0]}
+          holding:
+            k0: {group: right, grasp: {xyz: [0.0, 0.0, 0.02], rpy: [3.1416, 0.0, 0.0]}}
+        """))
+    path = tmp_path / "held.yaml"
+    path.write_text(text)
+    with World.from_problem(load_problem(path)) as w:
+        assert w.link_pose("torso")[0] == pytest.approx([-0.05, 0.0, 0.0])
+        assert w.attached() == {"k0": "right"}
+        want = compose(w.link_pose("right_tip"), w.grasp_of("k0"))
+        assert w.object_pose("k0")[0] == pytest.approx(want[0], abs=1e-6)
+        # home points the tips (nearly) straight down: k0 hangs 2 cm below the tip
+        assert w.object_pose("k0")[0] == pytest.approx(w.link_pose("right_tip")[0]
+                                                      + [0, 0, -0.02], abs=1e-3)
+        assert w.checker.contacts() == []

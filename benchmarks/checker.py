@@ -34,6 +34,10 @@ SCENES: dict[str, dict[str, Any]] = {
     "bimanual_iiwa": {"problem": "problems/bimanual_peanut_butter.yaml",
                       "groups": ["left", "right"], "hold": ("k0", "right", "Grasp"),
                       "base_box": None},
+    # the usual planning query on the bimanual robot: one arm moves, the other holds still
+    "bimanual_iiwa/right": {"problem": "problems/bimanual_peanut_butter.yaml",
+                            "groups": ["right"], "hold": ("k0", "right", "Grasp"),
+                            "base_box": None},
 }
 
 
@@ -49,10 +53,14 @@ def _configurations(world: Any, joints: list[str], base_box: Any, n: int,
 
 
 def _hold(world: Any, lp: Any, obj: str, group: str, skill: str) -> None:
-    from tasp_cli.world.transforms import invert, pose_from
+    from tasp_cli.world.transforms import compose, invert, pose_from
 
-    g = lp.manifest.model.skills[skill].grasps.poses[0]
-    world.attach(obj, group, invert(pose_from(g.xyz, g.rpy)))
+    grasps = lp.manifest.model.skills[skill].grasps
+    g = grasps.poses[0]
+    tip_in_obj = pose_from(g.xyz, g.rpy)  # in the object's grasp frame, if it has one
+    if grasps.frame is not None and grasps.frame in world.frames(obj):
+        tip_in_obj = compose(world.frame_local(obj, grasps.frame), tip_in_obj)
+    world.attach(obj, group, invert(tip_in_obj))
 
 
 def _raw_loop(world: Any, joints: list[str], qs: np.ndarray) -> list[bool]:
@@ -122,12 +130,12 @@ def measure(n: int = 3000, seed: int = 0) -> dict[str, Any]:
 
 
 def _table(result: dict[str, Any]) -> str:
-    head = f"{'robot':<15}{'dof':>4}{'checker/s':>12}{'raw/s':>12}{'ratio':>8}{'valid':>8}" \
+    head = f"{'robot':<20}{'dof':>4}{'checker/s':>12}{'raw/s':>12}{'ratio':>8}{'valid':>8}" \
            f"{'agree':>8}"
     rows = [head, "-" * len(head)]
     for robot in SCENES:
         r = result[robot]
-        rows.append(f"{robot:<15}{r['dof']:>4}{r['checker_checks_per_s']:>12.0f}"
+        rows.append(f"{robot:<20}{r['dof']:>4}{r['checker_checks_per_s']:>12.0f}"
                     f"{r['raw_checks_per_s']:>12.0f}{r['checker_to_raw_ratio']:>8.3f}"
                     f"{r['valid_fraction']:>8.3f}{r['agreement']:>8.4f}")
     return "\n".join(rows)

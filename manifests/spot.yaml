@@ -125,7 +125,8 @@ skills:
       sweep: [{relative_to: ?chest, box: [0.4, 0.8, 0.25], xyz: [0.2, 0.0, 0.65]}]
       changes: [{model: ?chest, from: closed, to: open}]
     head: {approach: {direction: [1.0, 0.0, 0.0], distance: 0.1}}
-    tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.1}, then: stow}
+    # the pull ends with the hand close to the body: let go upwards
+    tail: {retreat: {direction: [0.0, 0.0, 1.0], distance: 0.08}, then: stow}
     implementation:
       class: trajectory_playback
       sim: tasp_cli.skills.trajectory_playback:follow
@@ -143,7 +144,7 @@ skills:
       initiation:
         tip: {relative_to: ?door, frame: handle, rpy: [0.0, 0.0, 0.0],
               tol: {xyz: 0.02, rpy: 0.15}}
-      sweep: [{relative_to: ?door, box: [0.95, 0.95, 2.0], xyz: [0.5, 0.45, 1.0]}]
+      sweep: [{relative_to: ?door, box: [0.89, 0.89, 1.9], xyz: [0.505, 0.475, 1.0]}]
       changes: [{model: ?door, from: closed, to: open}]
     tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.1}, then: stow}
     implementation:
@@ -161,7 +162,7 @@ skills:
       initiation:
         tip: {relative_to: ?door, frame: handle, rpy: [0.0, 0.0, -1.5708],
               tol: {xyz: 0.03, rpy: 0.2}}
-      sweep: [{relative_to: ?door, box: [0.95, 0.95, 2.0], xyz: [0.5, 0.45, 1.0]}]
+      sweep: [{relative_to: ?door, box: [0.89, 0.89, 1.9], xyz: [0.505, 0.475, 1.0]}]
       changes: [{model: ?door, from: open, to: closed}]
     tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.1}, then: stow}
     implementation:
@@ -188,11 +189,11 @@ skills:
         tip:
           relative_to: ?board
           tool: {object: ?eraser, frame: face}
-          xyz: [0.0, 0.25, 0.0]
+          xyz: [0.0, 0.2, 0.0]
           rpy: [0.0, 0.0, 3.1416]
           tol: {xyz: 0.01, rpy: 0.05}
       termination:
-        tip: {relative_to: initiation, xyz: [0.0, -0.5, 0.0], tol: {xyz: 0.02, rpy: 0.1}}
+        tip: {relative_to: initiation, xyz: [0.0, 0.4, 0.0], tol: {xyz: 0.02, rpy: 0.1}}
       sweep: [{relative_to: ?board, box: [0.12, 0.7, 0.45], xyz: [0.06, 0.0, 0.0]}]
     tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.15}, then: stow}
     implementation:

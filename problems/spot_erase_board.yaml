@@ -74,12 +74,12 @@ objects:
   f1:
     type: cabinet
     pose: {xyz: [2.5, 2.7, 0.0]}
-    shape: {box: [0.8, 0.5, 0.8], xyz: [0.0, 0.0, 0.4], color: [0.5, 0.5, 0.55, 1]}
-    surface: {size: [0.6, 0.3], xyz: [0.0, 0.0, 0.8], margin: 0.03, slots: 1}
+    shape: {box: [0.8, 0.5, 0.6], xyz: [0.0, 0.0, 0.3], color: [0.5, 0.5, 0.55, 1]}
+    surface: {size: [0.6, 0.3], xyz: [0.0, 0.0, 0.6], margin: 0.03, slots: 1}
 
   b1:
     type: board
-    pose: {xyz: [0.6, -1.38, 1.0], rpy: [0.0, 0.0, 1.5708]}   # surface centre, +x into room B
+    pose: {xyz: [0.8, -1.38, 1.0], rpy: [0.0, 0.0, 1.5708]}   # surface centre, +x into room B
     shape: {box: [0.02, 0.8, 0.6], xyz: [-0.01, 0.0, 0.0], color: [0.95, 0.95, 0.95, 1]}
 
 rooms:
@@ -92,7 +92,7 @@ places:
   p_d1_a: {room: room_a, base: [-1.0, 0.0, 0.0], near: [d1]}
   p_d1_b: {room: room_b, base: [1.45, 0.25, 3.1416], near: [d1]}
   p_f1: {room: room_b, base: [2.5, 1.85, 1.5708], near: [f1]}
-  p_b1: {room: room_b, base: [0.6, -0.53, -1.5708], near: [b1]}
+  p_b1: {room: room_b, base: [0.8, -0.53, -1.5708], near: [b1]}
 
 passages:
   - {between: [room_a, room_b], door: d1, when: open}

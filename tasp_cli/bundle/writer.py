@@ -48,6 +48,9 @@ def write_bundle(out: str | Path, info: BundleInfo, plan: Plan, files: Mapping[s
     if target.exists() and not overwrite:
         raise FileExistsError(str(target))
     tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".partial", dir=parent))
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o777 & ~umask)      # mkdtemp makes it private; a bundle is shared
     try:
         contents: dict[str, bytes] = {"plan.json": canonical_json(plan.model_dump(
             mode="json", by_alias=True))}

@@ -79,10 +79,12 @@ class Pose(Strict):
     """A rigid pose: position ``xyz`` and URDF-style ``rpy`` (or a quaternion ``xyzw``),
     expressed in the frame of ``relative_to`` (an object name, or ``world``)."""
 
-    xyz: Vec3 = (0.0, 0.0, 0.0)
-    rpy: Vec3 | None = None
+    xyz: Vec3 = Field(default=(0.0, 0.0, 0.0), description="position, m")
+    rpy: Vec3 | None = Field(default=None, description="roll, pitch, yaw, rad (URDF fixed axes "
+                             "X, Y, Z); default: no rotation")
     quat: Quat | None = Field(default=None, description="orientation as a quaternion x, y, z, w")
-    relative_to: Ref = "world"
+    relative_to: Ref = Field(default="world", description="the object whose frame this is in, "
+                             "or 'world'")
     frame: Ref | None = Field(default=None, description="a named frame of the relative_to "
                               "object (per static model: an object in a drawer moves with it)")
 
@@ -123,7 +125,7 @@ def quat_to_rpy(q: Quat) -> Vec3:
 
 class _ShapeBase(Strict):
     xyz: Vec3 = Field(default=(0.0, 0.0, 0.0), description="offset in the owner's frame")
-    rpy: Vec3 = (0.0, 0.0, 0.0)
+    rpy: Vec3 = Field(default=(0.0, 0.0, 0.0), description="rotation in the owner's frame, rad")
     color: tuple[float, float, float, float] | None = Field(
         default=None, description="RGBA in [0, 1], for pictures only")
 
@@ -131,29 +133,33 @@ class _ShapeBase(Strict):
 class BoxShape(_ShapeBase):
     """An axis-aligned box of full extents ``box: [sx, sy, sz]``, centred on its frame."""
 
-    box: tuple[Positive, Positive, Positive]
+    box: tuple[Positive, Positive, Positive] = Field(description="full extents [sx, sy, sz], m")
 
 
 class CylinderDims(Strict):
-    radius: Positive
-    length: Positive
+    """A cylinder's size."""
+
+    radius: Positive = Field(description="m")
+    length: Positive = Field(description="along the z axis, m")
 
 
 class CylinderShape(_ShapeBase):
     """A cylinder along its frame's z axis, centred on its frame."""
 
-    cylinder: CylinderDims
+    cylinder: CylinderDims = Field(description="{radius, length}")
 
 
 class SphereShape(_ShapeBase):
-    sphere: Positive = Field(description="radius")
+    """A sphere centred on its frame."""
+
+    sphere: Positive = Field(description="radius, m")
 
 
 class MeshShape(_ShapeBase):
     """A mesh file (OBJ, STL, ...) loaded with trimesh, relative to the YAML file."""
 
-    mesh: RelPath
-    scale: Vec3 | float = 1.0
+    mesh: RelPath = Field(description="mesh file, relative to the YAML file")
+    scale: Vec3 | float = Field(default=1.0, description="scale factor, or one per axis")
 
 
 def _shape_tag(v: Any) -> str | None:

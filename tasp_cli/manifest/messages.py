@@ -95,6 +95,9 @@ def describe(value: Any) -> str:
 
 
 _BOUNDS = {"gt": "greater than", "ge": "at least", "lt": "less than", "le": "at most"}
+#: Errors raised by our own validators, whose message is already written for people.
+_OWN_CODES = {"literal_syntax": "literal-syntax", "literal_type": "literal-type",
+              "model_rule": "invalid"}
 
 
 def message_for(err: dict[str, Any], w: Any, doc: Document,
@@ -155,14 +158,15 @@ def message_for(err: dict[str, Any], w: Any, doc: Document,
     if kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal") and bound:
         return "out-of-range", (f"expected a number {_BOUNDS[bound]} {ctx[bound]:g}, got "
                                 f"{describe(value)}"), None
-    if kind in ("literal_syntax", "literal_type", "model_rule"):
-        code = {"model_rule": "invalid"}.get(kind, kind.replace("_", "-"))
-        return code, str(ctx.get("msg", err["msg"])), ctx.get("at")
+    if kind in _OWN_CODES:
+        return _OWN_CODES[kind], str(ctx.get("msg", err["msg"])), ctx.get("at")
     if kind == "range_order":
         return "range-order", err["msg"], None
+    if kind == "string_too_short":
+        return "bad-value", f"expected a non-empty string, got {describe(value)}", None
     if kind == "value_error":
         return "invalid", str(err["msg"]).removeprefix("Value error, "), None
-    return kind.replace("_", "-"), str(err["msg"]), None
+    return "invalid", str(err["msg"]), None  # a closed set of codes: docs/manifest.md
 
 
 def _length_message(kind: str, ctx: dict[str, Any]) -> str:

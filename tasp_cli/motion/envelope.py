@@ -215,18 +215,31 @@ def base_region(skill: Skill) -> BaseRegion | None:
     return env.initiation.base if env is not None else None
 
 
+def _rested_extent(world: World, name: str, quat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The object's extent about its origin, oriented ``quat`` (from its current AABB
+    rotated back: a box's corners are enough for the primitives tasp builds)."""
+    lo, hi = world.aabb(name)
+    pos, now = world.object_pose(name)
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                        for z in (lo[2], hi[2])]) - pos
+    r_now = quat_to_matrix(now)
+    local = corners @ r_now            # in the object frame (rows: R^T v)
+    rested = local @ quat_to_matrix(quat).T
+    return rested.min(axis=0), rested.max(axis=0)
+
+
 def placement_poses(world: World, surface_obj: str, held: str, rng: np.random.Generator,
                     n: int, *, region: tuple[tuple[float, float], tuple[float, float, float],
-                                             float]) -> list[PoseT]:
+                                             float], rest_quat: np.ndarray) -> list[PoseT]:
     """``n`` stable poses of ``held`` on a surface: uniform in the surface's region less
-    its margin and the object's half footprint, upright as it is now, yaw in steps of
-    a quarter turn, the object's bottom on the surface. ``region`` is (size, xyz, margin)
-    of the surface in the surface object's frame."""
+    its margin and the object's half footprint, upright as it rested (``rest_quat``, its
+    orientation when it last stood on something), yaw in steps of a quarter turn, its
+    bottom on the surface. ``region`` is (size, xyz, margin) in the surface's frame."""
     size, xyz, margin = region
-    lo, hi = world.aabb(held)
-    pos, quat = world.object_pose(held)
-    half = (np.asarray(hi) - np.asarray(lo)) / 2.0
-    bottom = float(pos[2] - lo[2])            # object origin height above its lowest point
+    quat = np.asarray(rest_quat, dtype=float)
+    lo, hi = _rested_extent(world, held, quat)
+    half = (hi - lo) / 2.0
+    bottom = float(-lo[2])                    # object origin height above its lowest point
     sx = max(size[0] / 2.0 - margin - float(max(half[0], half[1])), 0.0)
     sy = max(size[1] / 2.0 - margin - float(max(half[0], half[1])), 0.0)
     surface = world.object_pose(surface_obj)

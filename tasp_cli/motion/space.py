@@ -19,6 +19,8 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from tasp_cli.motion.result import MotionError
+
 SpaceKind = Literal["vector", "se2", "se2+vector"]
 Array = NDArray[np.float64]
 
@@ -78,14 +80,14 @@ class JointSpace:
         return float(np.linalg.norm(span))
 
     def check_dim(self, q: ArrayLike, what: str) -> Array:
-        """``q`` as a float vector of this space's dimension, or a clear ValueError
+        """``q`` as a float vector of this space's dimension, or a clear MotionError
         (writing past an OMPL state's dimension corrupts the heap, so we check first)."""
         arr = np.asarray(q, dtype=float)
         if arr.ndim != 1 or arr.shape[0] != self.dim:
-            raise ValueError(f"{what} has {arr.size} values {tuple(arr.shape)}; this space has "
+            raise MotionError(f"{what} has {arr.size} values {tuple(arr.shape)}; this space has "
                              f"{self.dim} joints: {', '.join(self.names)}")
         if not np.all(np.isfinite(arr)):
-            raise ValueError(f"{what} has non-finite values: {arr.tolist()}")
+            raise MotionError(f"{what} has non-finite values: {arr.tolist()}")
         return arr
 
     def normalize(self, q: ArrayLike) -> Array:

@@ -199,9 +199,13 @@ class Refiner:
 
             def retest() -> bool:
                 snap = w.snapshot()
-                res = self.refine_step(plan, i, (round_, "blame", str(plan[i])))
-                w.restore(snap)
-                return isinstance(res, StepRefinement)
+                key = (round_, "blame", str(plan[i]))
+                try:
+                    if failure.detail.get("query") == "base_goals":
+                        return self._free_goal(plan, i, key)
+                    return isinstance(self.refine_step(plan, i, key), StepRefinement)
+                finally:
+                    w.restore(snap)
 
             found: list[Obstruction]
             found, fixed = find_obstructions(w, failure, exclude, retest)
@@ -209,6 +213,17 @@ class Refiner:
         finally:
             w.restore(root)
             self.clock.add("blame", time.perf_counter() - t0)
+
+    def _free_goal(self, plan: Sequence[Any], i: int, key: tuple[Any, ...]) -> bool:
+        from tasp_cli.refine.navstep import any_free_goal
+
+        skills = self.lp.manifest.model.skills
+        step, nxt = plan[i], plan[i + 1] if i + 1 < len(plan) else None
+        skill = skills[step.skill]
+        assert skill.navigate is not None
+        to = step.args[list(skill.params).index(skill.navigate.to[1:])]
+        return any_free_goal(self.ctx, to, skills[nxt.skill] if nxt else None,
+                             nxt.args if nxt else None, key)
 
     def _replay(self, plan: Sequence[Any], i: int, round_: int) -> bool:
         """Bring the world to the state before step i using cached refinements."""

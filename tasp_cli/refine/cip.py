@@ -38,6 +38,13 @@ class StepContext:
     lp: LoadedProblem
     settings: RefineSettings
     planner: PlannerSettings = field(default_factory=PlannerSettings)
+    #: each movable object's orientation when it last rested (placements keep it upright)
+    rest: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for name in self.world.movable_or_articulated():
+            if self.world.is_movable(name) and name not in self.world.attached():
+                self.rest[name] = self.world.object_pose(name)[1]
 
     @property
     def manifest(self) -> Any:
@@ -78,7 +85,8 @@ def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
             return []
         grasp = w.grasp_of(obj)   # object in tip frame
         poses = env.placement_poses(w, surface, obj, rng, ctx.settings.samples_per_step,
-                                    region=(spec.size, spec.xyz, spec.margin))
+                                    region=(spec.size, spec.xyz, spec.margin),
+                                    rest_quat=ctx.rest.get(obj, w.object_pose(obj)[1]))
         approach = None
         if skill.head and skill.head.approach:
             d = np.asarray(skill.head.approach.direction, dtype=float)
@@ -268,13 +276,11 @@ def _apply_changes(ctx: StepContext, skill: Skill, binding: dict[str, str], grou
             obj = env.ref(ch.model, binding)
             w.set_model(obj, ch.to)
             events.append(EventOut(after, "model", obj, state=ch.to))
-            changed.append(obj)
         elif isinstance(ch, AttachChange):
             obj = env.ref(ch.attach, binding)
             g = env.tip_group(ctx.manifest, ch.group, binding) if ch.group else group
             w.attach(obj, g, goal.grasp)
             events.append(EventOut(after, "attach", obj, group=g))
-            changed.append(obj)
         elif isinstance(ch, DetachChange):
             obj = env.ref(ch.detach, binding)
             if obj in w.attached():

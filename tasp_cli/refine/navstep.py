@@ -62,6 +62,21 @@ def goal_candidates(ctx: StepContext, to: str, next_skill: Skill | None,
     return [np.asarray(place.base, dtype=float)], False
 
 
+def any_free_goal(ctx: StepContext, to: str, next_skill: Skill | None,
+                  next_args: Sequence[str] | None, key: tuple[Any, ...]) -> bool:
+    """The query a base-goal failure is about, alone: is any candidate goal free?
+    (Blame asks it with one object changed; the walk there is another question.)"""
+    w = ctx.world
+    base = w.group_joints("base")
+    start = w.get_positions(base)
+    goals, _ = goal_candidates(ctx, to, next_skill, next_args, key)
+    valid = w.checker.validity_fn(base)
+    try:
+        return any(valid(g) for g in goals)
+    finally:
+        w.set_positions(base, start)
+
+
 def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
                       next_args: Sequence[str] | None, key: tuple[Any, ...]
                       ) -> StepRefinement | StepFailure:
@@ -87,7 +102,7 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
         query = ((float(lo[0]), float(lo[1]), 0.0), (float(hi[0]), float(hi[1]), 2.0))
         return StepFailure("every base pose of the envelope collides" if from_next else
                            f"the base pose of place '{to}' collides", tuple(colliders),
-                           (query,), blame_next=from_next)
+                           (query,), blame_next=from_next, detail={"query": "base_goals"})
     w.set_positions(base, start)
     manifest = ctx.manifest
     assert isinstance(manifest.robot.base, PlanarBase)

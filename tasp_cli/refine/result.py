@@ -43,7 +43,8 @@ class StepRefinement:
     targets: list[dict[str, Any]] = field(default_factory=list)
     initiation: dict[str, float] = field(default_factory=dict)
     termination: dict[str, float] = field(default_factory=dict)
-    #: objects whose pose or static model this step changed (for back-jumping)
+    #: objects this step placed at a sampled pose: a later step blocked by one of them
+    #: back-jumps here to sample another placement
     changed: tuple[str, ...] = ()
 
     @property

@@ -60,8 +60,10 @@ def test_held_object_is_carried_and_collides_with_the_world(spot: World,
     down = pose_from((0, 0, 0), (0.0, 1.5708, 0.0))[1]  # tip +x (and e1 +x) pointing down
     rng = np.random.default_rng(3)
 
+    top = spot_lp.model.objects["f1"].surface.xyz[2]
+
     def reach(height: float) -> np.ndarray:
-        e1 = (spot.pose_in("f1", (0.0, -0.15, 0.8 + height))[0], down)
+        e1 = (spot.pose_in("f1", (0.0, -0.15, top + height))[0], down)
         r = ik(spot, "arm", *compose(e1, invert(grasp)), 0.002, 0.05, rng,
                check_collisions=False)
         assert r.ok
@@ -71,7 +73,7 @@ def test_held_object_is_carried_and_collides_with_the_world(spot: World,
     assert spot.checker.is_valid(arm, above)
     want = compose(spot.link_pose("gripper_tip"), grasp)
     assert spot.object_pose("e1")[0] == pytest.approx(want[0], abs=1e-6)
-    assert spot.object_pose("e1")[0][2] == pytest.approx(0.88, abs=0.002)
+    assert spot.object_pose("e1")[0][2] == pytest.approx(top + 0.08, abs=0.002)
     assert not spot.checker.is_valid(arm, into)
     contacts = spot.checker.contacts()
     assert [_fields(c)[:4] for c in contacts] == [("e1", "shape0", "f1", "shape0")]

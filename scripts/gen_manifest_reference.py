@@ -93,10 +93,10 @@ def render_type(tp: Any, meta: list[Any] | None = None) -> str:
     if origin is tuple:
         if bare == common.Range or any(getattr(m, "func", None) for m in meta):
             return "[min, max]"
-        names = {2: "[a, b]", 3: "[x, y, z]", 4: "[x, y, z, w]"}
         inner = {render_type(a) for a in args}
-        if inner == {"number"} and len(args) in names:
-            return names[len(args)]
+        if len(inner) == 1:
+            word = inner.pop()
+            return f"[{len(args)} × {word}]"
         return "[" + ", ".join(render_type(a) for a in args) + "]"
     return str(bare)
 

@@ -237,6 +237,49 @@ def plan(
                     f"{s.compile_s + s.solve_s:.2f} s)", markup=False)
 
 
+@app.command()
+def inspect(
+    bundle: Annotated[Path, typer.Argument(help="A bundle directory written by tasp plan.")],
+    fmt: Annotated[Format, typer.Option("--format", help="text (stderr) or json (stdout).")]
+    = Format.text,
+    no_geometry: Annotated[bool, typer.Option("--no-geometry", help="Skip re-checking the "
+                                              "trajectories for collisions.")] = False,
+) -> None:
+    """Summarise a plan bundle and re-check it.
+
+    Verifies every file's hash, re-validates plan.pddl against the bundle's PDDL with
+    unified-planning's PlanValidator and re-checks every trajectory for collisions in a
+    fresh world built from the bundle's copy of the inputs. Exit 2 on any mismatch.
+
+    Example: tasp inspect out/spot --format json
+    """
+    from tasp_cli.refine.verify import inspect as run_inspect
+    from tasp_cli.refine.verify import raise_if_bad
+
+    report = run_inspect(bundle, geometry=not no_geometry)
+    s = report.summary
+    if fmt is Format.json:
+        _emit_json({**s, "problems": report.problems})
+    else:
+        console = _stderr()
+        console.print(f"bundle {bundle}: problem '{s['problem']}', {len(s['steps'])} steps, "
+                      f"seed {s['seed']}, tasp {s['tasp_version']}", markup=False)
+        for st in s["steps"]:
+            console.print(f"  {st['index'] + 1:>2}. {st['skill']}({', '.join(st['args'])})"
+                          f"  [{st['class']}; {' | '.join(st['segments'])}; "
+                          f"{st['duration_s']:.1f} s]", markup=False)
+        for f in s["facts"]:
+            console.print(f"  learned: {f['fact']} (at step {f['found_at_step']}: "
+                          f"{f['why']})", markup=False)
+        phases = s["statistics"].get("phases_s", {})
+        if phases:
+            console.print("  time: " + ", ".join(f"{k} {v:.2f} s" for k, v in phases.items())
+                          + f"; wall {s['statistics'].get('wall_s', 0):.2f} s", markup=False)
+        console.print("  checks: " + ", ".join(f"{k} {v}" for k, v in s["checks"].items()),
+                      markup=False)
+    raise_if_bad(bundle, report)
+
+
 def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None,
             anytime: bool, no_learning: bool, fmt: Format) -> None:
     """The full TASP pipeline: one request, one library call, the bundle path out."""

@@ -285,12 +285,15 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
                 round_ += 1           # look for a cheaper refinement with fresh samples
                 continue
             assert failure is not None
-            skill_step, found, fixed = (i, [], [])
+            skill_step = i + 1 if failure.blame_next and i + 1 < len(plan) else i
+            found, fixed = [], []
             if settings.learning:
                 skill_step, found, fixed = ref.blame(plan, i, failure, round_)
             target = plan[skill_step]
+            seen = [c for c in failure.colliders if c in world.movable_or_articulated()]
             last_failure = Failure(skill_step, target.skill, tuple(target.args),
-                                   failure.reason, [o.obstructer for o in found],
+                                   failure.reason, [o.obstructer for o in found] or (
+                                       seen if not settings.learning else []),
                                    fixed or [c for c in failure.colliders
                                              if c not in world.movable_or_articulated()])
             say(f"refinement failed at {last_failure.describe()}")

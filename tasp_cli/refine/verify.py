@@ -1,0 +1,170 @@
+"""``tasp inspect``: summarise a bundle and re-check it independently.
+
+Three checks, each independent of how the plan was made:
+1. hashes: every file listed in bundle.json, inputs included, is as written;
+2. the task plan: plan.pddl re-validated against the bundle's own domain.pddl and
+   problem.pddl by unified-planning's PlanValidator (not by tasp's simulator);
+3. the geometry: every trajectory re-checked for collisions in a fresh world built from
+   the bundle's copy of the inputs, replaying the scene events between segments. A
+   step may touch only what it names (its objects and what the robot holds).
+"""
+
+from __future__ import annotations
+
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tasp_cli.bundle.reader import Bundle, read_bundle
+from tasp_cli.errors import Diagnostic, InputError, Location
+
+
+@dataclass
+class Report:
+    summary: dict[str, Any]
+    problems: list[str] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems
+
+
+def summarize(b: Bundle) -> dict[str, Any]:
+    st = b.info.statistics
+    facts = []
+    if "facts.json" in b.info.files:
+        import json
+
+        facts = json.loads(b.read_bytes("facts.json"))
+    steps = []
+    for s in b.plan.steps:
+        dur = sum(seg.points[-1].time_from_start for seg in s.segments if seg.points)
+        steps.append({"index": s.index, "skill": s.skill, "args": s.args,
+                      "class": s.implementation.class_,
+                      "segments": [seg.kind for seg in s.segments],
+                      "duration_s": round(dur, 3)})
+    return {"problem": b.info.problem, "status": b.info.status, "seed": b.info.seed,
+            "tasp_version": b.info.tasp_version, "steps": steps,
+            "facts": [{"fact": f"while {f['obstructer']} is {f['state']}, "
+                               f"{f['skill']}({', '.join(f['args'])}) is blocked",
+                       "why": f.get("provenance", {}).get("reason"),
+                       "found_at_step": _one_based(f.get("provenance", {}).get("step"))}
+                      for f in facts],
+            "statistics": st, "cost": b.plan.cost}
+
+
+def _one_based(step: Any) -> int | None:
+    return step + 1 if isinstance(step, int) else None
+
+
+def check_task_plan(b: Bundle) -> list[str]:
+    from unified_planning.engines import ValidationResultStatus
+    from unified_planning.io import PDDLReader
+    from unified_planning.plans import ActionInstance, SequentialPlan
+
+    from tasp_cli.symbolic.pddl import environment, parse_plan
+
+    env = environment()
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in ("domain.pddl", "problem.pddl"):
+            (Path(tmp) / name).write_bytes(b.read_bytes(name))
+        problem = PDDLReader(env).parse_problem(str(Path(tmp) / "domain.pddl"),
+                                                str(Path(tmp) / "problem.pddl"))
+    steps = parse_plan(b.read_bytes("plan.pddl").decode())
+    try:
+        actions = [ActionInstance(problem.action(name), [problem.object(a) for a in args])
+                   for name, args in steps]
+    except Exception as exc:  # an action or object the PDDL does not define
+        return [f"plan.pddl does not match the bundle's PDDL: {exc}"]
+    with env.factory.PlanValidator(problem_kind=problem.kind) as validator:
+        result = validator.validate(problem, SequentialPlan(actions, env))
+    if result.status != ValidationResultStatus.VALID:
+        return [f"plan.pddl is not a valid plan of domain.pddl/problem.pddl: {result.status}"]
+    if len(steps) != len(b.plan.steps):
+        return [f"plan.pddl has {len(steps)} steps, plan.json {len(b.plan.steps)}"]
+    return []
+
+
+def check_trajectories(b: Bundle, *, step: float = 0.01) -> list[str]:
+    """Replay every segment in a fresh world from the bundle's inputs; report collisions."""
+    from tasp_cli.manifest.load import load_problem
+    from tasp_cli.world.scene import World
+
+    problem_file = next((i.path for i in b.info.inputs if i.role == "problem"), None)
+    if problem_file is None:
+        return ["bundle.json lists no problem input"]
+    lp = load_problem(b.path(problem_file))
+    out: list[str] = []
+    with World.from_problem(lp) as w:
+        names = set(w.object_names())
+        for st in b.plan.steps:
+            named = {a for a in st.args if a in names}
+            for k, seg in enumerate(st.segments):
+                bad = _check_segment(w, seg, frozenset(named | set(w.attached())), step)
+                if bad is not None:
+                    out.append(f"step {st.index + 1} {st.skill}({', '.join(st.args)}), "
+                               f"{seg.kind} segment: collides with {', '.join(bad[1])} "
+                               f"at waypoint {bad[0]}")
+                    return out
+                for ev in st.events:
+                    if ev.after == k:
+                        _apply(w, ev)
+    return out
+
+
+def _check_segment(w: Any, seg: Any, allowed: frozenset[str], step: float
+                   ) -> tuple[int, list[str]] | None:
+    joints = list(seg.joint_names)
+    pts = [np.asarray(p.positions, dtype=float) for p in seg.points]
+    robot_side = {w.robot_name, *w.attached()}
+    for i in range(len(pts)):
+        seq = [pts[i]]
+        if i + 1 < len(pts):
+            n = max(1, int(np.ceil(np.max(np.abs(pts[i + 1] - pts[i])) / step)))
+            seq = [pts[i] + (pts[i + 1] - pts[i]) * t for t in np.arange(n) / n]
+        for q in seq:
+            w.set_positions(joints, q)
+            hits = [c for c in w.checker.contacts()
+                    if not ({c.body_a, c.body_b} & allowed and
+                            {c.body_a, c.body_b} <= robot_side | allowed)]
+            if hits:
+                others = sorted({n for c in hits for n in (c.body_a, c.body_b)} - robot_side)
+                return i, others or ["itself"]
+    if pts:
+        w.set_positions(joints, pts[-1])
+    return None
+
+
+def _apply(w: Any, ev: Any) -> None:
+    if ev.kind == "model" and ev.state:
+        w.set_model(ev.object, ev.state)
+    elif ev.kind == "attach" and ev.group:
+        w.attach(ev.object, ev.group)
+    elif ev.kind == "detach":
+        if ev.object in w.attached():
+            w.detach(ev.object)
+        if ev.pose_xyz and ev.pose_quat:
+            w.set_object_pose(ev.object, ev.pose_xyz, ev.pose_quat)
+
+
+def inspect(path: str | Path, *, geometry: bool = True) -> Report:
+    """Read (hashes verified: a mismatch raises InputError), summarise and re-check."""
+    b = read_bundle(path)
+    report = Report(summarize(b))
+    report.problems += check_task_plan(b)
+    if geometry:
+        report.problems += check_trajectories(b)
+    report.summary["checks"] = {"hashes": "ok", "task_plan": "ok" if not any(
+        "plan.pddl" in p for p in report.problems) else "failed",
+        "trajectories": "skipped" if not geometry else (
+            "ok" if not any("segment" in p for p in report.problems) else "failed")}
+    return report
+
+
+def raise_if_bad(path: str | Path, report: Report) -> None:
+    if report.problems:
+        raise InputError([Diagnostic(Location(str(path)), "bundle-invalid", p)
+                          for p in report.problems])

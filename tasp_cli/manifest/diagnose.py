@@ -86,17 +86,27 @@ def _match_branch(members: list[Any], label: Any) -> Any | None:
     for m in members:
         if _tag_of(m) == label:
             return m
+    kinds = {"list[": list, "tuple[": tuple, "dict[": dict}
+
+    def container(matches: Any) -> Any | None:
+        for prefix, kind in kinds.items():
+            if matches(prefix):
+                for m in members:
+                    if typing.get_origin(_unwrap(m)) is kind:
+                        return m
+        return None
+
+    found = container(label.startswith)  # 'list[TipTarget]' is the list, not the model
+    if found is not None:
+        return found
     for m in members:
         bare = _unwrap(m)
         name = getattr(bare, "__name__", "")
         if isinstance(bare, type) and issubclass(bare, BaseModel) and name in label:
             return m
-    kinds = {"list[": list, "tuple[": tuple, "dict[": dict}
-    for prefix, kind in kinds.items():
-        if prefix in label:
-            for m in members:
-                if typing.get_origin(_unwrap(m)) is kind:
-                    return m
+    found = container(lambda prefix: prefix in label)  # 'function-after[..., tuple[...]]'
+    if found is not None:
+        return found
     for m in members:
         if _unwrap(m) in (str, int, float, bool) and ("str" in label or label in
                                                      ("int", "float", "bool")):
@@ -289,7 +299,22 @@ def _prune_branches(walked: list[tuple[dict[str, Any], Walk]],
             best = max(scores, key=lambda label: scores[label])
             drop = {i for label, idxs in by_label.items() if label != best for i in idxs}
             if drop:
+                shallow = all(len(walked[i][1].path) == len(point) for i in drop | set(
+                    by_label[best]))
+                if not scores[best][0] and shallow:  # no branch takes this kind of value
+                    err, w = walked[by_label[best][0]]
+                    wanted = sorted({_want(kinds[(point, label)], label) for label in by_label})
+                    walked[by_label[best][0]] = ({**err, "type": "union_kind",
+                                                  "ctx": {"wanted": wanted}}, w)
                 walked = [x for i, x in enumerate(walked) if i not in drop]
                 changed = True
                 break
     return walked
+
+
+def _want(kind: str, label: str) -> str:
+    """What a union branch accepts, in words: 'a mapping', 'a list', 'a string'..."""
+    if kind == "scalar":
+        return ("a string" if "str" in label else "true or false" if label == "bool"
+                else "a number" if label in ("int", "float") else "a single value")
+    return {"mapping": "a mapping", "list": "a list"}.get(kind, "a value")

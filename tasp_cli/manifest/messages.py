@@ -139,6 +139,9 @@ def message_for(err: dict[str, Any], w: Any, doc: Document,
                              f"{did_you_mean(tag, options, known=0)}"), key
     if kind in ("shape_kind", "change_kind"):
         return _kind_message(kind, value)
+    if kind == "union_kind":
+        return "bad-type", (f"expected {' or '.join(ctx['wanted'])}, got "
+                            f"{describe(value)}"), None
     if kind == "finite_number":
         return "bad-value", f"expected a finite number, got {describe(value)}", None
     if kind in ("float_parsing", "float_type", "int_parsing", "int_type", "int_from_float"):

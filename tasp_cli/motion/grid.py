@@ -38,7 +38,7 @@ class OccupancyGrid:
         if not resolution > 0:
             raise ValueError(f"grid resolution must be positive, got {resolution}")
         lo2, hi2 = np.asarray(lo, float)[:2], np.asarray(hi, float)[:2]
-        start = np.floor(lo2 / resolution - 1e-9) * resolution
+        start = np.floor(lo2 / resolution + 1e-9) * resolution
         n = np.ceil((hi2 - start) / resolution - 1e-9).astype(int)
         return cls((float(start[0]), float(start[1])), float(resolution),
                    (max(1, int(n[0])), max(1, int(n[1]))))

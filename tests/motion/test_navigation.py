@@ -84,8 +84,9 @@ def test_rasterization_marks_exactly_the_overlapped_cells() -> None:
 
 
 def test_footprint_kernels_and_cspace_agree_with_brute_force(kernels) -> None:
-    assert kernels.kernels[0].sum() == 24 * 12          # 1.2 x 0.6 m of 5 cm cells
-    assert kernels.kernels[4].sum() == 12 * 24          # a quarter turn
+    # 1.2 x 0.6 m centred on a cell centre: 12.5 cells either way overlapped -> 25 x 13
+    assert kernels.kernels[0].sum() == 25 * 13
+    assert kernels.kernels[4].sum() == 13 * 25          # a quarter turn
     rng = np.random.default_rng(0)
     occ = rng.random((40, 30)) < 0.01
     c = cspace_obstacles(occ, kernels)
@@ -111,7 +112,7 @@ def test_open_door_gives_a_path_through_the_doorway(kernels) -> None:
     r = navigate(grid, kernels, SE2, ROOM_A, ROOM_B, is_valid=valid, velocity=np.ones(3),
                  seed=1, candidates={"d1"})
     assert r.status is PlanStatus.SOLVED
-    assert np.array_equal(r.path[0], ROOM_A) and np.allclose(r.path[-1], ROOM_B)
+    assert np.array_equal(r.path[0], ROOM_A) and SE2.distance(r.path[-1], ROOM_B) < 1e-9
     crossing = [SE2.interpolate(a, b, t) for a, b in zip(r.path[:-1], r.path[1:], strict=True)
                 for t in np.linspace(0, 1, 200)]
     at_wall = [q for q in crossing if abs(q[0]) < 0.06]
@@ -156,15 +157,15 @@ def test_ros_map_is_read_and_navigated(tmp_path, kernels) -> None:
     img[[0, -1], :] = img[:, [0, -1]] = 0           # outer walls (black)
     img[:, 59:61] = 0                               # the dividing wall...
     img[22:40, 59:61] = 254                         # ...with a 0.9 m doorway
-    img[5:10, 5:10] = 205                           # an unknown (grey) patch
+    img[5:10, 5:10] = 128                           # an unknown (grey) patch
     Image.fromarray(img).save(tmp_path / "map.pgm")
     (tmp_path / "map.yaml").write_text(
         "image: map.pgm\nresolution: 0.05\norigin: [-3.0, -1.5, 0.0]\nnegate: 0\n"
         "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
     grid = read_ros_map(tmp_path / "map.yaml")
     assert grid.shape == (120, 60) and grid.origin == (-3.0, -1.5)
-    assert grid.layers["map"][60, 30] and not grid.layers["map"][60, 59 - 30]
-    i, j = grid.cell_of(-2.75, 1.25)               # image row 5..9 is near the top (y max)
+    assert grid.layers["map"][60, 5] and not grid.layers["map"][60, 30]   # wall, doorway
+    i, j = grid.cell_of(-2.65, 1.1)                # image rows 5..9: near the top (y max)
     assert grid.layers["unknown"][i, j] and not grid.layers["map"][i, j]
     occ = grid.occupied
 

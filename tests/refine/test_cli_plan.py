@@ -1,0 +1,89 @@
+"""tasp plan and tasp inspect through the CLI: exit codes, stdout, atomic bundles."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+from refine_helpers import PROBLEMS
+
+from tasp_cli.bundle.writer import sha256
+from tasp_cli.cli import _run
+from tasp_cli.refine.run import PlanReport
+
+pytestmark = pytest.mark.slow
+
+
+def test_plan_prints_only_the_bundle_path(tmp_path: Path, capsys: pytest.CaptureFixture[str]
+                                          ) -> None:
+    out = tmp_path / "b"
+    assert _run(["plan", str(PROBLEMS / "bimanual_peanut_butter.yaml"), "-o", str(out)]) == 0
+    captured = capsys.readouterr()
+    assert captured.out == f"{out}\n"
+    assert "plan: 5 steps" in captured.err
+    assert _run(["inspect", str(out), "--format", "json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["checks"] == {"hashes": "ok", "task_plan": "ok", "trajectories": "ok"}
+    assert [s["skill"] for s in report["steps"]] == ["Grasp", "Open", "Grasp", "Scoop",
+                                                     "Spread"]
+
+
+def test_interrupted_plan_leaves_no_bundle(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+                                           ) -> None:
+    from tasp_cli.refine import atam
+
+    real = atam.Refiner.refine_step
+    calls = {"n": 0}
+
+    def interrupted(self: atam.Refiner, *a: object, **k: object) -> object:
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise KeyboardInterrupt
+        return real(self, *a, **k)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(atam.Refiner, "refine_step", interrupted)
+    out = tmp_path / "never"
+    assert _run(["plan", str(PROBLEMS / "bimanual_peanut_butter.yaml"), "-o", str(out)]) == 130
+    assert list(tmp_path.iterdir()) == []
+
+
+def _copy(report: PlanReport, tmp: Path) -> Path:
+    dst = tmp / "copy"
+    shutil.copytree(report.bundle, dst)
+    return dst
+
+
+def _rehash(bundle: Path, rel: str) -> None:
+    info = json.loads((bundle / "bundle.json").read_text())
+    info["files"][rel] = sha256((bundle / rel).read_bytes())
+    (bundle / "bundle.json").write_text(json.dumps(info))
+
+
+def test_inspect_rejects_a_waypoint_moved_into_a_wall(spot: PlanReport, tmp_path: Path,
+                                                      capsys: pytest.CaptureFixture[str]
+                                                      ) -> None:
+    b = _copy(spot, tmp_path)
+    plan = json.loads((b / "plan.json").read_text())
+    seg = next(s for s in plan["steps"][0]["segments"] if s["kind"] == "navigate")
+    names = seg["joint_names"]
+    mid = seg["points"][len(seg["points"]) // 2]["positions"]
+    mid[names.index("base_x")] = 0.0          # onto the dividing wall at x = 0
+    mid[names.index("base_y")] = 1.5
+    (b / "plan.json").write_text(json.dumps(plan))
+    assert _run(["inspect", str(b)]) == 2      # the hash no longer matches
+    assert "do not match the hash" in capsys.readouterr().err
+    _rehash(b, "plan.json")                    # a forger who rehashes is caught too
+    assert _run(["inspect", str(b)]) == 2
+    assert "collides with wall_mid_north" in capsys.readouterr().err
+
+
+def test_inspect_rejects_a_changed_input(spot: PlanReport, tmp_path: Path,
+                                         capsys: pytest.CaptureFixture[str]) -> None:
+    b = _copy(spot, tmp_path)
+    problem = next((b / "inputs").rglob("spot_erase_board.yaml"))
+    problem.write_text(problem.read_text().replace("dirty(b1)", "dirty(b1)  # edited"))
+    assert _run(["inspect", str(b)]) == 2
+    err = capsys.readouterr().err
+    assert "spot_erase_board.yaml" in err and "hash" in err

@@ -1,0 +1,109 @@
+"""The paper's scenarios, planned end to end: what the issue says they must show."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from refine_helpers import PROBLEMS, RENAMES, plan, renamed_spot
+
+from tasp_cli.errors import RefinementError
+from tasp_cli.refine.run import PlanReport
+
+pytestmark = pytest.mark.slow
+
+
+def steps(report: PlanReport) -> list[tuple[str, tuple[str, ...]]]:
+    return [(s["skill"], tuple(s["args"])) for s in report.summary["plan"]]
+
+
+def find(plan_: list[tuple[str, tuple[str, ...]]], skill: str, *args: str, start: int = 0
+         ) -> int:
+    for i in range(start, len(plan_)):
+        if plan_[i][0] == skill and plan_[i][1][: len(args)] == args:
+            return i
+    raise AssertionError(f"{skill}{args} not found after step {start} in {plan_}")
+
+
+def check_spot_structure(p: list[tuple[str, tuple[str, ...]]], n: dict[str, str]) -> None:
+    drawer = find(p, "OpenDrawer", n["c1"])
+    door = find(p, "OpenDoor", n["d1"])
+    pick1 = find(p, "Pick", n["e1"], start=max(drawer, door))
+    place = find(p, "Place", n["e1"], n["f1"], start=pick1)
+    close = find(p, "CloseDoor", n["d1"], start=place)
+    pick2 = find(p, "Pick", n["e1"], start=close)
+    find(p, "Erase", n["b1"], start=pick2)
+    assert len(p) <= 14
+
+
+def test_spot_discovers_that_the_open_door_blocks_the_board(spot: PlanReport) -> None:
+    check_spot_structure(steps(spot), {k: k for k in RENAMES})
+    facts = spot.summary["facts"]
+    assert [(f["obstructer"], f["state"], f["skill"]) for f in facts] == [
+        ("d1", "open", "Erase")]
+    prov = facts[0]["provenance"]
+    assert prov["plan"] and "Erase(b1, e1, p_b1)" in prov["plan"]
+    assert prov["plan"][prov["step"]].startswith("Erase(b1")
+    assert "d1" in prov["contacts"]
+    bundle = json.loads((spot.bundle / "facts.json").read_text())
+    assert bundle == facts
+
+
+def test_spot_without_learning_cannot_be_refined(tmp_path: Path) -> None:
+    with pytest.raises(RefinementError) as exc:
+        plan(PROBLEMS / "spot_erase_board.yaml", tmp_path / "out", learning=False)
+    assert exc.value.exit_code == 4
+    msg = str(exc.value)
+    assert "Erase(b1" in msg and "d1" in msg
+    assert not (tmp_path / "out").exists()
+
+
+def test_board_out_of_the_swing_needs_no_detour(tmp_path: Path) -> None:
+    r = plan(PROBLEMS / "spot_board_clear.yaml", tmp_path / "clear")
+    p = steps(r)
+    assert not [s for s in p if s[0] == "CloseDoor"]
+    assert len([s for s in p if s[0] == "Pick"]) == 1
+    assert r.summary["facts"] == []
+    find(p, "Erase", "b1")
+
+
+def test_renamed_problem_plans_to_the_same_structure(tmp_path: Path) -> None:
+    r = plan(renamed_spot(tmp_path), tmp_path / "renamed")
+    check_spot_structure(steps(r), RENAMES)
+    assert [f["obstructer"] for f in r.summary["facts"]] == [RENAMES["d1"]]
+
+
+def test_bimanual_plan_and_the_reach_across(bimanual: PlanReport) -> None:
+    p = steps(bimanual)
+    assert [s[0] for s in p] == ["Grasp", "Open", "Grasp", "Scoop", "Spread"]
+    holder = p[0][1][1]
+    assert p[0][1][0] == "j0" and p[1][1][0] == "j0"
+    assert p[2][1][0] == "k0" and p[2][1][1] != holder          # the free hand
+    assert p[3][1][:2] == ("k0", "j0") and p[4][1][:2] == ("k0", "b0")
+
+
+def test_same_seed_same_plan_json_across_processes(spot: PlanReport, tmp_path: Path) -> None:
+    out = tmp_path / "again"
+    env = {**os.environ, "PYTHONHASHSEED": "4242"}
+    proc = subprocess.run([sys.executable, "-m", "tasp_cli.cli", "plan",
+                           str(PROBLEMS / "spot_erase_board.yaml"), "-o", str(out)],
+                          env=env, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == str(out)
+    assert (out / "plan.json").read_bytes() == (spot.bundle / "plan.json").read_bytes()
+
+
+def test_unreachable_goal_object_exits_4_naming_the_skill(tmp_path: Path) -> None:
+    text = (PROBLEMS / "bimanual_peanut_butter.yaml").read_text()
+    text = text.replace("pose: {xyz: [0.6, 0.35, 0.76]}", "pose: {xyz: [2.4, 0.35, 0.76]}")
+    text = text.replace("../manifests/", f"{PROBLEMS.parent}/manifests/")
+    far = tmp_path / "far.yaml"
+    far.write_text(text)
+    with pytest.raises(RefinementError) as exc:
+        plan(far, tmp_path / "out", max_task_plans=3)
+    assert "Spread(k0, b0" in str(exc.value)
+    assert "no IK solution" in str(exc.value)

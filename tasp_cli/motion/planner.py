@@ -104,9 +104,9 @@ def plan_motion(problem: MotionProblem, start: ArrayLike | None,
     ompl_backend.check_planner(cfg.planner)
     q0 = space.normalize(space.check_dim(start, "the start"))
     garr = np.asarray(goal, dtype=float)
-    goals = [garr] if garr.ndim == 1 else list(garr)
-    if not goals or (garr.ndim == 2 and garr.shape[0] == 0):
+    if garr.size == 0:
         raise MotionError("the goal region has no configurations")
+    goals = [garr] if garr.ndim == 1 else list(garr)
     goals = [space.normalize(space.check_dim(g, f"goal {i}")) for i, g in enumerate(goals)]
     if cfg.validate_factor < 1:
         raise MotionError("validate_factor must be >= 1")

@@ -3,7 +3,8 @@
 Modules (each with one job; details in their docstrings):
 
 - ``scene``: :class:`World`, the PyBullet DIRECT world of one problem (robot, objects,
-  static models, attachments, snapshots).
+  static models, attachments); ``objects``, ``robot``, ``geometry``, ``acm``,
+  ``filters`` and ``snapshot`` are its parts.
 - ``collision``: :class:`CollisionChecker` (``world.checker``): validity hot path,
   contacts, blame.
 - ``kinematics``: FK, IK with tolerances and tool frames, base-pose sampling.
@@ -19,10 +20,12 @@ import importlib
 from typing import Any
 
 _EXPORTS = {
-    "World": "scene", "Snapshot": "scene",
+    "World": "scene", "Snapshot": "snapshot",
     "CollisionChecker": "collision", "Contact": "collision", "Blame": "collision",
     "ik": "kinematics", "IKResult": "kinematics", "IKStatus": "kinematics",
-    "fk": "kinematics", "sample_base": "kinematics", "base_and_arm_ik": "kinematics",
+    "BaseIKResult": "kinematics", "fk": "kinematics", "tool_pose": "kinematics",
+    "sample_base": "kinematics", "base_grid": "kinematics", "region_frame": "kinematics",
+    "base_and_arm_ik": "kinematics",
 }
 
 __all__ = sorted(_EXPORTS)

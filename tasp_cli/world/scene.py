@@ -17,12 +17,25 @@ restore, so the design favours cheap state changes:
 Several worlds in one process are independent: every call passes ``physicsClientId``.
 A world is a context manager and closes its client on exit (or when collected).
 
-API (the motion layer codes against it)::
+API (the motion layer codes against it; names are manifest names, poses are
+``(position, quaternion xyzw)`` numpy pairs, everything in the world frame)::
 
     with World.from_problem(load_problem("problems/spot_erase_board.yaml")) as w:
-        w.set_positions(w.group_joints("base"), [0.6, -0.6, -1.57])
-        w.checker.is_valid(w.group_joints("arm"), q)
-        w.set_model("d1", "open"); s = w.snapshot(); ...; w.restore(s)
+        w.client, w.robot, w.robot_name, w.problem
+        w.groups(); w.group_joints("arm"); w.group_joints("base")  # planar: x, y, yaw
+        w.joint_limits(joints); w.velocity_limits(joints)    # yaw in [-pi, pi]
+        w.get_positions(joints); w.set_positions(joints, q)  # held objects follow
+        w.tip_link("arm"); w.link_pose("gripper_tip"); w.hand_links("arm")
+        w.named_configuration("stow"); w.start_configuration(); w.movable_joints()
+        w.object_names(); w.body_of("d1"); w.name_of(body); w.link_name(body, link)
+        w.object_pose("e1"); w.set_object_pose("e1", pos, quat)
+        w.frames("c1"); w.frame_pose("c1", "drawer"); w.frame_local("e1", "face")
+        w.pose_in("b1", xyz, rpy, frame=None)
+        w.models("d1"); w.model_of("d1"); w.set_model("d1", "open")
+        w.attach("e1", "arm", grasp=None); w.detach("e1"); w.attached(); w.grasp_of("e1")
+        w.aabb("d1", model=None); w.movable_or_articulated()
+        s = w.snapshot(); w.restore(s)
+        w.checker  # collision.py: is_valid, validity_fn, contacts, blame, allowed, ...
 """
 
 from __future__ import annotations
@@ -56,6 +69,13 @@ class World:
         with quiet():
             self.client: int = p.connect(p.DIRECT)
         self._finalizer = weakref.finalize(self, _disconnect, self.client)
+        try:
+            self._build(lp)
+        except BaseException:
+            self.close()
+            raise
+
+    def _build(self, lp: LoadedProblem) -> None:
         self.problem = lp
         spec = lp.manifest.model.robot
         self._rb: RobotBody = load_robot(self.client, lp.manifest.resolve(spec.urdf), spec)

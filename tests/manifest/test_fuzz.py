@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import copy
 import io
+import json
 from pathlib import Path
 from typing import Any
 
@@ -89,10 +90,13 @@ def mutated_data(draw: st.DrawFn, source: Path) -> str:
             data = _set(data, path, new)
         elif op == "copy":
             data = _set(data, path, copy.deepcopy(_get(data, draw(st.sampled_from(paths)))))
+    style = draw(st.sampled_from(["json", "block", "mixed"]))
+    if style == "json":  # JSON is YAML 1.2 in flow style, and far quicker to write
+        return json.dumps(data, indent=1)
     from ruamel.yaml import YAML
 
     yaml = YAML(typ="safe", pure=True)
-    yaml.default_flow_style = draw(st.sampled_from([False, None]))
+    yaml.default_flow_style = False if style == "block" else None
     buf = io.StringIO()
     yaml.dump(data, buf)
     return buf.getvalue()

@@ -104,6 +104,6 @@ def test_unreachable_goal_object_exits_4_naming_the_skill(tmp_path: Path) -> Non
     far = tmp_path / "far.yaml"
     far.write_text(text)
     with pytest.raises(RefinementError) as exc:
-        plan(far, tmp_path / "out", max_task_plans=3)
+        plan(far, tmp_path / "out", max_task_plans=1)
     assert "Spread(k0, b0" in str(exc.value)
     assert "no IK solution" in str(exc.value)

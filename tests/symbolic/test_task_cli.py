@@ -70,12 +70,6 @@ def test_time_limit_exits_5(capsys: pytest.CaptureFixture[str]) -> None:
     assert captured.out == "" and "time limit of 0.001 s reached" in captured.err
 
 
-def test_plan_without_task_only_is_not_available_yet(
-        capsys: pytest.CaptureFixture[str]) -> None:
-    assert _run(["plan", str(SPOT)]) == 2
-    assert "--task-only" in capsys.readouterr().err
-
-
 def test_unknown_planner_lists_the_installed_ones(capsys: pytest.CaptureFixture[str]) -> None:
     assert _run(["plan", "--task-only", "--planner", "fast-downwrd", str(SPOT)]) == 2
     err = capsys.readouterr().err

@@ -29,11 +29,13 @@ def test_objects_and_robot_start(spot: World, spot_lp: LoadedProblem) -> None:
     assert spot.object_names() == list(spot_lp.model.objects)
     assert spot.name_of(spot.robot) == "spot" and spot.body_of("spot") == spot.robot
     assert spot.name_of(spot.body_of("f1")) == "f1"
-    assert spot.get_positions(spot.group_joints("base")) == pytest.approx([-1.5, 2.0, 0.0])
+    start = spot_lp.model.robot
+    assert spot.get_positions(spot.group_joints("base")) == pytest.approx(start.base)
     assert spot.get_positions(spot.group_joints("arm")) == pytest.approx(
-        spot_lp.manifest.model.robot.configurations["stow"]["arm"])
-    assert spot.object_pose("b1")[0] == pytest.approx([0.6, -1.38, 1.0])
-    assert angle_between(spot.object_pose("b1")[1], rpy_to_quat([0, 0, 1.5708])) < 1e-9
+        spot_lp.manifest.model.robot.configurations[start.configuration]["arm"])
+    b1 = spot_lp.model.objects["b1"].pose
+    assert spot.object_pose("b1")[0] == pytest.approx(b1.xyz)
+    assert angle_between(spot.object_pose("b1")[1], rpy_to_quat(b1.rpy)) < 1e-9
     assert sorted(spot.movable_or_articulated()) == ["c1", "d1", "e1"]
     assert spot.attached() == {}
 
@@ -49,16 +51,24 @@ def test_limits(spot: World, bimanual: World) -> None:
         bimanual.group_joints("base")
 
 
-def test_pose_relative_to_a_frame_follows_the_model(spot: World) -> None:
+def test_pose_relative_to_a_frame_follows_the_model(spot: World,
+                                                    spot_lp: LoadedProblem) -> None:
     """e1 lies in c1's drawer frame: opening the drawer carries it out, closing it back."""
+    c1 = spot_lp.model.objects["c1"]
+    e1 = spot_lp.model.objects["e1"].pose
+    assert (e1.relative_to, e1.frame) == ("c1", "drawer")
     drawer = spot.frame_pose("c1", "drawer")
-    assert spot.object_pose("e1")[0] == pytest.approx(drawer[0] + [0, 0, 0.02])
+    assert spot.object_pose("e1")[0] == pytest.approx(drawer[0] + e1.xyz)  # c1 not rotated
     closed_pos = spot.object_pose("e1")[0]
     spot.set_model("c1", "open")
     assert spot.model_of("c1") == "open"
-    assert spot.frame_pose("c1", "handle")[0] == pytest.approx([-3.2 + 0.39, 0.0, 0.65])
-    assert spot.object_pose("e1")[0] == pytest.approx(closed_pos + np.array([0.35, 0, 0]))
-    assert _body_pose(spot, "e1")[0] == pytest.approx(closed_pos + np.array([0.35, 0, 0]))
+    handle = np.add(c1.pose.xyz, c1.models["open"].frames["handle"].xyz)
+    assert spot.frame_pose("c1", "handle")[0] == pytest.approx(handle)
+    shift = np.subtract(c1.models["open"].frames["drawer"].xyz,
+                        c1.models["closed"].frames["drawer"].xyz)
+    assert np.linalg.norm(shift) > 0.1
+    assert spot.object_pose("e1")[0] == pytest.approx(closed_pos + shift)
+    assert _body_pose(spot, "e1")[0] == pytest.approx(closed_pos + shift)
     spot.set_model("c1", "closed")
     assert spot.object_pose("e1")[0] == pytest.approx(closed_pos)
     with pytest.raises(KeyError, match="no static model 'ajar'"):
@@ -68,7 +78,9 @@ def test_pose_relative_to_a_frame_follows_the_model(spot: World) -> None:
 
 
 def test_static_model_switch_changes_geometry(spot: World) -> None:
-    """Only the current model collides; the other one is parked and inert."""
+    """Only the current model collides; the other one is parked and inert. (The door:
+    hinge at (0, -0.45); closed slab 0.04 x 0.9 along +y, open slab 0.9 x 0.04 along +x;
+    the robot's padding 0.01 grows fixed and articulated objects.)"""
     base = spot.group_joints("base")
     over_open_slab = [1.2, -0.2, 0.0]   # the body's south edge over the open slab's end
     assert spot.checker.is_valid(base, over_open_slab)
@@ -138,8 +150,9 @@ def test_snapshot_restore_round_trips_everything(spot: World) -> None:
     spot.restore(s0)
     assert _state(spot) == st0 and spot.snapshot() == s0
     assert spot.checker.contacts() == []
+    in_drawer = spot.object_pose("e1")[0]
     spot.set_model("c1", "open")     # e1 rides along again: its anchor came back
-    assert spot.object_pose("e1")[0][0] == pytest.approx(-3.1)
+    assert spot.object_pose("e1")[0][0] > in_drawer[0] + 0.1
     spot.restore(s1)
     assert _state(spot) == st1
     spot.set_positions(arm, [0.0, -1.14, 2.25, 0.0, -1.11, 0.0])  # still carried

@@ -43,8 +43,7 @@ def test_open_door_blocks_every_erase_base_pose(spot: World, spot_lp: LoadedProb
         assert blame.fixed == () and not blame.self_collision, pose
         assert {c.link_b for c in blame.contacts} == {"open.shape0"}
         freed += blame.frees.get("d1") == ("closed",)
-    # closing the door frees almost all of them; the rest touch the closed slab, turned
-    # 0.2 rad towards it at the region's x = 0.45 edge
+    # closing the door frees (nearly) all of them: the door is the obstruction
     assert freed >= 0.85 * len(grid)
 
 

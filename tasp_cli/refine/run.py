@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from tasp_cli.errors import RefinementError
+from tasp_cli.errors import RefinementError, UserError
 from tasp_cli.refine.settings import RefineSettings
 
 
@@ -53,8 +53,11 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
             + ("" if req.settings.learning else " [learning disabled: --no-learning]"))
     extra: dict[str, bytes] = {}
     out = req.out or default_out(req.problem)
-    bundle = output.write(lp, outcome, req.settings, out, wall_s=time.perf_counter() - t0,
-                          extra_files=extra)
+    try:
+        bundle = output.write(lp, outcome, req.settings, out, wall_s=time.perf_counter() - t0,
+                              extra_files=extra)
+    except FileExistsError as exc:
+        raise UserError(f"refusing to write the bundle: {exc}") from None
     summary = {
         "status": "solved", "bundle": str(bundle), "problem": lp.model.name,
         "seed": req.settings.seed,

@@ -12,6 +12,7 @@ import math
 from typing import Any
 
 from tasp_cli.errors import Diagnostic
+from tasp_cli.manifest.files import is_file
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.load import LoadedManifest
 from tasp_cli.manifest.messages import did_you_mean, plural
@@ -28,7 +29,6 @@ from tasp_cli.manifest.model import (
 from tasp_cli.manifest.names import RESERVED, is_subtype
 from tasp_cli.manifest.report import Reporter, check_limits, literal_offset, missing_file
 from tasp_cli.manifest.urdf import UrdfError, UrdfInfo, read_urdf
-from tasp_cli.manifest.yamlio import is_file
 
 __all__ = ["Reporter", "check_manifest", "known_types", "literal_offset", "robot_urdf"]
 

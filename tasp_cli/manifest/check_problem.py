@@ -17,6 +17,7 @@ from tasp_cli.manifest.check import arity_message, known_types, robot_urdf
 from tasp_cli.manifest.check_frames import check_pose_frames, check_skill_needs
 from tasp_cli.manifest.check_world import check_geometry
 from tasp_cli.manifest.common import MeshShape
+from tasp_cli.manifest.files import is_file
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.manifest.messages import did_you_mean, plural
@@ -24,7 +25,6 @@ from tasp_cli.manifest.model import PlanarBase
 from tasp_cli.manifest.names import RESERVED, is_subtype
 from tasp_cli.manifest.report import Reporter, check_limits, literal_offset, missing_file
 from tasp_cli.manifest.urdf import UrdfError, read_urdf
-from tasp_cli.manifest.yamlio import is_file
 
 
 def task_objects(lp: LoadedProblem) -> dict[str, str]:

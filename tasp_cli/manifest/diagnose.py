@@ -17,7 +17,7 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
-from tasp_cli.errors import Diagnostic
+from tasp_cli.errors import Diagnostic, Location
 from tasp_cli.manifest.messages import closest, message_for
 from tasp_cli.manifest.yamlio import Document
 
@@ -210,26 +210,32 @@ def diagnostics(exc: ValidationError, model: type[BaseModel], doc: Document) -> 
             message = (f"'{joined}' was split at its commas: YAML reads [a, b] as one item per "
                        f"comma; quote the literal (['{joined}']) or write one item per line")
             loc = doc.location(first)
-        elif err["type"] == "extra_forbidden" or w.key_error:
-            loc = doc.location(w.path, key=True)
-        elif at is not None and (*w.path, at) in doc.positions:
-            loc = doc.location((*w.path, at), key=True)
-        elif (err["type"] == "missing" or w.path not in doc.positions) and not (
-                w.arity is not None and w.path[:-1] in doc.positions):
-            loc = doc.location(w.path[:-1], key=True) if w.path else doc.location(())
-            where = ".".join(str(p) for p in w.path[:-1])
-            if where and err["type"] == "missing":
-                message += f" in '{where}'"
         else:
-            path = w.path if w.path in doc.positions else w.path[:-1]
-            offset = int((err.get("ctx") or {}).get("offset", 0) or 0)
-            loc = doc.location(path, offset=offset)
+            loc, suffix = _locate(err, w, doc, at)
+            message += suffix
         dedup = (loc.line, loc.column, code, message)
         if dedup in seen:
             continue
         seen.add(dedup)
         out.append(Diagnostic(loc, code, message))
     return out
+
+
+def _locate(err: dict[str, Any], w: Walk, doc: Document,
+            at: str | None) -> tuple[Location, str]:
+    """Where a diagnostic points, and a suffix naming the mapping that misses a key."""
+    if err["type"] == "extra_forbidden" or w.key_error:
+        return doc.location(w.path, key=True), ""
+    if at is not None and (*w.path, at) in doc.positions:
+        return doc.location((*w.path, at), key=True), ""
+    if w.path in doc.positions:
+        offset = int((err.get("ctx") or {}).get("offset", 0) or 0)
+        return doc.location(w.path, offset=offset), ""
+    parent = w.path[:-1]
+    if err["type"] == "missing" and w.arity is None:  # a missing key: at its mapping
+        where = ".".join(str(p) for p in parent)
+        return doc.location(parent, key=True), f" in '{where}'" if where else ""
+    return doc.location(parent), ""  # a short tuple, or a step that is not data
 
 
 def _flow_splits(doc: Document) -> dict[tuple[Any, ...], tuple[tuple[Any, ...], str]]:

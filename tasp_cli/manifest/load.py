@@ -16,9 +16,10 @@ from pydantic import BaseModel, ValidationError
 from tasp_cli.errors import Diagnostic, InputError
 from tasp_cli.manifest.common import SUPPORTED_VERSIONS
 from tasp_cli.manifest.diagnose import diagnostics
+from tasp_cli.manifest.files import is_file
 from tasp_cli.manifest.model import Manifest
 from tasp_cli.manifest.problem import Problem
-from tasp_cli.manifest.yamlio import Document, is_file, load
+from tasp_cli.manifest.yamlio import Document, load
 
 
 @dataclass

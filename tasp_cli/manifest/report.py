@@ -12,10 +12,11 @@ from pathlib import Path
 from typing import Any
 
 from tasp_cli.errors import Diagnostic
+from tasp_cli.manifest.files import is_dir, is_file
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.messages import closest, did_you_mean
 from tasp_cli.manifest.urdf import UrdfInfo
-from tasp_cli.manifest.yamlio import Document, is_dir, is_file
+from tasp_cli.manifest.yamlio import Document
 
 
 class Reporter:

@@ -5,22 +5,21 @@ key and collection carries its start mark, so any error found later (by pydantic
 or by the cross-reference checks) can point at ``file:line:column``. We build the
 plain Python values ourselves, which also lets us refuse what a safe loader should
 refuse: tags that would construct objects, alias bombs (expansion is counted),
-deep nesting, duplicate keys, binary garbage and oversized files (checked before
-parsing).
+deep nesting and duplicate keys. What must be refused before parsing (binary
+garbage, oversized files, directories) is in ``files.py``.
 """
 
 from __future__ import annotations
 
-import os
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from tasp_cli.errors import Diagnostic, InputError, Location
+from tasp_cli.manifest.files import display_path, read_text
+from tasp_cli.manifest.files import file_error as _fail
 
-#: Files larger than this are refused before parsing (override with TASP_MAX_FILE_BYTES).
-DEFAULT_MAX_BYTES = 4 * 1024 * 1024
 #: Nesting deeper than this is refused (real manifests nest fewer than 10 levels).
 MAX_DEPTH = 64
 #: Nodes after alias expansion; a billion-laughs document exceeds it quickly.
@@ -80,80 +79,6 @@ class Document:
             except (KeyError, IndexError, TypeError):
                 return default
         return node
-
-
-def display_path(path: Path) -> str:
-    """Show paths relative to the working directory when that is shorter."""
-    try:
-        rel = os.path.relpath(path)
-    except ValueError:
-        return str(path)
-    return rel if len(rel) <= len(str(path)) else str(path)
-
-
-def max_bytes() -> int:
-    raw = os.environ.get("TASP_MAX_FILE_BYTES")
-    if raw and raw.isdigit():
-        return int(raw)
-    return DEFAULT_MAX_BYTES
-
-
-def is_file(path: Path) -> bool:
-    """``path.is_file()`` that answers False instead of raising (a name too long for the
-    file system, an embedded NUL): user-written paths are input, not trusted."""
-    try:
-        return path.is_file()
-    except (OSError, ValueError):
-        return False
-
-
-def is_dir(path: Path) -> bool:
-    try:
-        return path.is_dir()
-    except (OSError, ValueError):
-        return False
-
-
-def _fail(path: Path, code: str, message: str, line: int = 0, col: int = 0) -> InputError:
-    return InputError([Diagnostic(Location(display_path(path), line, col), code, message)])
-
-
-def read_text(path: Path) -> str:
-    """Read a UTF-8 text file with the checks that must come before parsing."""
-    try:
-        exists = path.exists()
-    except (OSError, ValueError) as exc:
-        raise _fail(path, "unreadable", f"cannot use this path: {exc}") from None
-    if not exists:
-        raise _fail(path, "file-not-found", "no such file")
-    if is_dir(path):
-        raise _fail(path, "not-a-file", "is a directory, expected a YAML file")
-    if not is_file(path):
-        raise _fail(path, "not-a-file", "is not a regular file")
-    try:
-        size = path.stat().st_size
-    except OSError as exc:
-        raise _fail(path, "unreadable", f"cannot read file: {exc.strerror}") from None
-    cap = max_bytes()
-    if size > cap:
-        raise _fail(path, "file-too-large", f"file is {size} bytes, over the {cap}-byte limit "
-                    "(set TASP_MAX_FILE_BYTES to raise it)")
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise _fail(path, "unreadable", f"cannot read file: {exc.strerror}") from None
-    nul = raw.find(b"\x00")
-    if nul >= 0:
-        line = raw.count(b"\n", 0, nul) + 1
-        col = nul - (raw.rfind(b"\n", 0, nul) + 1) + 1
-        raise _fail(path, "binary-file", "file contains NUL bytes: not a YAML text file",
-                    line, col)
-    try:
-        return raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        line = raw[: exc.start].count(b"\n") + 1
-        col = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
-        raise _fail(path, "not-utf8", "file is not valid UTF-8 text", line, col) from None
 
 
 def load(path: str | Path) -> Document:

@@ -107,3 +107,34 @@ def test_unreachable_goal_object_exits_4_naming_the_skill(tmp_path: Path) -> Non
         plan(far, tmp_path / "out", max_task_plans=1)
     assert "Spread(k0, b0" in str(exc.value)
     assert "no IK solution" in str(exc.value)
+
+
+def test_second_grasp_head_avoids_the_holding_arm(bimanual: PlanReport) -> None:
+    """The free arm's straight joint-space path to the knife passes through the arm that
+    holds the jar; the planned head motion does not (re-checked in a fresh world)."""
+    from tasp_cli.bundle.reader import read_bundle
+    from tasp_cli.manifest.load import load_problem
+    from tasp_cli.refine.verify import _apply, _check_segment
+    from tasp_cli.world.scene import World
+
+    b = read_bundle(bimanual.bundle)
+    grasp2 = b.plan.steps[2]
+    assert grasp2.skill == "Grasp" and grasp2.args[0] == "k0"
+    holder = b.plan.steps[0].args[1]
+    with World.from_problem(load_problem(PROBLEMS / "bimanual_peanut_butter.yaml")) as w:
+        for st in b.plan.steps[:2]:
+            for k, seg in enumerate(st.segments):
+                w.set_positions(list(seg.joint_names), seg.points[-1].positions)
+                for ev in st.events:
+                    if ev.after == k:
+                        _apply(w, ev)
+        head = grasp2.segments[0]
+        assert head.kind == "head"
+        joints = list(head.joint_names)
+        start, end = head.points[0].positions, head.points[-1].positions
+        hit = w.checker.first_collision(joints, start, end, step=0.01)
+        assert hit is not None, "the straight path should hit the holding arm"
+        links = {(c.link_a, c.link_b) for c in hit[1]}
+        assert any(la.startswith(holder) or lb.startswith(holder) for la, lb in links), links
+        w.set_positions(joints, start)
+        assert _check_segment(w, head, frozenset({"k0", *w.attached()}), 0.01) is None

@@ -159,7 +159,7 @@ skills:
         tip: {group: ?hand, relative_to: initiation, xyz: [0.0, 0.08, 0.0],
               tol: {xyz: 0.02, rpy: 0.2}}
       sweep: [{relative_to: ?bread, box: [0.12, 0.12, 0.05], xyz: [0.0, 0.0, 0.03]}]
-    tail: {retreat: {direction: [0.0, 0.0, -1.0], distance: 0.1}}
+    tail: {retreat: {direction: [0.0, 0.0, -1.0], distance: 0.05}}
     implementation:
       class: trajectory_playback
       sim: tasp_cli.skills.trajectory_playback:follow

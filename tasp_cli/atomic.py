@@ -21,6 +21,9 @@ def write_bytes_atomic(path: str | Path, data: bytes) -> None:
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)       # mkstemp makes it private; outputs are shared
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)

@@ -34,7 +34,9 @@ class PlannerSettings:
     ``step`` is the checking resolution while planning and shortcutting (default: a
     thousandth of the space's extent); the final path is re-validated at
     ``step / validate_factor``. Segments that fail are re-planned at the fine step,
-    at most ``max_repairs`` times."""
+    at most ``max_repairs`` times. With ``try_direct`` the straight segment to each
+    goal (nearest first) is tried before OMPL, so with a region goal a goal reachable
+    in a straight line wins."""
 
     planner: str = "RRTConnect"
     max_iterations: int = 20000

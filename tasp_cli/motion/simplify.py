@@ -112,12 +112,7 @@ def shortcut(space: JointSpace, path: Array, is_valid: Validity, step: float,
         return path, 0
     if segment_valid(space, path[0], path[-1], is_valid, step, budget):
         return np.array([path[0], path[-1]]), budget.spent
-    k = 0                                  # greedy vertex reduction, one pass
-    while k < len(path) - 2 and budget.left > 0:
-        if segment_valid(space, path[k], path[k + 2], is_valid, step, budget):
-            path = np.delete(path, k + 1, axis=0)
-        else:
-            k += 1
+    path = _reduce_vertices(space, path, is_valid, step, budget)
     for _ in range(max_attempts):
         if budget.left <= 0 or len(path) <= 2:
             break
@@ -141,4 +136,17 @@ def shortcut(space: JointSpace, path: Array, is_valid: Validity, step: float,
             continue
         path = np.vstack([path[: i + 1], [p1, p2], path[j + 1 :]])
         path = drop_redundant(space, path)
-    return path, budget.spent
+    # partial shortcuts add two corners each: drop the ones that no longer matter
+    return _reduce_vertices(space, path, is_valid, step, budget), budget.spent
+
+
+def _reduce_vertices(space: JointSpace, path: Array, is_valid: Validity, step: float,
+                     budget: Budget) -> Array:
+    """One greedy pass: drop vertex k+1 whenever k can see k+2 directly."""
+    k = 0
+    while k < len(path) - 2 and budget.left > 0:
+        if segment_valid(space, path[k], path[k + 2], is_valid, step, budget):
+            path = np.delete(path, k + 1, axis=0)
+        else:
+            k += 1
+    return path

@@ -158,7 +158,7 @@ class Refiner:
             if attempt[i] < rounds:
                 continue
             j = self._backjump(plan, refs, i, res)
-            if j is None:
+            if j is None or attempt[j] + 1 >= 2 * rounds:
                 break
             self.progress(f"step {i + 1} failed ({res.reason}); back to step {j + 1}")
             attempt[i] = 0
@@ -175,9 +175,14 @@ class Refiner:
         """The latest earlier step that changed an object in the way (moved it, switched
         its model), if it still has samples to try."""
         culprits = set(failure.colliders)
+        groups = set(failure.detail.get("groups", ()))
         for j in range(i - 1, -1, -1):
             r = refs[j]
-            if r is not None and culprits.intersection(r.changed):
+            if r is None:
+                continue
+            if culprits.intersection(r.changed):
+                return j
+            if groups.intersection(_groups_moved(r)):
                 return j
         return None
 
@@ -236,6 +241,12 @@ class Refiner:
         return True
 
 
+def _groups_moved(r: StepRefinement) -> set[str]:
+    """The groups whose joints a refined step moved (segments name their joints; group
+    names are recovered from the joints' prefix-free membership stored in targets)."""
+    return {t["group"] for t in r.targets if t.get("group")}
+
+
 def refine_problem(lp: LoadedProblem, settings: RefineSettings,
                    progress: Progress | None = None) -> Outcome:
     """The whole TASP loop on a loaded problem (see the module docstring)."""
@@ -254,6 +265,8 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
     curve: list[dict[str, float]] = []
     plans_tried = 0
     round_ = 0
+    revisited = False
+    learned: list[Any] = []
     budget = settings.max_task_plans + (settings.anytime_plans if best is None else 0)
     with World.from_problem(lp) as world:
         ref = Refiner(lp, world, settings, say)
@@ -268,6 +281,17 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
             if res.status is not SolveStatus.SOLVED:
                 if plans_tried == 0 and not tp.facts:
                     raise NoTaskPlanError(res.reason or "no task plan exists")
+                if tp.facts and not revisited:
+                    # Facts are evidence learned under a sample budget, not proof: before
+                    # giving up, revisit the branch that does not assume them, with fresh
+                    # samples (probabilistic completeness).
+                    say("no task plan respects the learned facts; retrying without them "
+                        "with fresh samples")
+                    revisited = True
+                    learned = list(tp.facts)
+                    tp = TaskProblem.from_loaded(lp)
+                    round_ += 1
+                    continue
                 break
             plans_tried += 1
             plan = res.plan
@@ -318,6 +342,9 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
                 round_ += 1           # nothing learned: fresh samples next time
                 if round_ > 2:
                     break
+    if best is None and revisited and not tp.facts:
+        for f in learned:                 # report what was learned, even if revisited
+            tp.add_fact(f)
     stats = {"task_plans": plans_tried, "facts": len(tp.facts),
              "steps_refined": ref.steps_refined,
              "phases_s": {k: round(v, 4) for k, v in sorted(clock.phases.items())}}

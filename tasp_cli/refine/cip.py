@@ -37,7 +37,11 @@ class StepContext:
     world: World
     lp: LoadedProblem
     settings: RefineSettings
-    planner: PlannerSettings = field(default_factory=PlannerSettings)
+    #: Refinement re-validates its paths at twice the planning resolution (a tenth of
+    #: a degree for the arms here): tests re-check them ten times finer still, and the
+    #: extra factor of five would cost more than planning itself (measured).
+    planner: PlannerSettings = field(default_factory=lambda: PlannerSettings(
+        validate_factor=2))
     #: each movable object's orientation when it last rested (placements keep it upright)
     rest: dict[str, Any] = field(default_factory=dict)
 
@@ -115,10 +119,26 @@ def _touching(ctx: StepContext, skill: Skill, binding: dict[str, str], group: st
     w = ctx.world
     named = sorted({v for v in binding.values() if v in w.object_names()})
     hand = w.hand_links(group)
-    pairs = [(o, link) for o in named for link in hand]
+    supports = sorted({s for o in named if o not in w.attached() for s in _supports(w, o)}
+                      - set(named))
+    pairs = [(o, link) for o in [*named, *supports] for link in hand]
     for held in w.attached():
         pairs += [(held, o) for o in named if o != held]
     return pairs
+
+
+def _supports(w: World, obj: str, gap: float = 0.003) -> list[str]:
+    """What ``obj`` rests on (bodies within ``gap``): a hand grasping it may brush them."""
+    from tasp_cli.world._pb import p
+
+    body = w.body_of(obj)
+    out = []
+    for name in w.object_names():
+        if name == obj or name in w.attached():
+            continue
+        if p.getClosestPoints(body, w.body_of(name), gap, physicsClientId=w.client):
+            out.append(name)
+    return out
 
 
 def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
@@ -134,6 +154,7 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
         return _no_arm_motion(ctx, skill, binding)
     colliders: list[str] = []
     reasons: list[str] = []
+    groups: list[str] = []
     snap = w.snapshot()
     for i, goal in enumerate(goals[: ctx.settings.samples_per_step]):
         out = _try(ctx, skill, binding, goal, (*key, i))
@@ -142,8 +163,10 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
         w.restore(snap)
         reasons.append(out.reason)
         colliders += [c for c in out.colliders if c not in colliders]
+        groups += [g for g in out.detail.get("groups", []) if g not in groups]
     query = tuple(_aabb_of(g) for g in goals[:4])
-    return StepFailure(reason=_summary(reasons), colliders=tuple(colliders), query=query)
+    return StepFailure(reason=_summary(reasons), colliders=tuple(colliders), query=query,
+                       detail={"groups": groups} if groups else {})
 
 
 def _summary(reasons: list[str]) -> str:
@@ -176,7 +199,8 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         hit = sorted({n for c in final.contacts for n in (c.body_a, c.body_b)}
                      - {w.robot_name, *w.attached()})
         return StepFailure(f"no IK solution at the initiation target ({final.status.value})",
-                           tuple(hit))
+                           tuple(hit), detail={"groups": _other_groups(ctx, group,
+                                                                       final.contacts)})
     q_init = final.q
     segments: list[SegmentOut] = []
     q_pre = q_init
@@ -241,6 +265,34 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                           initiation=dict(zip(joints, map(float, q_init), strict=True)),
                           termination=dict(zip(joints, map(float, q_term), strict=True)),
                           changed=changed)
+
+
+def _other_groups(ctx: StepContext, group: str, contacts: Any) -> list[str]:
+    """Other joint groups of the robot in the way (an arm holding the jar): a step that
+    last moved one of them is where a back-jump can help."""
+    w = ctx.world
+    links: dict[str, str] = {}
+    for g in ctx.manifest.robot.groups:
+        if g == group:
+            continue
+        for j in w.group_joints(g):
+            links[j] = g
+    out: list[str] = []
+    child = {j.name: j.child for j in _urdf_joints(ctx)}
+    by_link = {child[j]: g for j, g in links.items() if j in child}
+    for c in contacts:
+        for body, link in ((c.body_a, c.link_a), (c.body_b, c.link_b)):
+            g = by_link.get(link)
+            if body == w.robot_name and g and g not in out:
+                out.append(g)
+    return out
+
+
+def _urdf_joints(ctx: StepContext) -> list[Any]:
+    from tasp_cli.manifest.urdf import read_urdf
+
+    info = read_urdf(ctx.lp.manifest.resolve(ctx.manifest.robot.urdf))
+    return list(info.joints.values())
 
 
 def _rng(ctx: StepContext, key: tuple[Any, ...], what: str) -> np.random.Generator:

@@ -66,3 +66,51 @@ def test_derived_seeds_are_stable_and_valid_for_ompl() -> None:
     assert derive_seed(0, "plan") != derive_seed(1, "plan")
     seeds = [derive_seed(s, "x") for s in range(200)]
     assert all(1 <= s < 2**31 for s in seeds)
+
+
+WORLD = textwrap.dedent("""
+    import hashlib, sys, numpy as np
+    from tasp_cli.manifest.load import load_problem
+    from tasp_cli.motion.bind import plan_joints
+    from tasp_cli.motion.planner import PlannerSettings
+    from tasp_cli.world.scene import World
+    with World.from_problem(load_problem(sys.argv[1])) as w:
+        goal = [-1.0, 0.0, 1.5707963, 0.0, -1.14, 2.25, 0.0, -1.11, 0.0]
+        r = plan_joints(w, ["base", "arm"], goal, seed=9,
+                        settings=PlannerSettings(try_direct=False))
+        print(hashlib.sha256(r.path.tobytes()).hexdigest())
+""")
+WHOLE_BODY_GOAL = [-1.0, 0.0, 1.5707963, 0.0, -1.14, 2.25, 0.0, -1.11, 0.0]
+
+
+def _whole_body(world) -> str:
+    from tasp_cli.motion.bind import plan_joints
+
+    r = plan_joints(world, ["base", "arm"], WHOLE_BODY_GOAL, seed=9,
+                    settings=PlannerSettings(try_direct=False))
+    assert r.solved and r.stats.iterations > 0          # OMPL ran, not a straight line
+    return hashlib.sha256(r.path.tobytes()).hexdigest()
+
+
+def test_a_second_world_does_not_change_results(spot_lp) -> None:
+    from tasp_cli.world.scene import World
+
+    with World.from_problem(spot_lp) as a:
+        first = _whole_body(a)
+        with World.from_problem(spot_lp) as b:
+            _toy(3)
+            assert _whole_body(b) == first
+            b.set_model("d1", "open")                   # b changes; a must not care
+        assert _whole_body(a) == first
+
+
+def test_world_query_is_identical_in_a_fresh_process(spot_lp) -> None:
+    from tasp_cli.world.scene import World
+
+    with World.from_problem(spot_lp) as w:
+        here = _whole_body(w)
+    env = {**os.environ, "PYTHONHASHSEED": "987"}
+    out = subprocess.run([sys.executable, "-c", WORLD, str(spot_lp.path)], env=env,
+                         capture_output=True, text=True, timeout=120, check=True)
+    assert out.stdout.strip() == here
+    assert "nanobind" not in out.stderr and "Random number" not in out.stderr

@@ -152,7 +152,7 @@ def test_start_and_goal_in_collision_are_reported(kernels) -> None:
 def test_ros_map_is_read_and_navigated(tmp_path, kernels) -> None:
     from PIL import Image
 
-    res, w, h = 0.05, 120, 60                       # a 6 x 3 m map, two rooms
+    w, h = 120, 60                       # a 6 x 3 m map, two rooms
     img = np.full((h, w), 254, dtype=np.uint8)      # free (white)
     img[[0, -1], :] = img[:, [0, -1]] = 0           # outer walls (black)
     img[:, 59:61] = 0                               # the dividing wall...

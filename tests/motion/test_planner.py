@@ -64,13 +64,14 @@ def test_time_parameterization_respects_velocity_limits() -> None:
     assert np.isclose(vel.max(axis=1) / np.array([0.5, 0.25])[vel.argmax(axis=1)], 1.0).any()
     # with accelerations: the synchronized trapezoid's time covers both limits
     d, v, a = np.array([1.0, 0.2]), np.array([1.0, 1.0]), np.array([0.5, 0.5])
-    T = segment_duration(d, v, a)
+    total = segment_duration(d, v, a)
     u = max(1.0, math.sqrt(2.0))
-    assert T == pytest.approx(u + 2.0 / u)
-    ta = T - u
-    assert np.all(d / (T - ta) <= v + 1e-12) and np.all(d / ((T - ta) * ta) <= a + 1e-12)
+    assert total == pytest.approx(u + 2.0 / u)
+    ta = total - u
+    assert np.all(d / (total - ta) <= v + 1e-12)
+    assert np.all(d / ((total - ta) * ta) <= a + 1e-12)
     traj = time_parameterize(SPACE, np.array([[0, 0], [0, 0], [1, 0.2]]), v, amax=a)
-    assert traj.time_from_start.tolist() == pytest.approx([0.0, 0.0, T])
+    assert traj.time_from_start.tolist() == pytest.approx([0.0, 0.0, total])
 
 
 def test_wrapping_yaw_turns_the_short_way_and_unwraps_in_trajectories() -> None:
@@ -161,3 +162,17 @@ def test_planners_are_selectable_and_reproducible(planner: str) -> None:
     b = plan_motion(toy(), START, GOAL, seed=11, settings=cfg)
     assert a.solved and a.stats.planner == planner
     assert a.path.tobytes() == b.path.tobytes()
+
+
+def test_importing_the_motion_layer_loads_neither_ompl_nor_pybullet() -> None:
+    import subprocess
+    import sys
+
+    code = ("import sys, tasp_cli.motion as m\n"
+            "from tasp_cli.motion import planner, navigate, bind, occupancy, mapfile\n"
+            "m.PlanStatus, m.JointSpace\n"
+            "print(sorted(k for k in sys.modules if k.split('.')[0] in "
+            "('ompl', 'pybullet', 'scipy')))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, timeout=60)
+    assert out.stdout.strip() == "[]"

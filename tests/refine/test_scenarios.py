@@ -98,30 +98,41 @@ def test_same_seed_same_plan_json_across_processes(spot: PlanReport, tmp_path: P
 
 
 def test_unreachable_goal_object_exits_4_naming_the_skill(tmp_path: Path) -> None:
-    text = (PROBLEMS / "bimanual_peanut_butter.yaml").read_text()
-    text = text.replace("pose: {xyz: [0.6, 0.35, 0.76]}", "pose: {xyz: [2.4, 0.35, 0.76]}")
+    """The board hung 2.4 m up the wall: out of the arm's reach from every base pose."""
+    text = (PROBLEMS / "spot_erase_board.yaml").read_text()
+    text = text.replace("pose: {xyz: [0.8, -1.38, 1.0], rpy: [0.0, 0.0, 1.5708]}",
+                        "pose: {xyz: [0.8, -1.38, 2.4], rpy: [0.0, 0.0, 1.5708]}")
     text = text.replace("../manifests/", f"{PROBLEMS.parent}/manifests/")
-    far = tmp_path / "far.yaml"
-    far.write_text(text)
+    text = text.replace("../robots/", f"{PROBLEMS.parent}/robots/")
+    high = tmp_path / "high.yaml"
+    high.write_text(text)
     with pytest.raises(RefinementError) as exc:
-        plan(far, tmp_path / "out", max_task_plans=1)
-    assert "Spread(k0, b0" in str(exc.value)
-    assert "no IK solution" in str(exc.value)
+        plan(high, tmp_path / "out", max_task_plans=2)
+    msg = str(exc.value)
+    assert "Erase(b1, e1" in msg
+    assert "no IK solution" in msg
+    assert not (tmp_path / "out").exists()
 
 
 def test_second_grasp_head_avoids_the_holding_arm(bimanual: PlanReport) -> None:
-    """The free arm's straight joint-space path to the knife passes through the arm that
-    holds the jar; the planned head motion does not (re-checked in a fresh world)."""
+    """The holding arm is a real obstacle for the free arm: some straight joint-space
+    paths from the free arm's start to a collision-free knife grasp pass through it, and
+    the planned head (whichever grasp it chose) is collision-free in a fresh world."""
+    import numpy as np
+
     from tasp_cli.bundle.reader import read_bundle
     from tasp_cli.manifest.load import load_problem
+    from tasp_cli.motion import envelope as env
     from tasp_cli.refine.verify import _apply, _check_segment
+    from tasp_cli.world.kinematics import ik
     from tasp_cli.world.scene import World
 
     b = read_bundle(bimanual.bundle)
     grasp2 = b.plan.steps[2]
     assert grasp2.skill == "Grasp" and grasp2.args[0] == "k0"
-    holder = b.plan.steps[0].args[1]
-    with World.from_problem(load_problem(PROBLEMS / "bimanual_peanut_butter.yaml")) as w:
+    holder, free = b.plan.steps[0].args[1], grasp2.args[1]
+    lp = load_problem(PROBLEMS / "bimanual_peanut_butter.yaml")
+    with World.from_problem(lp) as w:
         for st in b.plan.steps[:2]:
             for k, seg in enumerate(st.segments):
                 w.set_positions(list(seg.joint_names), seg.points[-1].positions)
@@ -129,12 +140,22 @@ def test_second_grasp_head_avoids_the_holding_arm(bimanual: PlanReport) -> None:
                     if ev.after == k:
                         _apply(w, ev)
         head = grasp2.segments[0]
-        assert head.kind == "head"
         joints = list(head.joint_names)
-        start, end = head.points[0].positions, head.points[-1].positions
-        hit = w.checker.first_collision(joints, start, end, step=0.01)
-        assert hit is not None, "the straight path should hit the holding arm"
-        links = {(c.link_a, c.link_b) for c in hit[1]}
-        assert any(la.startswith(holder) or lb.startswith(holder) for la, lb in links), links
+        start = np.asarray(head.points[0].positions)
         w.set_positions(joints, start)
         assert _check_segment(w, head, frozenset({"k0", *w.attached()}), 0.01) is None
+        m = lp.manifest.model
+        hits = []
+        for g in env.grasp_goals(w, m, m.skills["Grasp"].grasps, {"?obj": "k0", "?hand": free}):
+            with w.checker.grasping("k0", free):
+                r = ik(w, free, g.pos, g.quat, g.tol_xyz, g.tol_rpy, np.random.default_rng(0),
+                       max_restarts=20, ignore=frozenset({"k0", "table"}))
+            w.set_positions(joints, start)
+            if not r.ok:
+                continue
+            hit = w.checker.first_collision(joints, start, r.q, step=0.01)
+            w.set_positions(joints, start)
+            if hit is not None:
+                hits += [c for c in hit[1] if c.link_a.startswith(holder)
+                         or c.link_b.startswith(holder)]
+        assert hits, "no straight path to a knife grasp passes through the holding arm"

@@ -1,0 +1,316 @@
+"""Execution-time adjustment: re-resolve a step's envelope targets against observed
+poses and re-plan its head and tail motions, never the task.
+
+The CIP structure is what makes this possible (DESIGN.md section 1): a step's head
+ends anywhere inside the initiation envelope and its tail starts wherever the skill
+ended, so both are ordinary motion queries that can be asked again. The rule, per
+motion:
+
+- keep the planned motion if it still does its job: the planned initiation is still
+  inside the re-resolved envelope (the same tolerance the planner used), the robot is
+  where the motion starts, and the motion is collision-free in the belief world;
+- otherwise solve IK near the planned configuration and re-plan with the same motion
+  planner the refinement used (``tasp_cli.motion``), straight approaches and retreats
+  included. A navigation step re-plans when the robot is not at its start or its goal
+  moved with the object the next step's base region is relative to.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from tasp_cli.bundle.format import Segment, Step
+from tasp_cli.manifest.model import Skill
+from tasp_cli.motion import envelope as env
+from tasp_cli.motion.bind import bind, navigate_base
+from tasp_cli.motion.planner import PlannerSettings, plan_motion
+from tasp_cli.motion.seeding import derive_seed
+from tasp_cli.simulate.mirror import check_path
+from tasp_cli.world.kinematics import ik, tool_pose
+from tasp_cli.world.scene import World
+from tasp_cli.world.transforms import PoseT, angle_between, as_pose, compose
+
+#: Configurations closer than this (max-norm) are "the same" (rad or m).
+SAME_Q = 1e-4
+
+
+@dataclass
+class Path:
+    """One executable motion: joint names and an (N, dof) array of waypoints."""
+
+    kind: str
+    joints: list[str]
+    points: np.ndarray
+
+    @classmethod
+    def of(cls, seg: Segment) -> Path:
+        return cls(seg.kind, list(seg.joint_names),
+                   np.array([pt.positions for pt in seg.points], dtype=float))
+
+
+@dataclass
+class Goal:
+    """A re-resolved tip (or tool-frame) target."""
+
+    group: str
+    tool: tuple[str, str] | None
+    pose: PoseT
+    tol_xyz: float
+    tol_rpy: float
+
+    def error(self, pose: PoseT) -> tuple[float, float]:
+        return (float(np.linalg.norm(pose[0] - self.pose[0])),
+                angle_between(pose[1], self.pose[1]))
+
+    def holds(self, pose: PoseT, slack: float = 1.0) -> bool:
+        ep, er = self.error(pose)
+        return ep <= self.tol_xyz * slack and (self.tol_rpy >= np.pi or er <= self.tol_rpy * slack)
+
+
+@dataclass
+class Plan:
+    """Adjusted motions for one phase, or why there are none."""
+
+    paths: list[Path]
+    replanned: bool = False
+    failure: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return not self.failure
+
+
+def touching(world: World, named: Sequence[str], group: str | None) -> list[tuple[str, str]]:
+    """Contacts a step may make (as refinement allows them): its hand on the objects it
+    names, and what it holds on them."""
+    objs = [n for n in named if n in world.object_names()]
+    pairs = [(o, link) for o in objs for link in (world.hand_links(group) if group else [])]
+    for held in world.attached():
+        pairs += [(held, o) for o in objs if o != held]
+    return pairs
+
+
+class Adjuster:
+    """Re-plans heads, tails and navigation in the belief world, seeded per step."""
+
+    def __init__(self, belief: World, seed: int, planner: PlannerSettings | None = None):
+        self.w = belief
+        self.seed = seed
+        self.planner = planner or PlannerSettings()
+
+    def _rng(self, *key: object) -> np.random.Generator:
+        return np.random.default_rng(derive_seed(self.seed, "simulate", *key))
+
+    def tool_at(self, goal: Goal, q: np.ndarray) -> PoseT:
+        joints = self.w.group_joints(goal.group)
+        before = self.w.get_positions(joints)
+        self.w.set_positions(joints, q)
+        try:
+            return tool_pose(self.w, goal.group, goal.tool)
+        finally:
+            self.w.set_positions(joints, before)
+
+    def free(self, paths: Sequence[Path], named: frozenset[str]) -> bool:
+        """Are the planned paths collision-free in the belief world?"""
+        snap = self.w.snapshot()
+        try:
+            return all(check_path(self.w, p.joints, p.points, named) is None for p in paths)
+        finally:
+            self.w.restore(snap)
+
+    def _ik(self, goal: Goal, pose: PoseT, seed_q: Any, key: tuple[Any, ...],
+            named: frozenset[str], allow: bool) -> np.ndarray | None:
+        pairs = touching(self.w, sorted(named), goal.group) if allow else []
+        ctx = self.w.checker.allowed(pairs) if pairs else _null()
+        with ctx:
+            r = ik(self.w, goal.group, pose[0], pose[1], goal.tol_xyz, goal.tol_rpy,
+                   self._rng(*key, "ik"), tool=goal.tool, seed=seed_q, max_restarts=10,
+                   ignore=named if allow else frozenset())
+        return np.asarray(r.q) if r.ok and r.q is not None else None
+
+    # ------------------------------------------------------------------ head
+    def head(self, step: Step, skill: Skill, goal: Goal, named: frozenset[str]) -> Plan:
+        joints = self.w.group_joints(goal.group)
+        planned = [Path.of(s) for s in step.segments if s.kind == "head"]
+        q_now = self.w.get_positions(joints)
+        q_init = np.array([step.initiation[j] for j in joints])
+        approach = approach_offset(skill)
+        still_in = goal.holds(self.tool_at(goal, q_init))
+        at_start = bool(planned) and planned[0].joints == joints and \
+            float(np.max(np.abs(planned[0].points[0] - q_now))) < SAME_Q
+        if still_in and at_start and self.free(planned, named):
+            return Plan(planned)
+        key = (step.index, "head")
+        q_goal = q_init if still_in else self._ik(goal, goal.pose, q_init, key, named, True)
+        if q_goal is None:
+            return Plan([], True, "no IK solution reaches the re-resolved initiation target")
+        paths: list[Path] = []
+        q_pre = q_goal
+        pre_pose = goal.pose
+        if approach is not None:
+            pre_pose = env.offset_pose(goal.pose, approach)
+            seed_q = planned[0].points[-1] if len(planned) > 1 else q_goal
+            pre_goal = Goal(goal.group, goal.tool, pre_pose, goal.tol_xyz, goal.tol_rpy)
+            if not (len(planned) > 1 and pre_goal.holds(self.tool_at(goal, seed_q))):
+                seed_q = self._ik(pre_goal, pre_pose, seed_q, (*key, "pre"), named, False)
+                if seed_q is None:
+                    return Plan([], True, "no IK solution at the re-resolved pre-pose")
+            q_pre = np.asarray(seed_q)
+        pairs = touching(self.w, sorted(named), goal.group) if approach is None else []
+        free = self._plan(joints, q_now, q_pre, (*key, "free"), pairs)
+        if not free.ok:
+            return free
+        paths += free.paths
+        if approach is not None:
+            seg = self.cartesian(goal.group, q_pre, pre_pose, goal.pose, goal.tool, "head",
+                                 named, (*key, "approach"))
+            if seg is None:
+                return Plan([], True, "the straight approach to the re-resolved target is "
+                                      "blocked or out of reach")
+            paths.append(seg)
+        return Plan(paths, True)
+
+    def _plan(self, joints: list[str], q0: np.ndarray, q1: np.ndarray, key: tuple[Any, ...],
+              pairs: list[tuple[str, str]], kind: str = "head") -> Plan:
+        if float(np.max(np.abs(q1 - q0))) < SAME_Q:
+            return Plan([Path(kind, joints, np.array([q0, q1]))], True)
+        groups = [g for g in self.w.groups() if self.w.group_joints(g) == joints]
+        b = bind(self.w, groups[0])
+        ctx = self.w.checker.allowed(pairs) if pairs else _null()
+        with ctx:
+            r = plan_motion(b.problem, q0, q1, seed=derive_seed(self.seed, "simulate", *key),
+                            settings=self.planner)
+        self.w.set_positions(joints, q0)
+        if not r.solved:
+            return Plan([], True, f"re-planning the {kind} failed ({r.status.value}): "
+                                  f"{r.message}")
+        return Plan([Path(kind, joints, np.asarray(r.path))], True)
+
+    def cartesian(self, group: str, q0: np.ndarray, pose0: PoseT, pose1: PoseT,
+                  tool: tuple[str, str] | None, kind: str, named: frozenset[str],
+                  key: tuple[Any, ...], step: float = 0.01) -> Path | None:
+        """A straight tool motion from pose0 to pose1, IK seeded waypoint to waypoint so
+        the arm never swings between solutions."""
+        joints = self.w.group_joints(group)
+        dist = float(np.linalg.norm(pose1[0] - pose0[0]))
+        ang = angle_between(pose0[1], pose1[1])
+        n = max(2, int(np.ceil(max(dist / step, ang / 0.05))))
+        q = np.asarray(q0, dtype=float)
+        out = [q]
+        rng = self._rng(*key)
+        pairs = touching(self.w, sorted(named), group)
+        before = self.w.get_positions(joints)
+        ctx = self.w.checker.allowed(pairs) if pairs else _null()
+        with ctx:
+            for k in range(1, n + 1):
+                t = k / n
+                pos = (1 - t) * pose0[0] + t * pose1[0]
+                quat = slerp(pose0[1], pose1[1], t)
+                r = ik(self.w, group, pos, quat, 0.003, 0.03, rng, tool=tool, max_restarts=1,
+                       seed=q, ignore=named)
+                if not r.ok or r.q is None or float(np.max(np.abs(r.q - q))) > 0.35:
+                    self.w.set_positions(joints, before)
+                    return None
+                q = np.asarray(r.q)
+                out.append(q)
+        self.w.set_positions(joints, before)
+        return Path(kind, joints, np.array(out))
+
+    # ------------------------------------------------------------------ tail
+    def tail(self, step: Step, skill: Skill, group: str, named: frozenset[str]) -> Plan:
+        joints = self.w.group_joints(group)
+        planned = [Path.of(s) for s in step.segments if s.kind == "tail"]
+        q_now = self.w.get_positions(joints)
+        if not planned:
+            return Plan([])
+        if planned[0].joints == joints and float(np.max(np.abs(planned[0].points[0] - q_now))
+                                                 ) < SAME_Q and self.free(planned, named):
+            return Plan(planned)
+        key = (step.index, "tail")
+        paths: list[Path] = []
+        q = q_now
+        tail = skill.tail
+        if tail and tail.retreat and tail.retreat.distance > 0:
+            d = np.asarray(tail.retreat.direction, dtype=float)
+            d = d / (np.linalg.norm(d) or 1.0) * tail.retreat.distance
+            tip = self.w.link_pose(self.w.tip_link(group))
+            target = env.offset_pose(tip, tuple(d.tolist()), backwards=False)
+            seg = self.cartesian(group, q, tip, target, None, "tail", named, (*key, "retreat"))
+            if seg is None:
+                return Plan([], True, "the straight retreat is blocked or out of reach")
+            paths.append(seg)
+            q = seg.points[-1]
+        if tail and tail.then:
+            named_q = self.w.named_configuration(tail.then)
+            goal = np.array([named_q.get(j, float(v)) for j, v in zip(joints, q, strict=True)])
+            self.w.set_positions(joints, q)
+            res = self._plan(joints, q, goal, (*key, "then"), [], "tail")
+            self.w.set_positions(joints, q_now)
+            if not res.ok:
+                return res
+            paths += res.paths
+        return Plan(paths, True)
+
+    # ------------------------------------------------------------------ navigation
+    def navigation(self, step: Step, goal: np.ndarray) -> Plan:
+        joints = self.w.group_joints("base")
+        seg = Path.of(step.segments[0])
+        q_now = self.w.get_positions(joints)
+        end = seg.points[-1].copy()
+        end[2] = float(np.angle(np.exp(1j * end[2])))
+        same_goal = float(np.max(np.abs(_wrap(goal - end)))) < SAME_Q
+        at_start = float(np.max(np.abs(_wrap(seg.points[0] - q_now)))) < SAME_Q
+        if same_goal and at_start and self.free([seg], frozenset()):
+            return Plan([seg])
+        r = navigate_base(self.w, goal, seed=derive_seed(self.seed, "simulate", step.index,
+                                                         "nav"), start=q_now)
+        if not r.solved or r.trajectory is None:
+            return Plan([], True, f"re-planning the navigation failed ({r.status.value}): "
+                                  f"{r.message}")
+        return Plan([Path("navigate", joints, np.asarray(r.trajectory.positions))], True)
+
+
+def approach_offset(skill: Skill) -> tuple[float, float, float] | None:
+    """The straight approach of a skill's head (grasp approach first), in the target
+    frame: direction times distance."""
+    a = skill.grasps.approach if skill.grasps is not None and skill.grasps.approach else (
+        skill.head.approach if skill.head is not None else None)
+    if a is None or a.distance <= 0:
+        return None
+    d = np.asarray(a.direction, dtype=float)
+    d = d / (np.linalg.norm(d) or 1.0) * a.distance
+    return (float(d[0]), float(d[1]), float(d[2]))
+
+
+def slerp(q0: np.ndarray, q1: np.ndarray, t: float) -> np.ndarray:
+    q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
+    d = float(np.dot(q0, q1))
+    if d < 0:
+        q1, d = -q1, -d
+    if d > 0.9995:
+        q = q0 + t * (q1 - q0)
+        return q / np.linalg.norm(q)
+    th = np.arccos(d)
+    return (np.sin((1 - t) * th) * q0 + np.sin(t * th) * q1) / np.sin(th)
+
+
+def _wrap(d: np.ndarray) -> np.ndarray:
+    out = np.array(d, dtype=float)
+    out[2] = float(np.angle(np.exp(1j * out[2])))
+    return out
+
+
+def compose_goal(ref: PoseT, rel: PoseT) -> PoseT:
+    return compose(as_pose(*ref), as_pose(*rel))
+
+
+class _null:
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, *exc: object) -> None:
+        return None

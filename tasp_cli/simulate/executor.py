@@ -1,0 +1,172 @@
+"""The Executor protocol: what the plan says, apart from the robot it runs on.
+
+The runner (runner.py) reads a bundle and decides *what* to do: which motion next,
+re-planned or not, which skill with which arguments, what to check. An
+:class:`Executor` is *the robot*: it observes, follows joint trajectories, opens a
+gripper, runs a skill's black box and answers attribute classifiers. ``SimExecutor``
+is the simulated robot; docs/execution.md shows one for a real robot.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+
+from tasp_cli.bundle.format import Step
+from tasp_cli.simulate.adjust import Goal, Path
+from tasp_cli.simulate.context import RunState, SimContext
+from tasp_cli.simulate.observation import Observation, observe
+from tasp_cli.simulate.settings import Perturbation
+from tasp_cli.skills.protocol import Motion, SkillOutcome, Status
+
+
+@dataclass
+class SkillCall:
+    """One skill invocation as the runner resolved it."""
+
+    step: Step
+    skill: str
+    entry: str | None                      # implementation.sim
+    args: dict[str, str]                   # parameter -> object
+    params: dict[str, Any]
+    group: str | None
+    tool: tuple[str, str] | None
+    changes: list[dict[str, Any]]
+    named: frozenset[str]
+    segment: Path | None = None            # the (re-planned) skill/navigate motion
+    goals: list[Goal] = field(default_factory=list)
+
+
+class Executor(Protocol):
+    """A robot that runs plan steps. Poses are (position, quaternion xyzw) pairs."""
+
+    def observe(self) -> Observation:
+        """Joint values, object poses, static-model states and grasps, as perceived."""
+        ...
+
+    def follow(self, path: Path, call: SkillCall) -> Motion:
+        """Execute a joint trajectory (head, tail, navigation); stop and say why if it
+        cannot (a collision, a fault)."""
+        ...
+
+    def open_gripper(self, group: str, call: SkillCall) -> Motion:
+        """Open a hand before a grasp's final approach."""
+        ...
+
+    def run_skill(self, call: SkillCall) -> SkillOutcome:
+        """Run the step's black box to completion."""
+        ...
+
+    def classify(self, predicate: str, entry: str, args: list[str]) -> bool:
+        """Decide an attribute-classifier predicate (dirty(b1)) now."""
+        ...
+
+    def resting(self, obj: str, on: str) -> bool:
+        """Does the object rest on that support (after a placement)?"""
+        ...
+
+    def keyframe(self, label: str) -> None:
+        """Optionally record what the robot sees (pictures); may do nothing."""
+        ...
+
+
+class WorldView:
+    """What a classifier may read: coverage, run memory, models, grasps, skill params."""
+
+    def __init__(self, run: RunState, manifest: Any) -> None:
+        self._run, self._manifest = run, manifest
+        self.state = run.memory
+
+    def coverage(self, surface: str) -> float:
+        return self._run.coverage.fraction(surface)
+
+    def model_of(self, name: str) -> str:
+        return self._run.sim.model_of(name)
+
+    def held(self) -> dict[str, str]:
+        return self._run.sim.held()
+
+    def param(self, predicate: str, name: str, default: Any) -> Any:
+        """``name`` from the params of the skills whose effects mention ``predicate``."""
+        for skill in self._manifest.skills.values():
+            if any(predicate in str(e) for e in skill.effects):
+                if name in skill.implementation.params:
+                    return skill.implementation.params[name]
+        return default
+
+
+class SimExecutor:
+    """The simulated robot: physics truth, mirror checks, belief for IK (context.py)."""
+
+    def __init__(self, run: RunState, perturbation: Perturbation, rng: np.random.Generator,
+                 loaded: dict[str, Callable[..., Any]], files: Callable[[str], Any],
+                 manifest: Any, recorder: Any | None = None) -> None:
+        self.run = run
+        self.pert = perturbation
+        self.rng = rng
+        self.loaded = loaded
+        self.files = files
+        self.manifest = manifest
+        self.recorder = recorder
+        self._obs: Observation | None = None
+
+    def observe(self) -> Observation:
+        self._obs = observe(self.run.sim, self.pert, self.rng)
+        return self._obs
+
+    def context(self, call: SkillCall) -> SimContext:
+        obs = self._obs if self._obs is not None else self.observe()
+        seg = (call.segment.joints, call.segment.points) if call.segment is not None else None
+        return SimContext(self.run, skill=call.skill, args=call.args, params=call.params,
+                          group=call.group, tool=call.tool, changes=call.changes, segment=seg,
+                          rng=self.rng, obs=obs, named=call.named, files=self.files)
+
+    def follow(self, path: Path, call: SkillCall) -> Motion:
+        return self.context(call).move(path.joints, path.points)
+
+    def open_gripper(self, group: str, call: SkillCall) -> Motion:
+        self.context(call).gripper(group, close=False)
+        return Motion(True)
+
+    def run_skill(self, call: SkillCall) -> SkillOutcome:
+        if call.entry is None:
+            return SkillOutcome.failure("the step names no simulated implementation")
+        fn = self.loaded[call.entry]
+        ctx = self.context(call)
+        try:
+            result = fn(ctx)
+        except Exception as exc:  # a black box that crashes is a failed execution
+            return SkillOutcome.failure(f"{call.entry} raised {type(exc).__name__}: {exc}")
+        return as_outcome(result)
+
+    def classify(self, predicate: str, entry: str, args: list[str]) -> bool:
+        return bool(self.loaded[entry](WorldView(self.run, self.manifest), *args))
+
+    def resting(self, obj: str, on: str) -> bool:
+        sim = self.run.sim
+        if obj in sim.holds or sim.speed(obj) > 0.01:
+            return False
+        return bool(sim.contact_points(obj, on, 0.003))
+
+    def keyframe(self, label: str) -> None:
+        if self.recorder is not None:
+            self.recorder.frame(self.run.sim, label)
+
+
+def as_outcome(result: Any) -> SkillOutcome:
+    """A skill's return value as a SkillOutcome (duck-typed: plugins may return their
+    own result objects with ``success``/``ok``, ``message`` and ``info``/``data``)."""
+    if isinstance(result, SkillOutcome):
+        return result
+    if isinstance(result, bool):
+        return SkillOutcome(Status.SUCCESS if result else Status.EXECUTION_FAILURE)
+    ok = getattr(result, "success", getattr(result, "ok", None))
+    if ok is None:
+        return SkillOutcome.failure(f"the skill returned {type(result).__name__}, not an outcome")
+    msg = str(getattr(result, "message", ""))
+    data = getattr(result, "data", None) or getattr(result, "info", None) or {}
+    small = {k: v for k, v in dict(data).items() if isinstance(v, (int, float, str, bool))}
+    return SkillOutcome(Status.SUCCESS if ok else Status.EXECUTION_FAILURE, msg, small)

@@ -1,0 +1,114 @@
+"""Kinematic worlds kept in step with observations, and collision checks of motions.
+
+The runner keeps two planning worlds (``tasp_cli.world.World``) beside the physics:
+
+- the *belief*: the problem as planned (padding included), synced with what the robot
+  observes; execution-time adjustment re-resolves targets and re-plans in it;
+- the *mirror*: the same world without padding, synced with the true state; every
+  executed motion is checked in it the way ``tasp inspect`` checks a bundle (a step may
+  touch only the objects it names and what the robot holds), so a tampered trajectory
+  fails naming what it hits. Bodies only the physics has (an articulated sim model, a
+  released lid) are checked in the physics world instead.
+
+Why reuse the planning world: its allowed-collision matrix (adjacent links, the
+ground under the base, objects on their supports), its blame names and its static
+models are exactly what the plan was checked against.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+
+from tasp_cli.manifest.load import LoadedManifest, LoadedProblem
+from tasp_cli.simulate.observation import Observation
+from tasp_cli.world.scene import World
+from tasp_cli.world.transforms import PoseT
+
+#: Joint-space resolution of the checks (max-norm, rad or m), as tasp inspect uses.
+CHECK_STEP = 0.01
+
+
+def unpadded(lp: LoadedProblem) -> LoadedProblem:
+    """The problem with every padding at zero: real geometry for execution checks."""
+    m = lp.manifest.model
+    robot = m.robot.model_copy(update={"padding": 0.0})
+    manifest = LoadedManifest(m.model_copy(update={"robot": robot}), lp.manifest.doc)
+    objects = {n: o.model_copy(update={"padding": 0.0}) for n, o in lp.model.objects.items()}
+    problem = lp.model.model_copy(update={"objects": objects})
+    return dataclasses.replace(lp, model=problem, manifest=manifest)
+
+
+def _same(a: PoseT, b: PoseT, tol: float = 1e-9) -> bool:
+    return bool(np.allclose(a[0], b[0], atol=tol) and np.allclose(a[1], b[1], atol=tol))
+
+
+def sync(world: World, obs: Observation) -> None:
+    """Make a kinematic world show the observation (joints, poses, models, grasps)."""
+    names = set(world.object_names())
+    attached = world.attached()
+    for obj, group in attached.items():
+        want = obs.held.get(obj)
+        if want is None or want[0] != group or not _same(world.grasp_of(obj), want[1]):
+            world.detach(obj)
+    for obj, state in obs.models.items():
+        if obj in names and world.model_of(obj) != state:
+            world.set_model(obj, state)
+    for obj, pose in obs.poses.items():
+        if obj in names and obj not in world.attached() and not _same(world.object_pose(obj),
+                                                                       pose):
+            world.set_object_pose(obj, pose[0], pose[1])
+    world.set_positions(list(obs.joints), list(obs.joints.values()))
+    for obj, (group, local) in obs.held.items():
+        if obj in names and obj not in world.attached():
+            world.attach(obj, group, local)
+
+
+Hit = tuple[int, list[str]]
+
+
+def check_path(world: World, joints: Sequence[str], path: np.ndarray,
+               allowed: frozenset[str], ignore: frozenset[str] = frozenset(),
+               extra: Callable[[np.ndarray], list[str]] | None = None,
+               step: float = CHECK_STEP) -> Hit | None:
+    """Walk a joint path densely; the first waypoint index whose following piece
+    collides and the names hit, or None. Contacts between the robot side (robot, held
+    objects) and ``allowed`` objects are fine; ``ignore`` objects are not checked here
+    (``extra`` checks them, given each configuration)."""
+    robot_side = {world.robot_name, *world.attached()}
+    pts = np.asarray(path, dtype=float)
+    for i in range(len(pts)):
+        seq = [pts[i]]
+        if i + 1 < len(pts):
+            n = max(1, int(np.ceil(np.max(np.abs(pts[i + 1] - pts[i])) / step)))
+            seq = [pts[i] + (pts[i + 1] - pts[i]) * t for t in np.arange(n) / n]
+        for q in seq:
+            world.set_positions(list(joints), q)
+            hits = [c for c in world.checker.contacts(ignore)
+                    if not ({c.body_a, c.body_b} & allowed
+                            and {c.body_a, c.body_b} <= robot_side | allowed)]
+            names = sorted({n for c in hits for n in (c.body_a, c.body_b)} - robot_side)
+            if hits and not names:
+                names = ["itself"]
+            if extra is not None:
+                names += [n for n in extra(q) if n not in names]
+            if names:
+                return i, names
+    if len(pts):
+        world.set_positions(list(joints), pts[-1])
+    return None
+
+
+def dense(path: np.ndarray, step: float) -> np.ndarray:
+    """The path with intermediate points so no two are more than ``step`` apart."""
+    pts = np.asarray(path, dtype=float)
+    out: list[Any] = []
+    for i in range(len(pts) - 1):
+        n = max(1, int(np.ceil(np.max(np.abs(pts[i + 1] - pts[i])) / step)))
+        out += [pts[i] + (pts[i + 1] - pts[i]) * t for t in np.arange(n) / n]
+    if len(pts):
+        out.append(pts[-1])
+    return np.array(out)

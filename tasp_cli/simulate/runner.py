@@ -1,0 +1,278 @@
+"""Walk a plan step by step on an Executor: head, skill, tail, with the checks between.
+
+For each step the runner observes, re-resolves the step's envelope targets against
+the observed poses (relative to their reference objects, as the plan stored them),
+keeps or re-plans the head (adjust.py), has the executor follow it, checks that the
+robot is in the initiation envelope and that the skill's preconditions hold, runs the
+skill's black box, checks the termination envelope and the effects, and then keeps or
+re-plans the tail. A navigation step's only motion is its path, re-planned when the
+robot is elsewhere or its goal moved with the object the next step works at. The
+first failure stops the run with the step, the skill and the reason.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from tasp_cli.bundle.format import Step
+from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Skill
+from tasp_cli.motion import envelope as env
+from tasp_cli.simulate import checks
+from tasp_cli.simulate.adjust import Adjuster, Goal, Path
+from tasp_cli.simulate.executor import Executor, SkillCall
+from tasp_cli.simulate.mirror import sync
+from tasp_cli.simulate.replay import PlanReplay, reference
+from tasp_cli.simulate.report import RunReport, StepReport
+from tasp_cli.skills.protocol import Status
+from tasp_cli.world.scene import World
+from tasp_cli.world.transforms import PoseT, as_pose, compose, invert, planar, yaw_quat
+
+Progress = Callable[[str], None]
+
+
+class Runner:
+    def __init__(self, steps: list[Step], manifest: Any, executor: Executor, belief: World,
+                 replay: PlanReplay, adjuster: Adjuster, sim_clock: Callable[[], float],
+                 progress: Progress | None = None) -> None:
+        self.steps = steps
+        self.m = manifest
+        self.ex = executor
+        self.belief = belief
+        self.replay = replay
+        self.adjust = adjuster
+        self.clock = sim_clock
+        self.progress = progress or (lambda _msg: None)
+
+    # ------------------------------------------------------------------ plan
+    def run(self, report: RunReport) -> None:
+        for i, step in enumerate(self.steps):
+            t0, s0 = time.perf_counter(), self.clock()
+            rep = StepReport(step.index, step.skill, list(step.args))
+            self.progress(f"step {step.index + 1}/{len(self.steps)}: {step.skill}"
+                          f"({', '.join(step.args)})")
+            self.ex.keyframe(f"step {step.index + 1} before")
+            skill = self.m.skills[step.skill]
+            nxt = self.steps[i + 1] if i + 1 < len(self.steps) else None
+            if skill.navigate is not None:
+                self._navigation(step, nxt, rep)
+            else:
+                self._manipulation(step, skill, rep)
+            self.replay.advance(step)
+            rep.wall_s = time.perf_counter() - t0
+            rep.sim_time_s = self.clock() - s0
+            report.steps.append(rep)
+            self.ex.keyframe(f"step {step.index + 1} after")
+            if not rep.ok:
+                return
+
+    def observe(self) -> Any:
+        obs = self.ex.observe()
+        sync(self.belief, obs)
+        return obs
+
+    # ------------------------------------------------------------------ resolution
+    def call_for(self, step: Step, skill: Skill) -> SkillCall:
+        binding = env.bind(skill, step.args)
+        args = {k[1:]: v for k, v in binding.items()}
+        objects = set(self.belief.object_names())
+        named = frozenset(v for v in binding.values() if v in objects)
+        tips = [t for t in step.targets if t.kind == "tip" and t.relative_to != "initiation"]
+        group = tips[0].group if tips else None
+        changes = resolve_changes(skill, binding, self.m, group)
+        if group is None:
+            group = next((c["group"] for c in changes if c["kind"] == "attach"), None)
+        if group is None:
+            tipped = [g for g, s in self.m.robot.groups.items() if s.tip]
+            group = tipped[0] if len(tipped) == 1 else None
+        tool = tuple(tips[0].tool) if tips and tips[0].tool else None
+        impl = step.implementation
+        return SkillCall(step, step.skill, impl.sim, args, dict(impl.params), group,
+                         tool, changes, named)  # type: ignore[arg-type]
+
+    def goal_of(self, target: Any, group: str) -> Goal:
+        """A target re-resolved: its planned transform from its reference, composed with
+        the reference as observed now."""
+        rel = self.replay.relative(target)
+        ref = reference(self.belief, target.relative_to, target.frame)
+        pose = compose(ref, rel) if target.relative_to != "world" else rel
+        tool = tuple(target.tool) if target.tool else None
+        return Goal(target.group or group, tool, pose, target.tol_xyz,  # type: ignore[arg-type]
+                    target.tol_rpy)
+
+    # ------------------------------------------------------------------ manipulation
+    def _manipulation(self, step: Step, skill: Skill, rep: StepReport) -> None:
+        self.observe()
+        call = self.call_for(step, skill)
+        tips = [t for t in step.targets if t.kind == "tip" and t.relative_to != "initiation"]
+        goal = self.goal_of(tips[0], call.group or "") if tips else None
+        call.goals = [goal] if goal else []
+        if goal is not None:
+            plan = self.adjust.head(step, skill, goal, call.named)
+            if not plan.ok:
+                return _fail(rep, Status.EXECUTION_FAILURE, f"head of step {step.index + 1} "
+                             f"({step.skill}): {plan.failure}")
+            if plan.replanned:
+                rep.replanned.append("head")
+            attach = any(c["kind"] == "attach" for c in call.changes)
+            for k, path in enumerate(plan.paths):
+                if attach and call.group and k == max(0, len(plan.paths) - 1):
+                    self.ex.open_gripper(call.group, call)
+                if not self._follow(path, call, rep):
+                    return None
+        obs = self.observe()
+        why = checks.kinematic_preconditions(call, obs)
+        if not why and goal is not None:
+            err = goal.error(self.adjust.tool_at(goal, self.belief.get_positions(
+                self.belief.group_joints(goal.group))))
+            rep.checks["initiation_error_m"] = round(err[0], 4)
+            if not goal.holds(self.adjust.tool_at(goal, self.belief.get_positions(
+                    self.belief.group_joints(goal.group)))):
+                why = (f"the tool is {err[0] * 100:.1f} cm / {err[1]:.2f} rad from the "
+                       "initiation target")
+        binding = {f"?{k}": v for k, v in call.args.items()}
+        pre, pre_why = checks.check_classifiers(self.ex, self.m, skill.pre, binding)
+        rep.checks["pre"] = pre
+        if why or pre_why:
+            return _fail(rep, Status.PRECONDITION_FAILURE, why or pre_why)
+        init_pose = self._tool_pose(call)
+        segs = [Path.of(s) for s in step.segments if s.kind == "skill"]
+        call.segment = segs[0] if segs else None
+        out = self.ex.run_skill(call)
+        rep.data.update(out.data)
+        if not out.ok:
+            return _fail(rep, out.status, f"{step.skill} failed: {out.message}")
+        obs = self.observe()
+        why = self._termination(step, call, init_pose, rep)
+        contacts = {c["object"]: self.ex.resting(c["object"], c["onto"])
+                    for c in call.changes if c["kind"] == "detach" and c.get("onto")}
+        why = why or checks.effects(call, obs, contacts)
+        post, post_why = checks.check_classifiers(self.ex, self.m, skill.effects, binding)
+        rep.checks["effects"] = post
+        if why or post_why:
+            return _fail(rep, Status.POSTCONDITION_FAILURE, why or post_why)
+        if out.message:
+            rep.reason = out.message
+        if call.group is not None:
+            tail = self.adjust.tail(step, skill, call.group, call.named)
+            if not tail.ok:
+                return _fail(rep, Status.EXECUTION_FAILURE, f"tail of step {step.index + 1} "
+                             f"({step.skill}): {tail.failure}")
+            if tail.replanned:
+                rep.replanned.append("tail")
+            for path in tail.paths:
+                if not self._follow(path, call, rep):
+                    return None
+        return None
+
+    def _tool_pose(self, call: SkillCall) -> PoseT | None:
+        if call.group is None:
+            return None
+        from tasp_cli.world.kinematics import tool_pose
+
+        return tool_pose(self.belief, call.group, call.tool)
+
+    def _termination(self, step: Step, call: SkillCall, init_pose: PoseT | None,
+                     rep: StepReport) -> str:
+        """The termination envelope: where the tool ended relative to where it began."""
+        terms = [t for t in step.targets if t.kind == "tip" and t.relative_to == "initiation"]
+        if not terms or init_pose is None or call.group is None:
+            return ""
+        t = terms[0]
+        want = compose(init_pose, as_pose(t.xyz, _quat(t.rpy)))
+        goal = Goal(call.group, call.tool, want, t.tol_xyz, t.tol_rpy)
+        now = self._tool_pose(call)
+        assert now is not None
+        err = goal.error(now)
+        rep.checks["termination_error_m"] = round(err[0], 4)
+        if not goal.holds(now):
+            return (f"the skill ended {err[0] * 100:.1f} cm / {err[1]:.2f} rad from its "
+                    "termination envelope")
+        return ""
+
+    def _follow(self, path: Path, call: SkillCall, rep: StepReport) -> bool:
+        motion = self.ex.follow(path, call)
+        if not motion.ok:
+            _fail(rep, Status.EXECUTION_FAILURE, f"{path.kind} segment of step "
+                  f"{call.step.index + 1} ({call.skill}) {motion.message}")
+            return False
+        return True
+
+    # ------------------------------------------------------------------ navigation
+    def _navigation(self, step: Step, nxt: Step | None, rep: StepReport) -> None:
+        self.observe()
+        skill = self.m.skills[step.skill]
+        call = self.call_for(step, skill)
+        call.group = None
+        seg = Path.of(step.segments[0])
+        goal = seg.points[-1].copy()
+        goal[2] = float(np.angle(np.exp(1j * goal[2])))
+        region = env.base_region(self.m.skills[nxt.skill]) if nxt is not None else None
+        if region is not None and nxt is not None:
+            obj = env.ref(region.relative_to, env.bind(self.m.skills[nxt.skill], nxt.args))
+            goal = moved_base(goal, self.replay.reference(obj, None),
+                              reference(self.belief, obj, None))
+        plan = self.adjust.navigation(step, goal)
+        if not plan.ok:
+            return _fail(rep, Status.EXECUTION_FAILURE, f"step {step.index + 1} "
+                         f"({step.skill}): {plan.failure}")
+        if plan.replanned:
+            rep.replanned.append("navigate")
+        call.segment = plan.paths[0]
+        out = self.ex.run_skill(call)
+        rep.data.update(out.data)
+        if not out.ok:
+            return _fail(rep, out.status, f"navigate segment of step {step.index + 1} "
+                         f"({step.skill}) {out.message}")
+        obs = self.observe()
+        base = np.array([obs.joints[j] for j in self.belief.group_joints("base")])
+        off = float(np.linalg.norm(base[:2] - goal[:2]))
+        rep.checks["base_error_m"] = round(off, 4)
+        if off > 0.02:
+            return _fail(rep, Status.POSTCONDITION_FAILURE, f"the base stopped {off:.2f} m "
+                         "from its goal")
+        return None
+
+
+def moved_base(goal: np.ndarray, ref_plan: PoseT, ref_now: PoseT) -> np.ndarray:
+    """A planar base goal carried along with its reference object's displacement."""
+    pose = (np.array([goal[0], goal[1], 0.0]), yaw_quat(float(goal[2])))
+    moved = compose(ref_now, compose(invert(ref_plan), pose))
+    x, y, yaw = planar(moved)
+    return np.array([x, y, yaw])
+
+
+def resolve_changes(skill: Skill, binding: dict[str, str], manifest: Any,
+                    group: str | None) -> list[dict[str, Any]]:
+    """The skill's nominal effects with its parameters bound."""
+    out: list[dict[str, Any]] = []
+    for ch in (skill.envelope.changes if skill.envelope else []):
+        if isinstance(ch, ModelChange):
+            out.append({"kind": "model", "object": env.ref(ch.model, binding),
+                        "from": ch.from_, "to": ch.to})
+        elif isinstance(ch, AttachChange):
+            g = env.tip_group(manifest, ch.group, binding) if ch.group else group
+            out.append({"kind": "attach", "object": env.ref(ch.attach, binding), "group": g})
+        elif isinstance(ch, DetachChange):
+            out.append({"kind": "detach", "object": env.ref(ch.detach, binding),
+                        "onto": env.ref(ch.onto, binding) if ch.onto else None})
+        else:
+            to = ch.to
+            out.append({"kind": "release", "part": ch.release, "object": env.ref(ch.of, binding),
+                        "to": {"relative_to": env.ref(to.relative_to, binding)
+                               if to.relative_to != "world" else "world",
+                               "xyz": list(to.xyz), "rpy": list(to.rpy)}})
+    return out
+
+
+def _quat(rpy: Any) -> np.ndarray:
+    from tasp_cli.world.transforms import rpy_to_quat
+
+    return rpy_to_quat(rpy)
+
+
+def _fail(rep: StepReport, status: Status, reason: str) -> None:
+    rep.status, rep.reason = status, reason

@@ -1,0 +1,152 @@
+"""Whole-body tip control: the arm reaches, the base follows when the arm cannot.
+
+Why: door skills move the tip along arcs longer than an arm's reach (a 0.9 m door leaf
+swings its handle through 1.3 m), so a routine that pushes or carries a door must move
+the base too, as a mobile manipulator's vendor controller does. :class:`TipServo` is a
+weighted damped-least-squares IK over base and arm joints (the base weighs little, so
+it moves only as much as the arm needs), solved in the belief world and executed in
+the physics world with stiff motors while physics steps, so the door is pushed with
+the robot's real velocity. Every move is checked against the fixed world first.
+
+:class:`RobotDoorEnv` is the ``DoorEnvLike`` of ``tasp_cli.skills.learned_policy``
+driving this whole robot: a planar tip-velocity command becomes a servo target.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from tasp_cli.skills.protocol import Motion, Pose
+from tasp_cli.world._pb import p
+from tasp_cli.world.transforms import (
+    as_pose,
+    compose,
+    invert,
+    quat_conj,
+    quat_mul,
+    quat_to_matrix,
+    rotation_vector,
+)
+
+if TYPE_CHECKING:
+    from tasp_cli.simulate.context import SimContext
+
+#: DLS weight of the base joints relative to the arm's (small: the arm moves first).
+BASE_WEIGHT = 0.08
+
+
+class TipServo:
+    """Whole-body tip targets for one arm group (base included when it is planar)."""
+
+    def __init__(self, ctx: SimContext, group: str) -> None:
+        self.ctx = ctx
+        sim = ctx.sim
+        self.group = group
+        base = sim.group_joints("base") if sim.rb.planar else []
+        self.joints = base + sim.group_joints(group)
+        self.weights = np.array([BASE_WEIGHT] * len(base) + [1.0] * (len(self.joints)
+                                                                    - len(base)))
+        self.tip = sim.rb.link(sim.tip_link(group))
+        self.belief = ctx.run.belief
+        self.cols = [sim.rb.movable_names.index(j) for j in self.joints]
+        lo, hi = self.belief.joint_limits(self.joints)
+        self.lo, self.hi = lo, hi
+        self.wrap = (hi - lo) >= 2 * np.pi - 1e-9
+
+    def tip_pose(self) -> Pose:
+        return self.ctx.sim.link_pose(self.ctx.sim.tip_link(self.group))
+
+    def solve(self, pos: np.ndarray, quat: np.ndarray | None, *, iters: int = 40,
+              tol: float = 1e-3) -> tuple[np.ndarray, float]:
+        """Joint values near the current ones putting the tip at the target (position
+        only when ``quat`` is None); also the remaining position error."""
+        w = self.belief
+        cid, robot = w.client, w.robot
+        names = self.ctx.sim.rb.movable_names
+        full = self.ctx.sim.get_positions(names)
+        w.set_positions(names, full)
+        q = full[self.cols].copy()
+        err_p = np.inf
+        for _ in range(iters):
+            w.set_positions(self.joints, q)
+            ls = p.getLinkState(robot, self.tip, computeForwardKinematics=1, physicsClientId=cid)
+            e_p = np.asarray(pos) - np.asarray(ls[4])
+            err_p = float(np.linalg.norm(e_p))
+            rows = [e_p]
+            if quat is not None:
+                rows.append(0.5 * rotation_vector(quat_mul(quat, quat_conj(np.asarray(ls[5])))))
+            err = np.concatenate(rows)
+            if err_p < tol and (quat is None or float(np.linalg.norm(err[3:])) < 5 * tol):
+                break
+            full[self.cols] = q
+            local = (quat_to_matrix(ls[1]).T @ (np.asarray(ls[4]) - np.asarray(ls[0]))).tolist()
+            zeros = [0.0] * len(full)
+            jl, ja = p.calculateJacobian(robot, self.tip, local, full.tolist(), zeros, zeros,
+                                         physicsClientId=cid)
+            jac = np.asarray(jl)[:, self.cols]
+            if quat is not None:
+                jac = np.vstack([jac, 0.5 * np.asarray(ja)[:, self.cols]])
+            wj = jac * self.weights
+            dq = self.weights * (jac.T @ np.linalg.solve(wj @ jac.T + 1e-4 * np.eye(len(err)),
+                                                        err))
+            step = float(np.max(np.abs(dq)))
+            if step > 0.2:
+                dq *= 0.2 / step
+            q = q + dq
+            q = np.where(self.wrap, (q + np.pi) % (2 * np.pi) - np.pi, np.clip(q, self.lo, self.hi))
+        w.set_positions(self.joints, full[self.cols])
+        return q, err_p
+
+    def goto(self, pos: np.ndarray, quat: np.ndarray | None, duration: float,
+             tol: float = 0.01) -> Motion:
+        """Servo the tip to a target over ``duration`` s (physics stepping)."""
+        q, err = self.solve(pos, quat)
+        if err > tol:
+            return Motion(False, f"the tip cannot reach the target ({err:.3f} m short)")
+        return self.ctx.drive(self.joints, q, duration)
+
+
+class RobotDoorEnv:
+    """``DoorEnvLike`` over the whole robot: planar tip velocities in the hinge frame."""
+
+    def __init__(self, ctx: SimContext, door: str, group: str) -> None:
+        from tasp_cli.skills.door_sim import DoorEnv, DoorSpec
+
+        self.ctx = ctx
+        self.door = door
+        spec = DoorSpec.from_problem(ctx.sim.problem, door)
+        with DoorEnv(spec) as probe:
+            self.geometry: Any = probe.geometry
+        self.hinge = ctx.sim.object_pose(door)
+        self.servo = TipServo(ctx, group)
+        tip = self.servo.tip_pose()
+        self.z = float(tip[0][2])
+        self._target = self.tip_position()
+        self._v = np.zeros(2)
+        self.failure = ""
+
+    def _to_hinge(self, xyz: np.ndarray) -> np.ndarray:
+        return compose(invert(self.hinge), as_pose(xyz))[0]
+
+    def door_state(self) -> tuple[float, float]:
+        return self.ctx.sim.joint_state(self.door)
+
+    def tip_position(self) -> np.ndarray:
+        return self._to_hinge(self.servo.tip_pose()[0])[:2]
+
+    def set_tip_velocity(self, v: np.ndarray) -> None:
+        self._v = np.asarray(v, dtype=float)[:2]
+
+    def step(self, dt: float) -> None:
+        if self.failure:
+            self.ctx.step(max(1, round(dt * 240)))
+            return
+        self._target = self._target + self._v * dt
+        local = np.array([self._target[0], self._target[1], self.z - self.hinge[0][2]])
+        world = compose(self.hinge, as_pose(local))[0]
+        m = self.servo.goto(world, None, dt, tol=0.03)
+        if not m.ok:
+            self.failure = m.message
+            self.ctx.step(max(1, round(dt * 240)))

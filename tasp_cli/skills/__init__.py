@@ -1,0 +1,1 @@
+"""Simulated implementations of the skill classes (the ``sim:`` entry points of manifests)."""

@@ -1,0 +1,1 @@
+"""Scripts that produce the shipped learned skills' weights (run once, results committed)."""

@@ -49,10 +49,12 @@ class SimContext:
                  params: dict[str, Any], group: str | None, tool: tuple[str, str] | None,
                  changes: list[dict[str, Any]], segment: tuple[list[str], np.ndarray] | None,
                  rng: np.random.Generator, obs: Observation, named: frozenset[str],
-                 files: Any) -> None:
+                 files: Any, termination: Pose | None = None,
+                 trajectory: str | None = None) -> None:
         self.run = run
         self.skill, self.args, self.params = skill, args, params
         self.group, self.tool, self.changes, self.segment = group, tool, changes, segment
+        self.termination, self.trajectory = termination, trajectory
         self.rng = rng
         self.state = run.memory
         self.obs = obs
@@ -212,6 +214,21 @@ class SimContext:
             return self.sim.frame_pose(name, frame)
         f = self.sim.frames(name)[frame]
         return compose(self.object_pose(name), pose_from(f.xyz, f.rpy))
+
+    def extent(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        from tasp_cli.simulate.coverage import shape_corners, shapes_of
+
+        spec = self.sim.problem.model.objects[name]
+        o = self.sim.objects[name]
+        shapes = spec.models[o.model].shapes if spec.models and o.model else shapes_of(spec)
+        pts = np.vstack([shape_corners(sh) for sh in shapes])
+        return pts.min(axis=0), pts.max(axis=0)
+
+    def grip(self, group: str, name: str, reach: float = 0.05) -> bool:
+        return self.sim.grip(group, name, reach)
+
+    def ungrip(self, group: str) -> None:
+        self.sim.ungrip(group)
 
     def hand_contacts(self, group: str, name: str) -> int:
         from tasp_cli.world._pb import p

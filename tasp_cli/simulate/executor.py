@@ -23,6 +23,10 @@ from tasp_cli.simulate.settings import Perturbation
 from tasp_cli.skills.protocol import Motion, SkillOutcome, Status
 
 
+#: Contact model of a force-controlled tool on its surface: N/m per contact point, N s/m.
+PAD_STIFFNESS, PAD_DAMPING = 1000.0, 40.0
+
+
 @dataclass
 class SkillCall:
     """One skill invocation as the runner resolved it."""
@@ -38,6 +42,8 @@ class SkillCall:
     named: frozenset[str]
     segment: Path | None = None            # the (re-planned) skill/navigate motion
     goals: list[Goal] = field(default_factory=list)
+    termination: Any = None                # where the envelope says the tool ends
+    trajectory: str | None = None          # the manifest's implementation.trajectory
 
 
 class Executor(Protocol):
@@ -122,7 +128,8 @@ class SimExecutor:
         seg = (call.segment.joints, call.segment.points) if call.segment is not None else None
         return SimContext(self.run, skill=call.skill, args=call.args, params=call.params,
                           group=call.group, tool=call.tool, changes=call.changes, segment=seg,
-                          rng=self.rng, obs=obs, named=call.named, files=self.files)
+                          rng=self.rng, obs=obs, named=call.named, files=self.files,
+                          termination=call.termination, trajectory=call.trajectory)
 
     def follow(self, path: Path, call: SkillCall) -> Motion:
         return self.context(call).move(path.joints, path.points)
@@ -135,6 +142,11 @@ class SimExecutor:
         if call.entry is None:
             return SkillOutcome.failure("the step names no simulated implementation")
         fn = self.loaded[call.entry]
+        if call.step.implementation.class_ == "force_control":
+            # a force-controlled tool meets its surface through a compliant pad (felt)
+            for name in call.named:
+                if name not in self.run.sim.holds and name in self.run.sim.objects:
+                    self.run.sim.set_compliance(name, PAD_STIFFNESS, PAD_DAMPING)
         ctx = self.context(call)
         try:
             result = fn(ctx)

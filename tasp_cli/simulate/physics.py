@@ -124,10 +124,12 @@ class PhysicsWorld:
         self.builder = DynamicBuilder(cid, lp.resolve)
         self.objects: dict[str, SimObject] = {}
         self.holds: dict[str, Hold] = {}
+        self.grips: dict[str, tuple[int, int]] = {}
         self.parts: dict[str, int] = {}
         self._park = 0
         for name in lp.model.objects:
             self._create(name)
+        self._unframe_articulations()
         for obj, held in start.holding.items():
             g = held.grasp
             tip_pose = self.link_pose(self.tip_link(held.group))
@@ -179,6 +181,19 @@ class PhysicsWorld:
         obj.pose, obj.anchor = pose, anchor
         self.objects[name] = obj
         return obj
+
+    def _unframe_articulations(self) -> None:
+        """A sim model turns inside fixed geometry by design (a door's hinge sits on the
+        wall's centre line): its joint limits bound it, not collisions with the frame."""
+        cid = self.client
+        fixed = [o for o in self.objects.values() if o.mode == "static"]
+        for o in self.objects.values():
+            if o.mode != "articulated":
+                continue
+            for link in range(-1, p.getNumJoints(o.body, physicsClientId=cid)):
+                for f in fixed:
+                    for k in range(-1, p.getNumJoints(f.body, physicsClientId=cid)):
+                        p.setCollisionFilterPair(o.body, f.body, link, k, 0, physicsClientId=cid)
 
     def _park_body(self, body: int) -> None:
         self._park += 1
@@ -441,6 +456,30 @@ class PhysicsWorld:
         if name in self.objects:
             self.objects[name].mode = "free"
 
+    def grip(self, group: str, name: str, reach: float) -> bool:
+        """Weld the tip to the nearest link of ``name`` within ``reach`` (a handle)."""
+        body = self.body_of(name)
+        hand = self.hand_links(group)
+        near = [c for link in hand for c in p.getClosestPoints(
+            self.robot, body, reach, linkIndexA=link, physicsClientId=self.client)]
+        if not near:
+            return False
+        link = min(near, key=lambda c: c[8])[4]
+        tip = self.rb.link(self.tip_link(group))
+        c = fixed_constraint(self.client, self.robot, tip, body, link, GRASP_FORCE)
+        self.grips[group] = (c, body)
+        for h in hand:
+            for k in range(-1, p.getNumJoints(body, physicsClientId=self.client)):
+                p.setCollisionFilterPair(self.robot, body, h, k, 0, physicsClientId=self.client)
+        return True
+
+    def ungrip(self, group: str) -> None:
+        c, body = self.grips.pop(group)
+        p.removeConstraint(c, physicsClientId=self.client)
+        for h in self.hand_links(group):
+            for k in range(-1, p.getNumJoints(body, physicsClientId=self.client)):
+                p.setCollisionFilterPair(self.robot, body, h, k, 1, physicsClientId=self.client)
+
     def held(self) -> dict[str, str]:
         return {n: h.group for n, h in self.holds.items()}
 
@@ -505,6 +544,13 @@ class PhysicsWorld:
 
     def normal_force(self, a: str, b: str) -> float:
         return float(sum(c[9] for c in self.contact_points(a, b)))
+
+    def set_compliance(self, name: str, stiffness: float, damping: float) -> None:
+        """Model contacts with this body as a spring-damper (a felt pad, a sponge)."""
+        body = self.body_of(name)
+        for link in range(-1, p.getNumJoints(body, physicsClientId=self.client)):
+            p.changeDynamics(body, link, contactStiffness=stiffness, contactDamping=damping,
+                             physicsClientId=self.client)
 
     def sim_only(self) -> dict[str, int]:
         """Bodies that only the physics world has (sim models, released parts): the

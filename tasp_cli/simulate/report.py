@@ -53,6 +53,7 @@ class RunReport:
     steps: list[StepReport] = field(default_factory=list)
     goal: dict[str, bool] = field(default_factory=dict)
     untrusted: list[str] = field(default_factory=list)
+    displaced: dict[str, list[float]] = field(default_factory=dict)
     records: list[str] = field(default_factory=list)
     wall_s: float = 0.0
 
@@ -90,7 +91,7 @@ class RunReport:
                 "seed": self.seed, "perturb": self.perturb, "message": self.summary(),
                 "failed_step": f.index if f is not None else None,
                 "goal": self.goal, "steps": [s.to_json() for s in self.steps],
-                "untrusted_code_run": self.untrusted, "records": self.records,
+                "untrusted_code_run": self.untrusted, "displaced": self.displaced, "records": self.records,
                 "wall_s": round(self.wall_s, 3)}
 
 

@@ -139,6 +139,8 @@ class Runner:
         if why or pre_why:
             return _fail(rep, Status.PRECONDITION_FAILURE, why or pre_why)
         init_pose = self._tool_pose(call)
+        call.termination = self._termination_pose(step, init_pose)
+        call.trajectory = skill.implementation.trajectory
         segs = [Path.of(s) for s in step.segments if s.kind == "skill"]
         call.segment = segs[0] if segs else None
         out = self.ex.run_skill(call)
@@ -174,6 +176,12 @@ class Runner:
         from tasp_cli.world.kinematics import tool_pose
 
         return tool_pose(self.belief, call.group, call.tool)
+
+    def _termination_pose(self, step: Step, init_pose: PoseT | None) -> PoseT | None:
+        terms = [t for t in step.targets if t.kind == "tip" and t.relative_to == "initiation"]
+        if not terms or init_pose is None:
+            return None
+        return compose(init_pose, as_pose(terms[0].xyz, _quat(terms[0].rpy)))
 
     def _termination(self, step: Step, call: SkillCall, init_pose: PoseT | None,
                      rep: StepReport) -> str:

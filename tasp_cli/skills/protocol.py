@@ -93,8 +93,10 @@ class SkillContext(Protocol):
     uses), ``tool`` ((held object, frame) or None), ``changes`` (the skill's nominal
     effects, resolved: dicts with ``kind`` attach/detach/model/release and their
     objects), ``segment`` (the planned motion of the skill segment, possibly re-planned:
-    joint names and an (N, dof) array), ``rng`` and ``state`` (per-run memory shared
-    with classifiers)."""
+    joint names and an (N, dof) array), ``termination`` (where the envelope says the
+    tool ends, resolved from where it started; None if it says nothing),
+    ``trajectory`` (the manifest's ``implementation.trajectory`` file, if any), ``rng``
+    and ``state`` (per-run memory shared with classifiers)."""
 
     skill: str
     args: dict[str, str]
@@ -103,6 +105,8 @@ class SkillContext(Protocol):
     tool: tuple[str, str] | None
     changes: list[dict[str, Any]]
     segment: tuple[list[str], NDArray[np.float64]] | None
+    termination: Pose | None
+    trajectory: str | None
     rng: np.random.Generator
     state: dict[str, Any]
 
@@ -139,6 +143,14 @@ class SkillContext(Protocol):
         """Where the robot perceives the object (observation noise included)."""
         ...
     def frame_pose(self, name: str, frame: str) -> Pose: ...
+    def extent(self, name: str) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The object's bounding box in its own frame (lower, upper corners)."""
+        ...
+    def grip(self, group: str, name: str, reach: float = 0.05) -> bool:
+        """Close the hand on a part of an object within ``reach`` of the tip (a door's
+        handle) and hold it rigidly; False if there is nothing to hold."""
+        ...
+    def ungrip(self, group: str) -> None: ...
     def hand_contacts(self, group: str, name: str) -> int:
         """How many distinct hand links touch the object."""
         ...

@@ -1,0 +1,141 @@
+"""``tasp simulate`` as one library call: read the bundle, vet its code, run it.
+
+Order matters for safety: the bundle is read and verified (hashes, safe paths) and
+every ``module:callable`` it names is vetted against the trust rule
+(``tasp_cli.skills.registry``) before anything is imported, so a corrupt bundle or
+untrusted code is an exit-2 error that runs nothing.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import time
+from collections.abc import Callable
+from pathlib import PurePosixPath
+from typing import Any
+
+import numpy as np
+
+from tasp_cli.bundle.reader import Bundle, read_bundle
+from tasp_cli.errors import Diagnostic, InputError, Location
+from tasp_cli.motion.seeding import derive_seed
+from tasp_cli.simulate.report import RunReport
+from tasp_cli.simulate.settings import SimulateRequest
+from tasp_cli.skills import registry
+
+Progress = Callable[[str], None]
+
+
+def _err(b: Bundle, rel: str, code: str, msg: str) -> InputError:
+    return InputError([Diagnostic(Location(str(b.root / rel)), code, msg)])
+
+
+def load_inputs(b: Bundle) -> Any:
+    """The problem (and its manifest) from the bundle's own copy of the inputs."""
+    from tasp_cli.manifest.load import load_problem
+
+    rel = next((i.path for i in b.info.inputs if i.role == "problem"), None)
+    if rel is None:
+        raise _err(b, "bundle.json", "bundle-incomplete", "bundle.json lists no problem input")
+    lp = load_problem(b.path(rel))
+    skills = lp.manifest.model.skills
+    for st in b.plan.steps:
+        if st.skill not in skills:
+            raise _err(b, "plan.json", "bundle-corrupt", f"step {st.index + 1} runs skill "
+                       f"'{st.skill}', which the bundle's manifest does not define")
+        if not st.segments:
+            raise _err(b, "plan.json", "bundle-incomplete", f"step {st.index + 1} "
+                       f"({st.skill}) has no segments")
+        for seg in st.segments:
+            if any(len(pt.positions) != len(seg.joint_names) for pt in seg.points):
+                raise _err(b, "plan.json", "bundle-corrupt", f"step {st.index + 1} "
+                           f"({st.skill}): a {seg.kind} waypoint does not match its joints")
+    return lp
+
+
+def code_refs(b: Bundle, lp: Any) -> list[registry.CodeRef]:
+    """Every module:callable the run may import, with where the bundle names it."""
+    m = lp.manifest.model
+    refs: list[registry.CodeRef] = []
+    where_plan = str(b.root / "plan.json")
+    for st in b.plan.steps:
+        if st.implementation.sim is None:
+            raise _err(b, "plan.json", "bundle-incomplete", f"step {st.index + 1} "
+                       f"({st.skill}) names no simulated implementation (implementation.sim)")
+        refs.append(registry.CodeRef(st.implementation.sim,
+                                     f"{where_plan} (step {st.index + 1}, {st.skill})"))
+    for name, spec in m.predicates.items():
+        pred = m.predicate(name)
+        if pred is not None and pred.kind == "classifier" and pred.classifier:
+            refs.append(registry.CodeRef(pred.classifier,
+                                         f"{lp.manifest.path} (predicate {name})"))
+    seen: dict[str, registry.CodeRef] = {}
+    for r in refs:
+        seen.setdefault(r.target, r)
+    return list(seen.values())
+
+
+def simulate(req: SimulateRequest, progress: Progress | None = None) -> RunReport:
+    """Run a bundle in simulation; the report says how every step went."""
+    t0 = time.perf_counter()
+    b = read_bundle(req.bundle, verify=req.verify)
+    lp = load_inputs(b)
+    refs = code_refs(b, lp)
+    untrusted = registry.check_trust(refs, trust=req.trust)
+    if untrusted and progress:
+        for r in untrusted:
+            progress(f"warning: running untrusted code {r.target} ({r.where}) [--trust]")
+    loaded = {r.target: registry.load(r.target, r.where) for r in refs}
+    report = RunReport(problem=b.plan.problem, bundle=str(req.bundle), seed=req.seed,
+                       perturb=req.perturbation.sigma,
+                       untrusted=[r.target for r in untrusted])
+    with contextlib.ExitStack() as stack:
+        _execute(b, lp, req, loaded, report, stack, progress)
+    report.wall_s = time.perf_counter() - t0
+    return report
+
+
+def _execute(b: Bundle, lp: Any, req: SimulateRequest, loaded: dict[str, Any],
+             report: RunReport, stack: contextlib.ExitStack, progress: Progress | None) -> None:
+    from tasp_cli.simulate.adjust import Adjuster
+    from tasp_cli.simulate.checks import check_classifiers
+    from tasp_cli.simulate.context import RunState
+    from tasp_cli.simulate.executor import SimExecutor
+    from tasp_cli.simulate.mirror import unpadded
+    from tasp_cli.simulate.observation import displace
+    from tasp_cli.simulate.physics import PhysicsWorld
+    from tasp_cli.simulate.replay import PlanReplay
+    from tasp_cli.simulate.runner import Runner
+    from tasp_cli.world.scene import World
+
+    sim = stack.enter_context(PhysicsWorld(lp))
+    mirror = stack.enter_context(World.from_problem(unpadded(lp)))
+    belief = stack.enter_context(World.from_problem(lp))
+    replay = PlanReplay(lp)
+    stack.callback(replay.close)
+    moved = displace(sim, req.perturbation,
+                     np.random.default_rng(derive_seed(req.seed, "displace")))
+    report.displaced = moved
+    run = RunState(sim, mirror, belief)
+    recorder = None
+    if req.record is not None:
+        from tasp_cli.simulate.record import Recorder
+
+        recorder = Recorder(req.record, req.record_size)
+    manifest_dir = PurePosixPath(next(i.path for i in b.info.inputs
+                                      if i.role == "manifest")).parent
+
+    def files(rel: str) -> Any:
+        return b.path(str(manifest_dir / rel))
+
+    executor = SimExecutor(run, req.perturbation,
+                           np.random.default_rng(derive_seed(req.seed, "observe")), loaded,
+                           files, lp.manifest.model, recorder)
+    runner = Runner(b.plan.steps, lp.manifest.model, executor, belief, replay,
+                    Adjuster(belief, req.seed), lambda: run.sim_time, progress)
+    runner.run(report)
+    if report.failed is None:
+        goal, _ = check_classifiers(executor, lp.manifest.model, lp.model.goal, {})
+        report.goal.update(goal)
+    if recorder is not None:
+        report.records = recorder.write()

@@ -1,0 +1,80 @@
+"""The ``builtin`` skill class: a vendor's routine, called as an opaque callable.
+
+:func:`open_door` is what an integrator writes around a vendor's built-in behaviour:
+build the routine, hand it the robot, report its outcome. The routine itself
+(:class:`VendorDoorOpener`) stands in for closed code; the planner knows only its
+envelope. It does what mobile manipulators' door routines do: close the hand on the
+handle, swing the door along its arc with the whole body following (the arm reaches,
+the base walks through the doorway as the handle moves away), let go when the door
+is open, and report. The door moves only because the hand pulls and pushes it: its
+joint is simulated, never set.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from tasp_cli.skills.protocol import SkillContext, SkillOutcome
+from tasp_cli.world.transforms import as_pose, compose, invert, yaw_quat
+
+
+@dataclass(frozen=True)
+class VendorDoorOpener:
+    """Open a hinged door by its handle. ``speed`` is the door's angular speed (rad/s)
+    the routine aims for; ``tol`` how close to the open state counts as open (rad)."""
+
+    door: str
+    speed: float = 0.4
+    tol: float = 0.03
+    increment: float = 0.02
+
+    def run(self, robot: Any) -> SkillOutcome:
+        env = robot.door_env(self.door)
+        g = env.geometry
+        theta, _ = env.door_state()
+        if not robot.grip(robot.group, self.door):
+            return SkillOutcome.failure(f"the hand is not at a handle of {self.door}")
+        servo = robot.servo()
+        hinge = robot.object_pose(self.door)
+        start = servo.tip_pose()
+        theta0 = theta
+        total = g.open - theta0
+        n = max(1, math.ceil(abs(total) / self.increment))
+        for k in range(1, n + 1):
+            turn = total * k / n
+            target = _swing(start, hinge, turn)
+            m = servo.goto(target[0], target[1], self.increment / self.speed, tol=0.02)
+            if not m.ok:
+                robot.ungrip(robot.group)
+                now, _ = env.door_state()
+                return SkillOutcome.failure(f"the routine stopped at door angle {now:.2f}: "
+                                            f"{m.message}", door_angle=round(now, 3))
+        robot.ungrip(robot.group)
+        robot.step(48)
+        theta, _ = env.door_state()
+        data = {"door_angle": round(theta, 3)}
+        if abs(theta - g.open) > self.tol:
+            return SkillOutcome.failure(f"{self.door} stopped at {theta:.2f} rad, open is "
+                                        f"{g.open:.2f}", **data)
+        return SkillOutcome.success(f"{self.door} opened to {theta:.2f} rad", **data)
+
+
+def _swing(pose: Any, hinge: Any, angle: float) -> Any:
+    """A pose turned by ``angle`` about the hinge's vertical axis."""
+    turn = (np.zeros(3), yaw_quat(angle))
+    about = as_pose(hinge[0])
+    return compose(compose(about, turn), compose(invert(about), pose))
+
+
+def open_door(ctx: SkillContext) -> SkillOutcome:
+    """The manifest's ``sim:`` entry point for OpenDoor: run the vendor routine."""
+    door = ctx.args.get("door")
+    if door is None:
+        return SkillOutcome.failure("OpenDoor needs a 'door' argument")
+    routine = VendorDoorOpener(door, **{k: float(v) for k, v in ctx.params.items()
+                                        if k in ("speed", "tol")})
+    return routine.run(ctx)

@@ -22,41 +22,38 @@ from tasp_cli.manifest.problem import Problem
 from tasp_cli.manifest.yamlio import Document, load
 
 
+class _FromFile:
+    """Paths in a document are relative to the file that names them."""
+
+    doc: Document
+
+    @property
+    def path(self) -> Path:
+        return self.doc.path
+
+    @property
+    def base_dir(self) -> Path:
+        return self.doc.path.parent
+
+    def resolve(self, rel: str) -> Path:
+        return (self.base_dir / rel).resolve()
+
+
 @dataclass
-class LoadedManifest:
+class LoadedManifest(_FromFile):
     """A validated manifest with its source document (for locations) and folder."""
 
     model: Manifest
     doc: Document
 
-    @property
-    def path(self) -> Path:
-        return self.doc.path
-
-    @property
-    def base_dir(self) -> Path:
-        return self.doc.path.parent
-
-    def resolve(self, rel: str) -> Path:
-        return (self.base_dir / rel).resolve()
-
 
 @dataclass
-class LoadedProblem:
+class LoadedProblem(_FromFile):
+    """A validated problem, its source document, and the manifest it names."""
+
     model: Problem
     doc: Document
     manifest: LoadedManifest
-
-    @property
-    def path(self) -> Path:
-        return self.doc.path
-
-    @property
-    def base_dir(self) -> Path:
-        return self.doc.path.parent
-
-    def resolve(self, rel: str) -> Path:
-        return (self.base_dir / rel).resolve()
 
 
 def document_kind(doc: Document) -> str:

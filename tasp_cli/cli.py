@@ -185,6 +185,9 @@ def plan(
                                           "on cheaper refinements.")] = False,
     no_learning: Annotated[bool, typer.Option("--no-learning", help="Do not learn "
                                               "obstruction facts (an ablation).")] = False,
+    storyboard: Annotated[bool, typer.Option("--storyboard", help="Add storyboard.png: a "
+                                             "picture of the world after each step.")]
+    = False,
 ) -> None:
     """Plan a problem: a task plan refined into an executable plan bundle.
 
@@ -213,7 +216,7 @@ def plan(
 
     start = time.perf_counter()
     if not task_only:
-        _refine(problem, out, seed, time_limit, anytime, no_learning, fmt)
+        _refine(problem, out, seed, time_limit, anytime, no_learning, fmt, storyboard)
         return
     tp = TaskProblem.from_file(problem)
     left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.0)
@@ -281,7 +284,7 @@ def inspect(
 
 
 def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None,
-            anytime: bool, no_learning: bool, fmt: Format) -> None:
+            anytime: bool, no_learning: bool, fmt: Format, storyboard: bool) -> None:
     """The full TASP pipeline: one request, one library call, the bundle path out."""
     from tasp_cli.refine.run import PlanRequest, run
     from tasp_cli.refine.settings import RefineSettings
@@ -289,7 +292,7 @@ def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None
     console = _stderr()
     settings = RefineSettings(seed=seed, time_limit=time_limit, learning=not no_learning,
                               anytime_plans=4 if anytime else 0)
-    req = PlanRequest(problem=problem, out=out, settings=settings)
+    req = PlanRequest(problem=problem, out=out, settings=settings, storyboard=storyboard)
     with console.status("planning...") as status:
         def progress(msg: str) -> None:
             status.update(msg)

@@ -52,6 +52,14 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
             + (f" (learned: {facts})" if facts else "")
             + ("" if req.settings.learning else " [learning disabled: --no-learning]"))
     extra: dict[str, bytes] = {}
+    if req.storyboard:
+        from tasp_cli.refine.output import build_plan
+        from tasp_cli.refine.storyboard import storyboard_png
+
+        t1 = time.perf_counter()
+        extra["storyboard.png"] = storyboard_png(lp, build_plan(lp, outcome,
+                                                                req.settings.seed))
+        outcome.stats["storyboard_s"] = round(time.perf_counter() - t1, 3)
     out = req.out or default_out(req.problem)
     try:
         bundle = output.write(lp, outcome, req.settings, out, wall_s=time.perf_counter() - t0,

@@ -112,6 +112,9 @@ class PhysicsWorld:
         for i, a in enumerate(links):
             for b in links[i + 1:]:
                 p.setCollisionFilterPair(self.robot, self.robot, a, b, 0, physicsClientId=cid)
+        if self.rb.base_joints:  # the base turns freely: no limit at +-pi under motors
+            p.changeDynamics(self.robot, self.rb.joint_index[self.rb.base_joints[2]],
+                             jointLowerLimit=-1e6, jointUpperLimit=1e6, physicsClientId=cid)
         start = lp.model.robot
         if start.pose is not None and not self.rb.planar:
             pose = pose_from(start.pose.xyz, start.pose.rpy, start.pose.quat)

@@ -95,7 +95,8 @@ class TipServo:
             if step > 0.2:
                 dq *= 0.2 / step
             q = q + dq
-            q = np.where(self.wrap, (q + np.pi) % (2 * np.pi) - np.pi, np.clip(q, self.lo, self.hi))
+            # turning joints stay continuous (near where they are), the others in limits
+            q = np.where(self.wrap, q, np.clip(q, self.lo, self.hi))
         w.set_positions(self.joints, full[self.cols])
         return q, err_p
 

@@ -87,3 +87,16 @@ def test_inspect_rejects_a_changed_input(spot: PlanReport, tmp_path: Path,
     assert _run(["inspect", str(b)]) == 2
     err = capsys.readouterr().err
     assert "spot_erase_board.yaml" in err and "hash" in err
+
+
+def test_storyboard_is_a_png_listed_in_the_bundle(tmp_path: Path) -> None:
+    from PIL import Image
+
+    out = tmp_path / "sb"
+    assert _run(["plan", str(PROBLEMS / "bimanual_peanut_butter.yaml"), "-o", str(out),
+                 "--storyboard"]) == 0
+    info = json.loads((out / "bundle.json").read_text())
+    assert "storyboard.png" in info["files"]
+    with Image.open(out / "storyboard.png") as img:
+        assert img.format == "PNG" and img.width >= 320 and img.height >= 240
+        assert len(set(img.convert("L").getdata())) > 16   # a picture, not a blank

@@ -35,6 +35,9 @@ class NavSettings:
     check's resolution while shortcutting, re-validated at ``step / validate_factor``."""
 
     turn_cost: float = 0.15
+    #: weighted A*: the lattice path costs at most this factor more than the cheapest,
+    #: and shortcutting straightens it afterwards; 1.5 expands a fraction of the states
+    heuristic_weight: float = 1.5
     snap_radius: float = 0.2
     max_expansions: int = 400_000
     step: float = 0.02
@@ -145,7 +148,8 @@ def navigate(grid: OccupancyGrid, fk: FootprintKernels, space: JointSpace,
 
     states, stats.iterations = astar(free, s0, [s for _, s in reachable],
                                      resolution=grid.resolution, turn_cost=cfg.turn_cost,
-                                     max_expansions=cfg.max_expansions)
+                                     max_expansions=cfg.max_expansions,
+                                     weight=cfg.heuristic_weight)
     if states is None:
         stats.plan_time = time.perf_counter() - t0
         return _fail(PlanStatus.BUDGET_EXHAUSTED, names, "A* ran out of its "

@@ -210,12 +210,18 @@ class Adjuster:
                 t = k / n
                 pos = (1 - t) * pose0[0] + t * pose1[0]
                 quat = slerp(pose0[1], pose1[1], t)
-                r = ik(self.w, group, pos, quat, 0.003, 0.03, rng, tool=tool, max_restarts=1,
-                       seed=q, ignore=named)
-                if not r.ok or r.q is None or float(np.max(np.abs(r.q - q))) > 0.35:
+                sol = None
+                for attempt in range(4):  # a nudge gets a straight arm out of its singularity
+                    seed_q = q if attempt == 0 else q + rng.normal(0.0, 0.05, size=len(q))
+                    r = ik(self.w, group, pos, quat, 0.003, 0.03, rng, tool=tool,
+                           max_restarts=1, seed=seed_q, ignore=named)
+                    if r.ok and r.q is not None and float(np.max(np.abs(r.q - q))) <= 0.35:
+                        sol = np.asarray(r.q)
+                        break
+                if sol is None:
                     self.w.set_positions(joints, before)
                     return None
-                q = np.asarray(r.q)
+                q = sol
                 out.append(q)
         self.w.set_positions(joints, before)
         return Path(kind, joints, np.array(out))

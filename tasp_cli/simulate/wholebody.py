@@ -28,6 +28,7 @@ from tasp_cli.world.transforms import (
     quat_mul,
     quat_to_matrix,
     rotation_vector,
+    yaw_quat,
 )
 
 if TYPE_CHECKING:
@@ -35,13 +36,19 @@ if TYPE_CHECKING:
 
 #: DLS weight of the base joints relative to the arm's (small: the arm moves first).
 BASE_WEIGHT = 0.08
+#: How far the servo keeps arm joints from their limits, rad.
+LIMIT_MARGIN = 0.12
+#: Pull of the arm towards its starting posture (per iteration, in the null space), for
+#: long pushes where the base must walk with the hand (the door env).
+POSTURE_GAIN = 0.2
 
 
 class TipServo:
     """Whole-body tip targets for one arm group (base included when it is planar)."""
 
-    def __init__(self, ctx: SimContext, group: str) -> None:
+    def __init__(self, ctx: SimContext, group: str, posture: float = 0.0) -> None:
         self.ctx = ctx
+        self.posture = posture
         sim = ctx.sim
         self.group = group
         base = sim.group_joints("base") if sim.rb.planar else []
@@ -52,8 +59,13 @@ class TipServo:
         self.belief = ctx.run.belief
         self.cols = [sim.rb.movable_names.index(j) for j in self.joints]
         lo, hi = self.belief.joint_limits(self.joints)
-        self.lo, self.hi = lo, hi
         self.wrap = (hi - lo) >= 2 * np.pi - 1e-9
+        # keep clear of the limits (a straight elbow is a singularity the arm cannot
+        # back out of): near them the base has to move instead
+        margin = np.minimum(LIMIT_MARGIN, (hi - lo) / 4)
+        self.lo, self.hi = lo + margin, hi - margin
+        self.arm = np.array([j not in base for j in self.joints])
+        self.rest = sim.get_positions(self.joints)
 
     def tip_pose(self) -> Pose:
         return self.ctx.sim.link_pose(self.ctx.sim.tip_link(self.group))
@@ -89,8 +101,13 @@ class TipServo:
             if quat is not None:
                 jac = np.vstack([jac, 0.5 * np.asarray(ja)[:, self.cols]])
             wj = jac * self.weights
-            dq = self.weights * (jac.T @ np.linalg.solve(wj @ jac.T + 1e-4 * np.eye(len(err)),
-                                                        err))
+            pinv = (self.weights[:, None] * jac.T) @ np.linalg.inv(wj @ jac.T
+                                                                  + 1e-4 * np.eye(len(err)))
+            dq = pinv @ err
+            # the arm keeps the posture it started in, in the task's null space: the
+            # base walks instead of the arm stretching into a singularity
+            rest = np.where(self.arm, self.rest - q, 0.0)
+            dq += (np.eye(len(q)) - pinv @ jac) @ (self.posture * rest)
             step = float(np.max(np.abs(dq)))
             if step > 0.2:
                 dq *= 0.2 / step
@@ -121,7 +138,7 @@ class RobotDoorEnv:
         with DoorEnv(spec) as probe:
             self.geometry: Any = probe.geometry
         self.hinge = ctx.sim.object_pose(door)
-        self.servo = TipServo(ctx, group)
+        self.servo = TipServo(ctx, group, posture=POSTURE_GAIN)
         tip = self.servo.tip_pose()
         self.z = float(tip[0][2])
         self._target = self.tip_position()
@@ -140,6 +157,19 @@ class RobotDoorEnv:
     def set_tip_velocity(self, v: np.ndarray) -> None:
         self._v = np.asarray(v, dtype=float)[:2]
 
+    def heading(self, tip: np.ndarray) -> np.ndarray:
+        """The hand's orientation for a planar push: level, pointing from the tip at
+        the nearest point of the leaf, so the hand stays on the tip's side of it (the
+        policy models the tool as a ball; the hand is a stick behind the tip)."""
+        theta, _ = self.door_state()
+        e_u, _ = self.geometry.axes(theta)
+        u = float(np.clip(tip @ e_u, 0.0, self.geometry.length))
+        d = u * e_u - tip
+        if float(np.linalg.norm(d)) < 1e-6:
+            d = -self.geometry.axes(theta)[1]
+        yaw = float(np.arctan2(d[1], d[0]))
+        return compose(self.hinge, (np.zeros(3), yaw_quat(yaw)))[1]
+
     def step(self, dt: float) -> None:
         if self.failure:
             self.ctx.step(max(1, round(dt * 240)))
@@ -147,7 +177,7 @@ class RobotDoorEnv:
         self._target = self._target + self._v * dt
         local = np.array([self._target[0], self._target[1], self.z - self.hinge[0][2]])
         world = compose(self.hinge, as_pose(local))[0]
-        m = self.servo.goto(world, None, dt, tol=0.03)
+        m = self.servo.goto(world, self.heading(self._target), dt, tol=0.03)
         if not m.ok:
             self.failure = m.message
             self.ctx.step(max(1, round(dt * 240)))

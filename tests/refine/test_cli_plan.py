@@ -99,4 +99,4 @@ def test_storyboard_is_a_png_listed_in_the_bundle(tmp_path: Path) -> None:
     assert "storyboard.png" in info["files"]
     with Image.open(out / "storyboard.png") as img:
         assert img.format == "PNG" and img.width >= 320 and img.height >= 240
-        assert len(set(img.convert("L").getdata())) > 16   # a picture, not a blank
+        assert sum(1 for n in img.convert("L").histogram() if n) > 16   # not a blank

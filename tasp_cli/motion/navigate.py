@@ -38,6 +38,8 @@ class NavSettings:
     #: weighted A*: the lattice path costs at most this factor more than the cheapest,
     #: and shortcutting straightens it afterwards; 1.5 expands a fraction of the states
     heuristic_weight: float = 1.5
+    #: expansions of the first, optimistic search before connectivity is computed
+    optimistic_expansions: int = 12_000
     snap_radius: float = 0.2
     max_expansions: int = 400_000
     step: float = 0.02
@@ -138,18 +140,28 @@ def navigate(grid: OccupancyGrid, fk: FootprintKernels, space: JointSpace,
     if not snapped:
         return _fail(PlanStatus.INVALID_GOAL, names, "no free grid state within "
                      f"{cfg.snap_radius} m of any goal pose", stats)
-    labels = components(free)
-    region = labels == labels[s0]
-    reachable = [(g, s) for g, s in snapped if region[s]]
-    if not reachable:
-        stats.plan_time = time.perf_counter() - t0
-        return _no_path(grid, fk, blocked, region, s0, [s for _, s in snapped],
-                        candidates, names, stats)
-
-    states, stats.iterations = astar(free, s0, [s for _, s in reachable],
+    # Optimistic first: a budgeted A* to every snapped goal usually succeeds at once;
+    # only when it does not is the connectivity of the lattice computed, which gives
+    # the definite "no path" and the objects that close it (and costs scipy's import).
+    states, stats.iterations = astar(free, s0, [s for _, s in snapped],
                                      resolution=grid.resolution, turn_cost=cfg.turn_cost,
-                                     max_expansions=cfg.max_expansions,
+                                     max_expansions=min(cfg.optimistic_expansions,
+                                                        cfg.max_expansions),
                                      weight=cfg.heuristic_weight)
+    reachable = snapped
+    if states is None:
+        labels = components(free)
+        region = labels == labels[s0]
+        reachable = [(g, s) for g, s in snapped if region[s]]
+        if not reachable:
+            stats.plan_time = time.perf_counter() - t0
+            return _no_path(grid, fk, blocked, region, s0, [s for _, s in snapped],
+                            candidates, names, stats)
+        states, more = astar(free, s0, [s for _, s in reachable],
+                             resolution=grid.resolution, turn_cost=cfg.turn_cost,
+                             max_expansions=cfg.max_expansions,
+                             weight=cfg.heuristic_weight)
+        stats.iterations += more
     if states is None:
         stats.plan_time = time.perf_counter() - t0
         return _fail(PlanStatus.BUDGET_EXHAUSTED, names, "A* ran out of its "

@@ -40,7 +40,7 @@ BASE_WEIGHT = 0.08
 LIMIT_MARGIN = 0.12
 #: Pull of the arm towards its starting posture (per iteration, in the null space), for
 #: long pushes where the base must walk with the hand (the door env).
-POSTURE_GAIN = 0.2
+POSTURE_GAIN = 0.03
 
 
 class TipServo:

@@ -20,6 +20,7 @@ the tool surface.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -32,6 +33,22 @@ DEPTH = (-0.01, 0.03)
 #: PI gains of the force loop, m per N per control step (for a contact stiffness of a
 #: few kN/m, as a felt pad has).
 KP, KI = 1.0e-4, 1.0e-4
+#: Largest joint step between consecutive control points, rad (more: a branch change).
+JUMP = 0.25
+#: How far the tool backs off the surface to change arm configuration, m.
+CLEARANCE = 0.15
+
+
+@dataclass
+class _Loop:
+    """The force loop's state: where the arm is, how deep the tool is commanded."""
+
+    q: np.ndarray
+    depth: float = DEPTH[0]
+    integral: float = 0.0
+    steps: int = 0
+    in_band: int = 0
+    force_sum: float = 0.0
 
 
 def wipe(ctx: SkillContext) -> SkillOutcome:
@@ -51,68 +68,77 @@ def wipe(ctx: SkillContext) -> SkillOutcome:
     foot = _footprint(ctx, tool, surface, start)
     rows, horizontal = _rows(hi - lo, foot, int(p.get("rows", 1)))
     pattern = _pattern(lo, hi, foot, rows, horizontal)
-    quat = start[1]
+    sweep = _densify(pattern, speed / rate)
     end = ctx.termination if ctx.termination is not None else start
     end_plane = compose(invert(surface), end)[0]
     start_plane = compose(invert(surface), start)[0]
+    finish = _densify([pattern[-1], (float(end_plane[1]), float(end_plane[2]))], speed / rate)
 
     def pose_at(y: float, z: float, depth: float) -> Any:
-        return compose(surface, as_pose((float(hi[0]) - depth, y, z)))[0], quat
+        return compose(surface, as_pose((float(hi[0]) - depth, y, z)))[0], start[1]
 
+    # one IK branch for the whole sweep, found before touching the board
+    seeds = _branch(ctx, group, tool, [pose_at(y, z, 0.0) for y, z in sweep + finish],
+                    ctx.positions(joints))
+    if seeds is None:
+        return SkillOutcome.failure(f"no arm configuration reaches all of {board} with the "
+                                    "tool square to it")
+    loop = _Loop(ctx.positions(joints))
+    here = (float(start_plane[1]), float(start_plane[2]))
+    if float(np.max(np.abs(seeds[0] - _solve(ctx, group, tool, pose_at(*pattern[0], 0.0),
+                                             loop.q, loop.q)))) > JUMP:
+        why = _reconfigure(ctx, group, tool, joints, loop, here, pattern[0], seeds[0], pose_at)
+        if why:
+            return SkillOutcome.failure(why)
+        here = pattern[0]
     dt = 1.0 / rate
-    state = {"q": ctx.positions(joints), "depth": DEPTH[0], "integral": 0.0}
-    stats = {"steps": 0, "in_band": 0, "force_sum": 0.0}
 
-    def go(y: float, z: float) -> str:
-        sol = ctx.ik(group, pose_at(y, z, state["depth"]), tool=tool, seed=state["q"],
-                     tol_xyz=0.002)
+    def go(y: float, z: float, seed: np.ndarray) -> str:
+        sol = _solve(ctx, group, tool, pose_at(y, z, loop.depth), loop.q, seed)
         if sol is None:
             return f"the arm cannot reach the board at ({y:.2f}, {z:.2f})"
         m = ctx.drive(joints, sol, dt)
-        state["q"] = sol
+        loop.q = sol
         return "" if m.ok else f"wiping {m.message}"
 
     def regulate() -> float:
         force = ctx.normal_force(tool[0], board)
         err = target - force
-        state["integral"] = float(np.clip(state["integral"] + err * dt, -20.0, 20.0))
-        state["depth"] = float(np.clip(state["depth"] + KP * err + KI * state["integral"],
-                                       *DEPTH))
+        loop.integral = float(np.clip(loop.integral + err * dt, -20.0, 20.0))
+        loop.depth = float(np.clip(loop.depth + KP * err + KI * loop.integral, *DEPTH))
         return force
 
     covered = ctx.coverage(board)
-    # lift off, go to the first corner of the pattern, press, sweep, then go to the end
-    lead = _densify([(float(start_plane[1]), float(start_plane[2])), pattern[0]], speed * dt)
-    for y, z in lead:
-        if why := go(y, z):
+    for y, z in _densify([here, pattern[0]], speed / rate):
+        if why := go(y, z, loop.q):
             return SkillOutcome.failure(why, coverage=round(covered, 3))
-    for _ in range(int(2 * rate)):
+    for _ in range(int(2 * rate)):  # press until the force is in its band
         if band[0] <= regulate() <= band[1]:
             break
-        if why := go(*pattern[0]):
+        if why := go(*pattern[0], seeds[0]):
             return SkillOutcome.failure(why, coverage=round(covered, 3))
-    here = pattern[0]
-    for y, z in _densify(pattern, speed * dt):
-        here = (y, z)
+    last = 0
+    for k, (y, z) in enumerate(sweep):
+        last = k
         regulate()
-        if why := go(y, z):
+        if why := go(y, z, seeds[k]):
             return SkillOutcome.failure(why, coverage=round(covered, 3))
         force = ctx.normal_force(tool[0], board)
-        stats["steps"] += 1
-        stats["force_sum"] += force
+        loop.steps += 1
+        loop.force_sum += force
         if band[0] <= force <= band[1]:
-            stats["in_band"] += 1
+            loop.in_band += 1
             covered = ctx.mark_coverage(tool[0], board)
-        if covered >= goal and stats["steps"] > 1 and _at_row_end(y, z, pattern):
+        if covered >= goal and (y, z) in pattern:
             break
-    state["depth"] = 0.0
-    for y, z in _densify([here, (float(end_plane[1]), float(end_plane[2]))],
-                         speed * dt):
-        if why := go(y, z):
+    loop.depth = 0.0
+    tail = _densify([sweep[last], (float(end_plane[1]), float(end_plane[2]))], speed / rate)
+    for y, z in tail:
+        if why := go(y, z, loop.q):
             return SkillOutcome.failure(why, coverage=round(covered, 3))
-    n = max(1, stats["steps"])
-    data = {"coverage": round(covered, 3), "rows": rows, "mean_force": round(
-        stats["force_sum"] / n, 2), "in_band": round(stats["in_band"] / n, 3)}
+    n = max(1, loop.steps)
+    data = {"coverage": round(covered, 3), "rows": rows,
+            "mean_force": round(loop.force_sum / n, 2), "in_band": round(loop.in_band / n, 3)}
     if covered < goal:
         return SkillOutcome.failure(f"covered {covered:.0%} of {board}, below {goal:.0%}",
                                     **data)
@@ -120,6 +146,63 @@ def wipe(ctx: SkillContext) -> SkillOutcome:
                                 f"{data['mean_force']} N", **data)
 
 
+def _solve(ctx: SkillContext, group: str, tool: tuple[str, str], pose: Any, q: np.ndarray,
+           seed: np.ndarray) -> np.ndarray | None:
+    """IK near ``seed`` that does not jump away from ``q``."""
+    for s in (seed, q):
+        sol = ctx.ik(group, pose, tool=tool, seed=s, tol_xyz=0.002)
+        if sol is not None and float(np.max(np.abs(sol - q))) <= JUMP:
+            return sol
+    return None
+
+
+def _branch(ctx: SkillContext, group: str, tool: tuple[str, str], poses: list[Any],
+            q0: np.ndarray, tries: int = 12) -> list[np.ndarray] | None:
+    """Joint values along all poses, continuous (no jump above JUMP), on the first IK
+    branch that covers them all: the current one if it does."""
+    for attempt in range(tries):
+        seed = q0 if attempt == 0 else q0 + ctx.rng.normal(0.0, 1.2, size=len(q0))
+        first = ctx.ik(group, poses[0], tool=tool, seed=seed, tol_xyz=0.002)
+        if first is None:
+            continue
+        out, q = [first], first
+        for pose in poses[1:]:
+            sol = ctx.ik(group, pose, tool=tool, seed=q, tol_xyz=0.002)
+            if sol is None or float(np.max(np.abs(sol - q))) > JUMP:
+                break
+            out.append(sol)
+            q = sol
+        if len(out) == len(poses):
+            return out
+    return None
+
+
+def _reconfigure(ctx: SkillContext, group: str, tool: tuple[str, str], joints: list[str],
+                 loop: _Loop, here: tuple[float, float], there: tuple[float, float],
+                 q_there: np.ndarray, pose_at: Any) -> str:
+    """Back off the surface, change arm configuration in free space, come back over the
+    first point of the sweep (every motion collision-checked); '' when done."""
+    m = ctx.move_tool(group, pose_at(*here, -CLEARANCE), tool=tool)
+    if not m.ok:
+        return f"cannot back off the surface to change arm configuration: {m.message}"
+    q_up = ctx.ik(group, pose_at(*there, -CLEARANCE), tool=tool, seed=q_there, tol_xyz=0.002)
+    if q_up is None:
+        return "no configuration above the first row"
+    q_now = ctx.positions(joints)
+    n = max(2, int(np.ceil(float(np.max(np.abs(q_up - q_now))) / 0.02)))
+    m = ctx.move(joints, np.linspace(q_now, q_up, n))
+    if not m.ok:
+        return f"changing arm configuration {m.message}"
+    loop.q = q_up
+    loop.depth = -CLEARANCE
+    for k in range(1, 11):
+        depth = -CLEARANCE + (CLEARANCE + DEPTH[0]) * k / 10
+        sol = _solve(ctx, group, tool, pose_at(*there, depth), loop.q, loop.q)
+        if sol is None or not ctx.move(joints, np.array([loop.q, sol])).ok:
+            return "cannot come back to the surface"
+        loop.q = sol
+    loop.depth = DEPTH[0]
+    return ""
 def _footprint(ctx: SkillContext, tool: tuple[str, str], surface: Any, start: Any
                ) -> np.ndarray:
     """The tool object's extent along the surface's y and z at the start pose."""

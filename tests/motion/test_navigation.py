@@ -132,7 +132,10 @@ def test_closed_door_is_a_fast_definite_no_path_that_blames_it(kernels) -> None:
     assert "d1" in r.bounding and "wall_mid_north" in r.bounding
     assert len(r.cells) > 0 and np.all(np.abs(r.cells[:, 0]) < 1.0)   # at the doorway
     assert np.all(np.abs(r.cells[:, 1]) < 1.2)
-    assert r.stats.iterations == 0                      # decided before any search
+    # decided by connectivity after one short optimistic search, not by exhausting A*
+    from tasp_cli.motion.navigate import NavSettings
+
+    assert r.stats.iterations <= NavSettings().optimistic_expansions
     unblamed = navigate(grid, kernels, SE2, ROOM_A, ROOM_B, is_valid=valid,
                         velocity=np.ones(3), seed=1, candidates=set())
     assert unblamed.status is PlanStatus.NO_PATH and unblamed.blame == ()

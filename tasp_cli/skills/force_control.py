@@ -68,21 +68,22 @@ def wipe(ctx: SkillContext) -> SkillOutcome:
     foot = _footprint(ctx, tool, surface, start)
     rows, horizontal = _rows(hi - lo, foot, int(p.get("rows", 1)))
     pattern = _pattern(lo, hi, foot, rows, horizontal)
-    sweep = _densify(pattern, speed / rate)
     end = ctx.termination if ctx.termination is not None else start
     end_plane = compose(invert(surface), end)[0]
     start_plane = compose(invert(surface), start)[0]
-    finish = _densify([pattern[-1], (float(end_plane[1]), float(end_plane[2]))], speed / rate)
 
     def pose_at(y: float, z: float, depth: float) -> Any:
         return compose(surface, as_pose((float(hi[0]) - depth, y, z)))[0], start[1]
 
-    # one IK branch for the whole sweep, found before touching the board
-    seeds = _branch(ctx, group, tool, [pose_at(y, z, 0.0) for y, z in sweep + finish],
-                    ctx.positions(joints))
-    if seeds is None:
-        return SkillOutcome.failure(f"no arm configuration reaches all of {board} with the "
-                                    "tool square to it")
+    # one IK branch for the whole sweep, found before touching the board; rows are cut
+    # back where that arm cannot reach (the coverage check then says if that was enough)
+    found = _plan_sweep(ctx, group, tool, pattern, finish_at=(float(end_plane[1]),
+                                                             float(end_plane[2])),
+                        pose_at=pose_at, step=speed / rate)
+    if found is None:
+        return SkillOutcome.failure(f"no arm configuration reaches {board} with the tool "
+                                    "square to it")
+    pattern, sweep, seeds = found
     loop = _Loop(ctx.positions(joints))
     here = (float(start_plane[1]), float(start_plane[2]))
     if float(np.max(np.abs(seeds[0] - _solve(ctx, group, tool, pose_at(*pattern[0], 0.0),
@@ -156,25 +157,60 @@ def _solve(ctx: SkillContext, group: str, tool: tuple[str, str], pose: Any, q: n
     return None
 
 
-def _branch(ctx: SkillContext, group: str, tool: tuple[str, str], poses: list[Any],
-            q0: np.ndarray, tries: int = 12) -> list[np.ndarray] | None:
-    """Joint values along all poses, continuous (no jump above JUMP), on the first IK
-    branch that covers them all: the current one if it does."""
+def _track(ctx: SkillContext, group: str, tool: tuple[str, str], poses: list[Any],
+           q: np.ndarray) -> list[np.ndarray]:
+    """Joint values along the poses from ``q``, continuous, as far as they go."""
+    out: list[np.ndarray] = []
+    for pose in poses:
+        sol = ctx.ik(group, pose, tool=tool, seed=q, tol_xyz=0.002)
+        if sol is None or float(np.max(np.abs(sol - q))) > JUMP:
+            break
+        out.append(sol)
+        q = sol
+    return out
+
+
+def _plan_sweep(ctx: SkillContext, group: str, tool: tuple[str, str],
+                pattern: list[tuple[float, float]], *, finish_at: tuple[float, float],
+                pose_at: Any, step: float, tries: int = 10
+                ) -> tuple[list[tuple[float, float]], list[tuple[float, float]],
+                           list[np.ndarray]] | None:
+    """(pattern, densified sweep, joint seeds along it) on the IK branch that sweeps the
+    most of the surface: the current branch first, then others from perturbed seeds.
+    Each row is cut back from its ends to what that branch reaches continuously."""
+    q0 = ctx.positions(ctx.joints(group))
+    rows = [(pattern[i], pattern[i + 1]) for i in range(0, len(pattern), 2)]
+    full = sum(math.dist(a, b) for a, b in rows)
+    best: tuple[float, Any] | None = None
     for attempt in range(tries):
-        seed = q0 if attempt == 0 else q0 + ctx.rng.normal(0.0, 1.2, size=len(q0))
-        first = ctx.ik(group, poses[0], tool=tool, seed=seed, tol_xyz=0.002)
+        q: np.ndarray | None = q0 if attempt == 0 else q0 + ctx.rng.normal(0.0, 1.2, len(q0))
+        cut: list[tuple[float, float]] = []
+        for a, b in rows:
+            mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
+            qm = ctx.ik(group, pose_at(*mid, 0.0), tool=tool, seed=q, tol_xyz=0.002)
+            if qm is None:
+                continue
+            for end in (a, b):
+                line = _densify([mid, end], step)
+                got = _track(ctx, group, tool, [pose_at(y, z, 0.0) for y, z in line], qm)
+                cut.append(line[max(0, len(got) - 1)])
+            q = qm
+        if len(cut) < 2:
+            continue
+        sweep = _densify(cut, step)
+        path = sweep + _densify([cut[-1], finish_at], step)[1:]
+        first = ctx.ik(group, pose_at(*path[0], 0.0), tool=tool, seed=q, tol_xyz=0.002)
         if first is None:
             continue
-        out, q = [first], first
-        for pose in poses[1:]:
-            sol = ctx.ik(group, pose, tool=tool, seed=q, tol_xyz=0.002)
-            if sol is None or float(np.max(np.abs(sol - q))) > JUMP:
-                break
-            out.append(sol)
-            q = sol
-        if len(out) == len(poses):
-            return out
-    return None
+        seeds = _track(ctx, group, tool, [pose_at(y, z, 0.0) for y, z in path], first)
+        if len(seeds) < len(path):
+            continue
+        length = sum(math.dist(cut[i], cut[i + 1]) for i in range(0, len(cut), 2))
+        if best is None or length > best[0] + 1e-6:
+            best = (length, (cut, sweep, seeds[:len(sweep)]))
+        if length >= full - 1e-6:
+            break
+    return None if best is None else best[1]
 
 
 def _reconfigure(ctx: SkillContext, group: str, tool: tuple[str, str], joints: list[str],

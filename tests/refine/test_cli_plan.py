@@ -100,3 +100,25 @@ def test_storyboard_is_a_png_listed_in_the_bundle(tmp_path: Path) -> None:
     with Image.open(out / "storyboard.png") as img:
         assert img.format == "PNG" and img.width >= 320 and img.height >= 240
         assert sum(1 for n in img.convert("L").histogram() if n) > 16   # not a blank
+
+
+def test_time_limit_exits_5_and_leaves_no_bundle(tmp_path: Path,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "late"
+    code = _run(["plan", str(PROBLEMS / "spot_erase_board.yaml"), "-o", str(out),
+                 "--time-limit", "0.001"])
+    assert code == 5
+    assert "time limit" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_existing_non_bundle_directory_is_not_replaced(tmp_path: Path,
+                                                       capsys: pytest.CaptureFixture[str]
+                                                       ) -> None:
+    precious = tmp_path / "thesis"
+    precious.mkdir()
+    (precious / "chapter1.tex").write_text("...")
+    assert _run(["plan", str(PROBLEMS / "bimanual_peanut_butter.yaml"), "-o",
+                 str(precious)]) == 2
+    assert "not a tasp bundle" in capsys.readouterr().err
+    assert (precious / "chapter1.tex").read_text() == "..."

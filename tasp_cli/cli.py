@@ -268,9 +268,11 @@ def inspect(
         console.print(f"bundle {bundle}: problem '{s['problem']}', {len(s['steps'])} steps, "
                       f"seed {s['seed']}, tasp {s['tasp_version']}", markup=False)
         for st in s["steps"]:
+            refined = (f"; refined in {st['refine_s']:.2f} s, {st['attempts']} attempt(s)"
+                       if st.get("refine_s") is not None else "")
             console.print(f"  {st['index'] + 1:>2}. {st['skill']}({', '.join(st['args'])})"
                           f"  [{st['class']}; {' | '.join(st['segments'])}; "
-                          f"{st['duration_s']:.1f} s]", markup=False)
+                          f"{st['duration_s']:.1f} s{refined}]", markup=False)
         for f in s["facts"]:
             console.print(f"  learned: {f['fact']} (at step {f['found_at_step']}: "
                           f"{f['why']})", markup=False)

@@ -100,6 +100,20 @@ class Refiner:
         self.cache: dict[tuple[Any, ...], tuple[StepRefinement, Any]] = {}
         self.clock = _Clock(settings.time_limit)
         self.steps_refined = 0
+        #: seconds and refinement attempts per plan prefix (the last step is the step)
+        self.step_time: dict[tuple[str, ...], float] = {}
+        self.step_tries: dict[tuple[str, ...], int] = {}
+
+    def per_step(self, plan: Sequence[Any]) -> list[dict[str, Any]]:
+        """Time and attempts spent on each step of ``plan`` (across backtracking and the
+        task plans that shared its prefix)."""
+        out = []
+        for i, st in enumerate(plan):
+            prefix = tuple(str(s) for s in plan[: i + 1])
+            out.append({"step": i + 1, "skill": st.skill, "args": list(st.args),
+                        "refine_s": round(self.step_time.get(prefix, 0.0), 4),
+                        "attempts": self.step_tries.get(prefix, 0)})
+        return out
 
     # ----------------------------------------------------------------- one step
     def refine_step(self, plan: Sequence[Any], i: int, key: tuple[Any, ...]
@@ -142,7 +156,11 @@ class Refiner:
                 res: StepRefinement | StepFailure = cached[0]
                 w.restore(cached[1])
             else:
+                t_step = time.perf_counter()
                 res = self.refine_step(plan, i, key)
+                self.step_time[key[1]] = self.step_time.get(key[1], 0.0) + \
+                    time.perf_counter() - t_step
+                self.step_tries[key[1]] = self.step_tries.get(key[1], 0) + 1
                 total += 1
                 if isinstance(res, StepRefinement):
                     self.cache[key] = (res, w.snapshot())
@@ -349,7 +367,7 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
              "steps_refined": ref.steps_refined,
              "phases_s": {k: round(v, 4) for k, v in sorted(clock.phases.items())}}
     if best is not None:
-        best.stats = stats
+        best.stats = {**stats, "per_step": ref.per_step(best.plan)}
         best.cost_curve = curve
         best.facts = list(tp.facts)
         return best

@@ -40,12 +40,15 @@ def summarize(b: Bundle) -> dict[str, Any]:
 
         facts = json.loads(b.read_bytes("facts.json"))
     steps = []
+    timing = {p.get("step"): p for p in st.get("per_step", [])}
     for s in b.plan.steps:
         dur = sum(seg.points[-1].time_from_start for seg in s.segments if seg.points)
         steps.append({"index": s.index, "skill": s.skill, "args": s.args,
                       "class": s.implementation.class_,
                       "segments": [seg.kind for seg in s.segments],
-                      "duration_s": round(dur, 3)})
+                      "duration_s": round(dur, 3),
+                      "refine_s": timing.get(s.index + 1, {}).get("refine_s"),
+                      "attempts": timing.get(s.index + 1, {}).get("attempts")})
     return {"problem": b.info.problem, "status": b.info.status, "seed": b.info.seed,
             "tasp_version": b.info.tasp_version, "steps": steps,
             "facts": [{"fact": f"while {f['obstructer']} is {f['state']}, "

@@ -122,3 +122,18 @@ def test_existing_non_bundle_directory_is_not_replaced(tmp_path: Path,
                  str(precious)]) == 2
     assert "not a tasp bundle" in capsys.readouterr().err
     assert (precious / "chapter1.tex").read_text() == "..."
+
+
+def test_anytime_reports_a_cost_curve_and_keeps_the_cheapest(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "any"
+    assert _run(["plan", str(PROBLEMS / "bimanual_peanut_butter.yaml"), "-o", str(out),
+                 "--anytime", "--format", "json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    curve = summary["cost_curve"]
+    assert len(curve) >= 2
+    best = min((c["steps"], c["motion_length"]) for c in curve)
+    plan = json.loads((out / "plan.json").read_text())
+    assert (plan["cost"]["steps"], plan["cost"]["motion_length"]) == pytest.approx(best,
+                                                                                   abs=1e-4)
+    assert [p["step"] for p in summary["statistics"]["per_step"]] == [1, 2, 3, 4, 5]

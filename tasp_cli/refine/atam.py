@@ -182,10 +182,52 @@ class Refiner:
             attempt[i] = 0
             attempt[j] += 1
             i = j
+        if i == n and n and self.lp.model.goal_configuration:
+            final = self._goal_configuration(round_)
+            if isinstance(final, StepFailure):
+                last_fail, i = (n - 1, final), n - 1
+            else:
+                last = refs[n - 1]
+                assert last is not None
+                refs[n - 1] = StepRefinement(
+                    segments=[*last.segments, *final], events=last.events,
+                    targets=last.targets, initiation=last.initiation,
+                    termination=last.termination, changed=last.changed)
         w.restore(root)
         if i == n:
             return [r for r in refs if r is not None], n, None
         return None, last_fail[0], last_fail[1]
+
+    def _goal_configuration(self, round_: int) -> list[Any] | StepFailure:
+        """The final motion of each group to the problem's goal configuration (the arm
+        back at home), planned after the last step, as part of its tail."""
+        import numpy as np
+
+        from tasp_cli.refine.arm import from_motion, plan_free
+        from tasp_cli.refine.seeding import sub_seed
+
+        w = self.world
+        goal = self.lp.model.goal_configuration or {}
+        out = []
+        for group, value in sorted(goal.items()):
+            joints = w.group_joints(group)
+            if isinstance(value, str):
+                named = w.named_configuration(value)
+                target = np.array([named[j] for j in joints])
+            else:
+                target = np.asarray(value, dtype=float)
+            start = w.get_positions(joints)
+            if np.allclose(start, target, atol=1e-6):
+                continue
+            res = plan_free(w, joints, start, target,
+                            seed=sub_seed(self.settings.seed, round_, "goal", group),
+                            settings=self.ctx.planner)
+            if not res.solved:
+                return StepFailure(f"final motion of '{group}' to the goal configuration: "
+                                   f"{res.status.value}", tuple(res.blame))
+            out.append(from_motion(res, "tail"))
+            w.set_positions(joints, target)
+        return out
 
     @staticmethod
     def _backjump(plan: Sequence[Any], refs: Sequence[StepRefinement | None], i: int,

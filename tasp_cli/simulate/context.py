@@ -89,9 +89,20 @@ class SimContext:
         return tool_pose(self.run.belief, group, tool)
 
     def ik(self, group: str, pose: Pose, *, tool: tuple[str, str] | None = None,
-           seed: ArrayLike | None = None, tol_xyz: float = 0.003,
-           tol_rpy: float = 0.03) -> np.ndarray | None:
+           seed: ArrayLike | None = None, tol_xyz: float = 0.003, tol_rpy: float = 0.03,
+           free_roll: bool = False) -> np.ndarray | None:
         self._sync_belief_joints()
+        if free_roll:
+            from tasp_cli.simulate.wholebody import TipServo
+            from tasp_cli.world.kinematics import tool_offset
+
+            # the free roll is spent keeping the joints off their limits (null space)
+            servo = TipServo(self, group, posture=0.1, with_base=False, roll_weight=0.05,
+                             tool=tool_offset(self.run.belief, group, tool))
+            servo.rest = 0.5 * (servo.lo + servo.hi)
+            start = None if seed is None else np.asarray(seed, dtype=float)
+            q, ep, er = servo.solve(pose[0], pose[1], iters=60, tol=0.2 * tol_xyz, seed=start)
+            return q if ep <= tol_xyz and er <= tol_rpy else None
         r = ik(self.run.belief, group, pose[0], pose[1], tol_xyz, tol_rpy, self.rng, tool=tool,
                seed=seed, max_restarts=3, check_collisions=False)
         return np.asarray(r.q) if r.ok and r.q is not None else None

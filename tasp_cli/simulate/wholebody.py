@@ -44,14 +44,22 @@ POSTURE_GAIN = 0.03
 
 
 class TipServo:
-    """Whole-body tip targets for one arm group (base included when it is planar)."""
+    """Whole-body tip targets for one arm group (base included when it is planar and
+    ``with_base``). ``tool`` is a frame in the tip frame to position instead of the tip;
+    ``roll_weight`` below 1 makes rotation about the tool's x axis soft (a pad pressed
+    flat may turn about its normal), which keeps a 6-DoF arm out of wrist singularities
+    by using that freedom."""
 
-    def __init__(self, ctx: SimContext, group: str, posture: float = 0.0) -> None:
+    def __init__(self, ctx: SimContext, group: str, posture: float = 0.0, *,
+                 with_base: bool = True, tool: Pose | None = None,
+                 roll_weight: float = 1.0) -> None:
         self.ctx = ctx
         self.posture = posture
+        self.roll_weight = roll_weight
+        self.tool = tool
         sim = ctx.sim
         self.group = group
-        base = sim.group_joints("base") if sim.rb.planar else []
+        base = sim.group_joints("base") if sim.rb.planar and with_base else []
         self.joints = base + sim.group_joints(group)
         self.weights = np.array([BASE_WEIGHT] * len(base) + [1.0] * (len(self.joints)
                                                                     - len(base)))
@@ -62,7 +70,7 @@ class TipServo:
         self.wrap = (hi - lo) >= 2 * np.pi - 1e-9
         # keep clear of the limits (a straight elbow is a singularity the arm cannot
         # back out of): near them the base has to move instead
-        margin = np.minimum(LIMIT_MARGIN, (hi - lo) / 4)
+        margin = np.minimum(LIMIT_MARGIN, (hi - lo) / 4) if with_base else 0.0
         self.lo, self.hi = lo + margin, hi - margin
         self.arm = np.array([j not in base for j in self.joints])
         self.rest = sim.get_positions(self.joints)
@@ -71,35 +79,43 @@ class TipServo:
         return self.ctx.sim.link_pose(self.ctx.sim.tip_link(self.group))
 
     def solve(self, pos: np.ndarray, quat: np.ndarray | None, *, iters: int = 40,
-              tol: float = 1e-3) -> tuple[np.ndarray, float]:
-        """Joint values near the current ones putting the tip at the target (position
-        only when ``quat`` is None); also the remaining position error."""
+              tol: float = 1e-3, seed: np.ndarray | None = None
+              ) -> tuple[np.ndarray, float, float]:
+        """Joint values near the current ones (or ``seed``) putting the tip (or tool) at
+        the target, position only when ``quat`` is None; also the remaining position and
+        rotation errors (rotation about a soft roll axis not counted)."""
         w = self.belief
         cid, robot = w.client, w.robot
         names = self.ctx.sim.rb.movable_names
         full = self.ctx.sim.get_positions(names)
         w.set_positions(names, full)
-        q = full[self.cols].copy()
-        err_p = np.inf
+        q = full[self.cols].copy() if seed is None else np.asarray(seed, dtype=float).copy()
+        err_p = err_r = np.inf
+        offset = self.tool if self.tool is not None else as_pose((0.0, 0.0, 0.0))
         for _ in range(iters):
             w.set_positions(self.joints, q)
             ls = p.getLinkState(robot, self.tip, computeForwardKinematics=1, physicsClientId=cid)
-            e_p = np.asarray(pos) - np.asarray(ls[4])
+            at = compose((np.asarray(ls[4]), np.asarray(ls[5])), offset)
+            e_p = np.asarray(pos) - at[0]
             err_p = float(np.linalg.norm(e_p))
             rows = [e_p]
+            axis = quat_to_matrix(at[1])[:, 0]
+            soft = np.eye(3) - (1.0 - self.roll_weight) * np.outer(axis, axis)
             if quat is not None:
-                rows.append(0.5 * rotation_vector(quat_mul(quat, quat_conj(np.asarray(ls[5])))))
+                e_r = soft @ rotation_vector(quat_mul(quat, quat_conj(at[1])))
+                err_r = float(np.linalg.norm(e_r - self.roll_weight * axis * (axis @ e_r)))
+                rows.append(0.5 * e_r)
             err = np.concatenate(rows)
-            if err_p < tol and (quat is None or float(np.linalg.norm(err[3:])) < 5 * tol):
+            if err_p < tol and (quat is None or err_r < 5 * tol):
                 break
             full[self.cols] = q
-            local = (quat_to_matrix(ls[1]).T @ (np.asarray(ls[4]) - np.asarray(ls[0]))).tolist()
+            local = (quat_to_matrix(ls[1]).T @ (at[0] - np.asarray(ls[0]))).tolist()
             zeros = [0.0] * len(full)
             jl, ja = p.calculateJacobian(robot, self.tip, local, full.tolist(), zeros, zeros,
                                          physicsClientId=cid)
             jac = np.asarray(jl)[:, self.cols]
             if quat is not None:
-                jac = np.vstack([jac, 0.5 * np.asarray(ja)[:, self.cols]])
+                jac = np.vstack([jac, 0.5 * soft @ np.asarray(ja)[:, self.cols]])
             wj = jac * self.weights
             pinv = (self.weights[:, None] * jac.T) @ np.linalg.inv(wj @ jac.T
                                                                   + 1e-4 * np.eye(len(err)))
@@ -114,13 +130,13 @@ class TipServo:
             q = q + dq
             # turning joints stay continuous (near where they are), the others in limits
             q = np.where(self.wrap, q, np.clip(q, self.lo, self.hi))
-        w.set_positions(self.joints, full[self.cols])
-        return q, err_p
+        w.set_positions(names, full)
+        return q, err_p, (0.0 if quat is None else err_r)
 
     def goto(self, pos: np.ndarray, quat: np.ndarray | None, duration: float,
              tol: float = 0.01) -> Motion:
         """Servo the tip to a target over ``duration`` s (physics stepping)."""
-        q, err = self.solve(pos, quat)
+        q, err, _ = self.solve(pos, quat)
         if err > tol:
             return Motion(False, f"the tip cannot reach the target ({err:.3f} m short)")
         return self.ctx.drive(self.joints, q, duration)

@@ -86,8 +86,9 @@ def wipe(ctx: SkillContext) -> SkillOutcome:
     pattern, sweep, seeds = found
     loop = _Loop(ctx.positions(joints))
     here = (float(start_plane[1]), float(start_plane[2]))
-    if float(np.max(np.abs(seeds[0] - _solve(ctx, group, tool, pose_at(*pattern[0], 0.0),
-                                             loop.q, loop.q)))) > JUMP:
+    lead = _densify([here, pattern[0]], speed / rate)
+    track = _track(ctx, group, tool, [pose_at(y, z, DEPTH[0]) for y, z in lead], loop.q)
+    if len(track) < len(lead) or float(np.max(np.abs(track[-1] - seeds[0]))) > JUMP:
         why = _reconfigure(ctx, group, tool, joints, loop, here, pattern[0], seeds[0], pose_at)
         if why:
             return SkillOutcome.failure(why)
@@ -151,7 +152,7 @@ def _solve(ctx: SkillContext, group: str, tool: tuple[str, str], pose: Any, q: n
            seed: np.ndarray) -> np.ndarray | None:
     """IK near ``seed`` that does not jump away from ``q``."""
     for s in (seed, q):
-        sol = ctx.ik(group, pose, tool=tool, seed=s, tol_xyz=0.002)
+        sol = ctx.ik(group, pose, tool=tool, seed=s, tol_xyz=0.002, free_roll=True)
         if sol is not None and float(np.max(np.abs(sol - q))) <= JUMP:
             return sol
     return None
@@ -162,7 +163,7 @@ def _track(ctx: SkillContext, group: str, tool: tuple[str, str], poses: list[Any
     """Joint values along the poses from ``q``, continuous, as far as they go."""
     out: list[np.ndarray] = []
     for pose in poses:
-        sol = ctx.ik(group, pose, tool=tool, seed=q, tol_xyz=0.002)
+        sol = ctx.ik(group, pose, tool=tool, seed=q, tol_xyz=0.002, free_roll=True)
         if sol is None or float(np.max(np.abs(sol - q))) > JUMP:
             break
         out.append(sol)
@@ -187,7 +188,7 @@ def _plan_sweep(ctx: SkillContext, group: str, tool: tuple[str, str],
         cut: list[tuple[float, float]] = []
         for a, b in rows:
             mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
-            qm = ctx.ik(group, pose_at(*mid, 0.0), tool=tool, seed=q, tol_xyz=0.002)
+            qm = ctx.ik(group, pose_at(*mid, 0.0), tool=tool, seed=q, tol_xyz=0.002, free_roll=True)
             if qm is None:
                 continue
             for end in (a, b):
@@ -199,7 +200,7 @@ def _plan_sweep(ctx: SkillContext, group: str, tool: tuple[str, str],
             continue
         sweep = _densify(cut, step)
         path = sweep + _densify([cut[-1], finish_at], step)[1:]
-        first = ctx.ik(group, pose_at(*path[0], 0.0), tool=tool, seed=q, tol_xyz=0.002)
+        first = ctx.ik(group, pose_at(*path[0], 0.0), tool=tool, seed=q, tol_xyz=0.002, free_roll=True)
         if first is None:
             continue
         seeds = _track(ctx, group, tool, [pose_at(y, z, 0.0) for y, z in path], first)
@@ -221,7 +222,7 @@ def _reconfigure(ctx: SkillContext, group: str, tool: tuple[str, str], joints: l
     m = ctx.move_tool(group, pose_at(*here, -CLEARANCE), tool=tool)
     if not m.ok:
         return f"cannot back off the surface to change arm configuration: {m.message}"
-    q_up = ctx.ik(group, pose_at(*there, -CLEARANCE), tool=tool, seed=q_there, tol_xyz=0.002)
+    q_up = ctx.ik(group, pose_at(*there, -CLEARANCE), tool=tool, seed=q_there, tol_xyz=0.002, free_roll=True)
     if q_up is None:
         return "no configuration above the first row"
     q_now = ctx.positions(joints)

@@ -120,8 +120,11 @@ class SkillContext(Protocol):
     def positions(self, joints: Sequence[str]) -> NDArray[np.float64]: ...
     def tool_pose(self, group: str, tool: tuple[str, str] | None = None) -> Pose: ...
     def ik(self, group: str, pose: Pose, *, tool: tuple[str, str] | None = None,
-           seed: ArrayLike | None = None, tol_xyz: float = 0.003,
-           tol_rpy: float = 0.03) -> NDArray[np.float64] | None: ...
+           seed: ArrayLike | None = None, tol_xyz: float = 0.003, tol_rpy: float = 0.03,
+           free_roll: bool = False) -> NDArray[np.float64] | None:
+        """Joint values putting the tip (or tool frame) at ``pose``, near ``seed``; with
+        ``free_roll`` the rotation about the tool's x axis is left (mostly) free."""
+        ...
     def move(self, joints: Sequence[str], path: ArrayLike) -> Motion:
         """Follow a joint path kinematically, checked for collisions (the step's objects
         may be touched); held objects come along."""

@@ -159,3 +159,16 @@ def test_second_grasp_head_avoids_the_holding_arm(bimanual: PlanReport) -> None:
                 hits += [c for c in hit[1] if c.link_a.startswith(holder)
                          or c.link_b.startswith(holder)]
         assert hits, "no straight path to a knife grasp passes through the holding arm"
+
+
+def test_goal_configuration_ends_the_plan_with_the_arm_home(tmp_path: Path) -> None:
+    text = (PROBLEMS / "bimanual_peanut_butter.yaml").read_text()
+    text = text.replace("../manifests/", f"{PROBLEMS.parent}/manifests/")
+    home = tmp_path / "home.yaml"
+    home.write_text(text + "goal_configuration: {left: home}\n")
+    r = plan(home, tmp_path / "out")
+    last = json.loads((r.bundle / "plan.json").read_text())["steps"][-1]
+    final = last["segments"][-1]
+    assert final["kind"] == "tail"
+    assert final["points"][-1]["positions"] == pytest.approx([0.0, 0.6, 0.0, -1.4, 0.0, 0.9,
+                                                              0.0], abs=1e-6)

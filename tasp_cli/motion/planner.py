@@ -42,6 +42,10 @@ class PlannerSettings:
     max_iterations: int = 20000
     step: float | None = None
     validate_factor: int = 10
+    #: with ``step`` unset: the planning step as a multiple of the default (a thousandth
+    #: of the extent); coarser planning, the same fine re-validation if validate_factor
+    #: grows with it
+    step_scale: float = 1.0
     simplify_attempts: int = 60
     simplify_checks: int = 6000
     max_repairs: int = 3
@@ -112,7 +116,8 @@ def plan_motion(problem: MotionProblem, start: ArrayLike | None,
     goals = [space.normalize(space.check_dim(g, f"goal {i}")) for i, g in enumerate(goals)]
     if cfg.validate_factor < 1:
         raise MotionError("validate_factor must be >= 1")
-    step = cfg.step if cfg.step is not None else ompl_backend.default_step(space)
+    step = cfg.step if cfg.step is not None else \
+        ompl_backend.default_step(space) * cfg.step_scale
     fine = step / cfg.validate_factor
     stats = PlanStats(planner=cfg.planner, seed=seed)
 

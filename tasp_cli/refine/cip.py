@@ -37,15 +37,19 @@ class StepContext:
     world: World
     lp: LoadedProblem
     settings: RefineSettings
-    #: Refinement re-validates its paths at twice the planning resolution (a tenth of
-    #: a degree for the arms here): tests re-check them ten times finer still, and the
-    #: extra factor of five would cost more than planning itself (measured).
+    #: Refinement plans at three times the default step and re-validates every path at
+    #: half the default (a few hundredths of a degree for the arms here; tests re-check
+    #: ten times finer still): the fine check, not the search, is what must be dense, and
+    #: a search at the fine step cost more than the rest of refinement (measured).
     planner: PlannerSettings = field(default_factory=lambda: PlannerSettings(
-        validate_factor=2))
+        step_scale=3.0, validate_factor=6))
     #: each movable object's orientation when it last rested (placements keep it upright)
     rest: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        from dataclasses import replace
+
+        self.planner = replace(self.planner, max_iterations=self.settings.motion_iterations)
         for name in self.world.movable_or_articulated():
             if self.world.is_movable(name) and name not in self.world.attached():
                 self.rest[name] = self.world.object_pose(name)[1]

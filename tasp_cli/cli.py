@@ -285,6 +285,73 @@ def inspect(
     raise_if_bad(bundle, report)
 
 
+@app.command("simulate")
+def simulate_(
+    bundle: Annotated[Path, typer.Argument(help="A bundle directory written by tasp plan.")],
+    perturb: Annotated[float, typer.Option("--perturb", min=0.0, metavar="SIGMA",
+                                           help="Displace movable objects and supports by "
+                                           "N(0, SIGMA) m before running (and observe poses "
+                                           "with noise): execution-time adjustment.")] = 0.0,
+    obs_noise: Annotated[float | None, typer.Option("--obs-noise", min=0.0, metavar="SIGMA",
+                                                    help="Observation noise, m (default: a "
+                                                    "quarter of --perturb).")] = None,
+    seed: Annotated[int, typer.Option("--seed", help="Seed of the perturbation, the "
+                                      "observation noise and every re-planning query.")] = 0,
+    trust: Annotated[bool, typer.Option("--trust", help="Also run code the bundle names that "
+                                        "is neither tasp's own nor an installed plugin.")]
+    = False,
+    record: Annotated[Path | None, typer.Option("--record", metavar="DIR",
+                                                help="Write keyframes (PNG) before and after "
+                                                "each step and a GIF of the run.")] = None,
+    fmt: Annotated[Format, typer.Option("--format", help="text (stderr) or json (stdout).")]
+    = Format.text,
+) -> None:
+    """Run a plan bundle in simulation: heads, skills, tails, with checks after each skill.
+
+    Rebuilds the bundle's world with physics, runs each step's head motion, the skill's
+    simulated implementation (tasp's own or an installed 'tasp.skills' plugin; any other
+    module:callable only with --trust) and its tail, and checks the termination envelope
+    and attribute classifiers. With --perturb the objects start displaced and each step
+    re-resolves its envelope targets against observed poses and re-plans its motions (not
+    the task). stdout: nothing in text mode (per-step lines go to stderr); the per-step
+    report as JSON with --format json. Exit 0 when every step succeeds and the goal holds,
+    4 when a step fails (named, with the skill and the reason), 2 for a corrupt or
+    incomplete bundle or untrusted code.
+
+    Example: tasp simulate out/spot --perturb 0.02 --seed 3 --format json
+    """
+    from tasp_cli.simulate.report import ExecutionFailed
+    from tasp_cli.simulate.run import simulate
+    from tasp_cli.simulate.settings import Perturbation, SimulateRequest
+
+    console = _stderr()
+    req = SimulateRequest(bundle=bundle, seed=seed, trust=trust, record=record,
+                          perturbation=Perturbation.from_sigma(perturb, obs_noise))
+    with console.status("simulating...") as status:
+        def progress(msg: str) -> None:
+            status.update(msg)
+            if msg.startswith("warning"):
+                console.print(msg, markup=False)
+
+        report = simulate(req, progress)
+    if fmt is Format.json:
+        _emit_json(report.to_json())
+    else:
+        for st in report.steps:
+            mark = "ok" if st.ok else st.status
+            extra = f" [re-planned: {', '.join(st.replanned)}]" if st.replanned else ""
+            console.print(f"  {st.index + 1:>2}. {st.skill}({', '.join(st.args)}): {mark}"
+                          f"{extra}{' - ' + st.reason if st.reason else ''}", markup=False)
+        for lit, ok in report.goal.items():
+            console.print(f"  goal {lit}: {'holds' if ok else 'does not hold'}", markup=False)
+        for path in report.records[-1:]:
+            console.print(f"  recorded {len(report.records)} files in {record} ({path})",
+                          markup=False)
+        console.print(f"simulate: {report.summary()} ({report.wall_s:.1f} s)", markup=False)
+    if not report.success:
+        raise ExecutionFailed(report)
+
+
 def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None,
             anytime: bool, no_learning: bool, fmt: Format, storyboard: bool) -> None:
     """The full TASP pipeline: one request, one library call, the bundle path out."""

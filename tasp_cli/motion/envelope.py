@@ -165,9 +165,12 @@ def grasp_goals(world: World, manifest: Manifest, grasps: GraspSet, binding: Bin
     n = grasps.symmetry.count
     for gp in grasps.poses:
         for k in range(n):
-            # symmetric alternatives turn the grasp frame about the *object's* axis
-            sym = (np.zeros(3), _axis_rotation(grasps.symmetry.axis, 2 * math.pi * k / n))
-            tip_in_obj = compose(compose(sym, local), pose_from(gp.xyz, gp.rpy))
+            # symmetric alternatives turn the grasp frame about an axis parallel to the
+            # *object's* (the jar's vertical) through the frame's own origin (a knife's
+            # handle stays where it is held)
+            sym = _axis_rotation(grasps.symmetry.axis, 2 * math.pi * k / n)
+            turned = (local[0], quat_mul(sym, local[1]))
+            tip_in_obj = compose(turned, pose_from(gp.xyz, gp.rpy))
             pos, quat = compose(obj_pose, tip_in_obj)
             out.append(TipGoal(group, pos, quat, grasps.tol.xyz, grasps.tol.rpy, None, obj,
                                grasps.frame, gp.xyz, gp.rpy, approach, invert(tip_in_obj)))

@@ -123,7 +123,8 @@ def _touching(ctx: StepContext, skill: Skill, binding: dict[str, str], group: st
     w = ctx.world
     named = sorted({v for v in binding.values() if v in w.object_names()})
     hand = w.hand_links(group)
-    supports = sorted({s for o in named if o not in w.attached() for s in _supports(w, o)}
+    grasped = [env.ref(skill.grasps.object, binding)] if skill.grasps is not None else []
+    supports = sorted({s for o in grasped if o not in w.attached() for s in _supports(w, o)}
                       - set(named))
     pairs = [(o, link) for o in [*named, *supports] for link in hand]
     for held in w.attached():

@@ -17,6 +17,7 @@ motion:
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -32,10 +33,12 @@ from tasp_cli.motion.seeding import derive_seed
 from tasp_cli.simulate.mirror import check_path
 from tasp_cli.world.kinematics import ik, tool_pose
 from tasp_cli.world.scene import World
-from tasp_cli.world.transforms import PoseT, angle_between, as_pose, compose
+from tasp_cli.world.transforms import PoseT, angle_between
 
 #: Configurations closer than this (max-norm) are "the same" (rad or m).
 SAME_Q = 1e-4
+#: An object this far (m, rad) from where the plan has it has moved.
+MOVED = 1e-3
 
 
 @dataclass
@@ -97,8 +100,10 @@ def touching(world: World, named: Sequence[str], group: str | None) -> list[tupl
 class Adjuster:
     """Re-plans heads, tails and navigation in the belief world, seeded per step."""
 
-    def __init__(self, belief: World, seed: int, planner: PlannerSettings | None = None):
+    def __init__(self, belief: World, seed: int, planner: PlannerSettings | None = None,
+                 plan_world: World | None = None):
         self.w = belief
+        self.plan_world = plan_world
         self.seed = seed
         self.planner = planner or PlannerSettings()
 
@@ -115,17 +120,36 @@ class Adjuster:
             self.w.set_positions(joints, before)
 
     def free(self, paths: Sequence[Path], named: frozenset[str]) -> bool:
-        """Are the planned paths collision-free in the belief world?"""
+        """Can the planned paths be kept? Yes if they are free in the belief world, and
+        also if what they hit is where the plan said it is: then the plan itself is at
+        fault (a tampered trajectory), and executing it fails with the reason instead of
+        being quietly re-planned. Only a world that moved justifies re-planning."""
         snap = self.w.snapshot()
         try:
-            return all(check_path(self.w, p.joints, p.points, named) is None for p in paths)
+            for path in paths:
+                hit = check_path(self.w, path.joints, path.points, named)
+                if hit is not None and any(n in self.moved() for n in hit[1]):
+                    return False
+            return True
         finally:
             self.w.restore(snap)
+
+    def moved(self) -> set[str]:
+        """Objects the belief has elsewhere (or in another state) than the plan."""
+        if self.plan_world is None:
+            return set(self.w.object_names())
+        out = set()
+        for name in self.w.object_names():
+            a, b = self.w.object_pose(name), self.plan_world.object_pose(name)
+            if (float(np.linalg.norm(a[0] - b[0])) > MOVED or angle_between(a[1], b[1]) > MOVED
+                    or self.w.model_of(name) != self.plan_world.model_of(name)):
+                out.add(name)
+        return out
 
     def _ik(self, goal: Goal, pose: PoseT, seed_q: Any, key: tuple[Any, ...],
             named: frozenset[str], allow: bool) -> np.ndarray | None:
         pairs = touching(self.w, sorted(named), goal.group) if allow else []
-        ctx = self.w.checker.allowed(pairs) if pairs else _null()
+        ctx = self.w.checker.allowed(pairs) if pairs else contextlib.nullcontext()
         with ctx:
             r = ik(self.w, goal.group, pose[0], pose[1], goal.tol_xyz, goal.tol_rpy,
                    self._rng(*key, "ik"), tool=goal.tool, seed=seed_q, max_restarts=10,
@@ -180,7 +204,7 @@ class Adjuster:
             return Plan([Path(kind, joints, np.array([q0, q1]))], True)
         groups = [g for g in self.w.groups() if self.w.group_joints(g) == joints]
         b = bind(self.w, groups[0])
-        ctx = self.w.checker.allowed(pairs) if pairs else _null()
+        ctx = self.w.checker.allowed(pairs) if pairs else contextlib.nullcontext()
         with ctx:
             r = plan_motion(b.problem, q0, q1, seed=derive_seed(self.seed, "simulate", *key),
                             settings=self.planner)
@@ -204,7 +228,7 @@ class Adjuster:
         rng = self._rng(*key)
         pairs = touching(self.w, sorted(named), group)
         before = self.w.get_positions(joints)
-        ctx = self.w.checker.allowed(pairs) if pairs else _null()
+        ctx = self.w.checker.allowed(pairs) if pairs else contextlib.nullcontext()
         with ctx:
             for k in range(1, n + 1):
                 t = k / n
@@ -246,15 +270,29 @@ class Adjuster:
             tip = self.w.link_pose(self.w.tip_link(group))
             target = env.offset_pose(tip, tuple(d.tolist()), backwards=False)
             seg = self.cartesian(group, q, tip, target, None, "tail", named, (*key, "retreat"))
-            if seg is None:
-                return Plan([], True, "the straight retreat is blocked or out of reach")
-            paths.append(seg)
-            q = seg.points[-1]
+            if seg is None:  # not straight then: a planned motion to the retreat pose
+                goal = Goal(group, None, target, 0.01, 0.1)  # free space: roughly there
+                q_out = self._ik(goal, target, q, (*key, "retreat-ik"), named, True)
+                res = None if q_out is None else self._plan(
+                    joints, q, q_out, (*key, "retreat-plan"),
+                    touching(self.w, sorted(named), group), "tail")
+                if res is not None and res.ok:
+                    seg = res.paths[0]
+                elif not self.w.checker.is_valid(joints, q):
+                    return Plan([], True, "the retreat is blocked or out of reach, and the "
+                                          "hand is not clear where the skill left it")
+                # else: the hand is already in free space; the next motion starts here
+            if seg is not None:
+                paths.append(seg)
+                q = seg.points[-1]
         if tail and tail.then:
             named_q = self.w.named_configuration(tail.then)
             goal = np.array([named_q.get(j, float(v)) for j, v in zip(joints, q, strict=True)])
             self.w.set_positions(joints, q)
-            res = self._plan(joints, q, goal, (*key, "then"), [], "tail")
+            # contacts with the step's objects stay allowed: with the world a little
+            # elsewhere than planned, the retreat may end within their padding
+            pairs = touching(self.w, sorted(named), group)
+            res = self._plan(joints, q, goal, (*key, "then"), pairs, "tail")
             self.w.set_positions(joints, q_now)
             if not res.ok:
                 return res
@@ -262,21 +300,28 @@ class Adjuster:
         return Plan(paths, True)
 
     # ------------------------------------------------------------------ navigation
-    def navigation(self, step: Step, goal: np.ndarray) -> Plan:
+    def navigation(self, step: Step, goals: np.ndarray) -> Plan:
+        """Keep the planned path if the robot is at its start, the first goal is its end
+        and it is free; else plan to any of ``goals`` (x, y, yaw rows, preferred first)."""
         joints = self.w.group_joints("base")
         seg = Path.of(step.segments[0])
         q_now = self.w.get_positions(joints)
         end = seg.points[-1].copy()
         end[2] = float(np.angle(np.exp(1j * end[2])))
-        same_goal = float(np.max(np.abs(_wrap(goal - end)))) < SAME_Q
+        goals = np.atleast_2d(goals)
+        same_goal = float(np.max(np.abs(_wrap(goals[0] - end)))) < SAME_Q
         at_start = float(np.max(np.abs(_wrap(seg.points[0] - q_now)))) < SAME_Q
         if same_goal and at_start and self.free([seg], frozenset()):
             return Plan([seg])
-        r = navigate_base(self.w, goal, seed=derive_seed(self.seed, "simulate", step.index,
-                                                         "nav"), start=q_now)
-        if not r.solved or r.trajectory is None:
+        r = None
+        for g in goals:  # in order of preference: the first reachable one
+            r = navigate_base(self.w, g, seed=derive_seed(self.seed, "simulate", step.index,
+                                                          "nav"), start=q_now)
+            if r.solved:
+                break
+        if r is None or not r.solved or r.trajectory is None:
             return Plan([], True, f"re-planning the navigation failed ({r.status.value}): "
-                                  f"{r.message}")
+                                  f"{r.message}" if r is not None else "no goal")
         return Plan([Path("navigate", joints, np.asarray(r.trajectory.positions))], True)
 
 
@@ -308,15 +353,3 @@ def _wrap(d: np.ndarray) -> np.ndarray:
     out = np.array(d, dtype=float)
     out[2] = float(np.angle(np.exp(1j * out[2])))
     return out
-
-
-def compose_goal(ref: PoseT, rel: PoseT) -> PoseT:
-    return compose(as_pose(*ref), as_pose(*rel))
-
-
-class _null:
-    def __enter__(self) -> None:
-        return None
-
-    def __exit__(self, *exc: object) -> None:
-        return None

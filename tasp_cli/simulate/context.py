@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from tasp_cli.simulate.coverage import Coverage
-from tasp_cli.simulate.mirror import CHECK_STEP, check_path, dense
+from tasp_cli.simulate.mirror import check_path, supports
 from tasp_cli.simulate.observation import Observation
 from tasp_cli.simulate.physics import DT, HZ, PhysicsWorld
 from tasp_cli.skills.protocol import Motion, Pose
@@ -60,6 +60,7 @@ class SimContext:
         self.obs = obs
         self.named = named
         self._files = files
+        self._grazable: frozenset[str] | None = None
 
     # ------------------------------------------------------------------ files
     def resolve_file(self, rel: str) -> Path:
@@ -90,22 +91,34 @@ class SimContext:
 
     def ik(self, group: str, pose: Pose, *, tool: tuple[str, str] | None = None,
            seed: ArrayLike | None = None, tol_xyz: float = 0.003, tol_rpy: float = 0.03,
-           free_roll: bool = False) -> np.ndarray | None:
+           free_roll: bool = False, base: ArrayLike | None = None) -> np.ndarray | None:
         self._sync_belief_joints()
-        if free_roll:
-            from tasp_cli.simulate.wholebody import TipServo
-            from tasp_cli.world.kinematics import tool_offset
-
-            # the free roll is spent keeping the joints off their limits (null space)
-            servo = TipServo(self, group, posture=0.1, with_base=False, roll_weight=0.05,
-                             tool=tool_offset(self.run.belief, group, tool))
-            servo.rest = 0.5 * (servo.lo + servo.hi)
+        if free_roll or base is not None:
+            servo = self._free_roll_servo(group, tool, 0.05 if free_roll else 1.0)
             start = None if seed is None else np.asarray(seed, dtype=float)
-            q, ep, er = servo.solve(pose[0], pose[1], iters=60, tol=0.2 * tol_xyz, seed=start)
+            q, ep, er = servo.solve(pose[0], pose[1], iters=40, tol=0.5 * tol_xyz, seed=start,
+                                    base=None if base is None else np.asarray(base, float))
             return q if ep <= tol_xyz and er <= tol_rpy else None
         r = ik(self.run.belief, group, pose[0], pose[1], tol_xyz, tol_rpy, self.rng, tool=tool,
                seed=seed, max_restarts=3, check_collisions=False)
         return np.asarray(r.q) if r.ok and r.q is not None else None
+
+    def _free_roll_servo(self, group: str, tool: tuple[str, str] | None,
+                         roll_weight: float = 0.05) -> Any:
+        """An arm-only solver whose roll about the tool's x axis is soft; the freedom is
+        spent keeping the joints off their limits. Cached per group and tool (the grasp
+        it uses is the belief's, fixed while the tool is held)."""
+        from tasp_cli.simulate.wholebody import TipServo
+        from tasp_cli.world.kinematics import tool_offset
+
+        key = (group, tool, roll_weight)
+        cache = self.__dict__.setdefault("_servos", {})
+        if key not in cache:
+            servo = TipServo(self, group, posture=0.1, with_base=False, roll_weight=roll_weight,
+                             tool=tool_offset(self.run.belief, group, tool))
+            servo.rest = 0.5 * (servo.lo + servo.hi)
+            cache[key] = servo
+        return cache[key]
 
     def _allowed(self) -> frozenset[str]:
         return self.named | frozenset(self.run.mirror.attached())
@@ -124,8 +137,10 @@ class SimContext:
             self.sim.set_positions(joints, q)
             return self.sim.robot_hits(extra_bodies, allowed)
 
+        if self._grazable is None:
+            self._grazable = supports(m, self.named)
         return check_path(m, joints, path, allowed, frozenset(extra_bodies) & set(
-            m.object_names()), extra if extra_bodies else None)
+            m.object_names()), extra if extra_bodies else None, grazable=self._grazable)
 
     def move(self, joints: Sequence[str], path: ArrayLike) -> Motion:
         pts = np.asarray(path, dtype=float)
@@ -145,7 +160,7 @@ class SimContext:
         hit = self.check(joints, np.array([self.sim.get_positions(joints), q1]))
         if hit is not None:
             return Motion(False, f"collides with {', '.join(hit[1])}", tuple(hit[1]))
-        n = max(1, int(round(duration * HZ)))
+        n = max(1, round(duration * HZ))
         self.sim.drive(joints, q1, n)
         self.run.sim_time += n * DT
         return Motion(True)
@@ -315,19 +330,20 @@ class SimContext:
             raise ValueError("a door skill needs an arm group")
         return RobotDoorEnv(self, name, self.group)
 
-    def servo(self) -> Any:
+    def servo(self, tool: tuple[str, str] | None = None, *, free_roll: bool = False,
+              posture: float = 0.0, base: bool = True, centre: bool = False) -> Any:
         from tasp_cli.simulate.wholebody import TipServo
+        from tasp_cli.world.kinematics import tool_offset
 
         if self.group is None:
             raise ValueError("the servo needs an arm group")
-        return TipServo(self, self.group)
+        self._sync_belief_joints()
+        offset = tool_offset(self.run.belief, self.group, tool) if tool else None
+        servo = TipServo(self, self.group, posture, tool=offset, with_base=base,
+                         roll_weight=0.2 if free_roll else 1.0)
+        if centre:
+            servo.rest = 0.5 * (servo.lo + servo.hi)
+        return servo
 
 
-def within(pose: Pose, goal: Pose, tol_xyz: float, tol_rpy: float) -> bool:
-    from tasp_cli.world.transforms import angle_between
-
-    ok = float(np.linalg.norm(pose[0] - goal[0])) <= tol_xyz
-    return ok and (tol_rpy >= math.pi or angle_between(pose[1], goal[1]) <= tol_rpy)
-
-
-__all__ = ["CHECK_STEP", "RunState", "SimContext", "dense", "within"]
+__all__ = ["RunState", "SimContext"]

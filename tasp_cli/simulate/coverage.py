@@ -119,7 +119,9 @@ class Coverage:
             height = (corners[:, g.axis] - g.level) * g.sign
             if float(height.min()) > REACH:
                 continue
-            near = corners[height <= float(height.min()) + REACH]
+            # the shape's corners on the face (pressed into it, or within REACH of it):
+            # a tilted pad pressed flat enough still covers its whole face
+            near = corners[height <= max(REACH, float(height.min()) + REACH)]
             poly = near[:, [a, b]]
             if len(poly) < 3:
                 continue

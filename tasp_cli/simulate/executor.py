@@ -18,10 +18,12 @@ import numpy as np
 from tasp_cli.bundle.format import Step
 from tasp_cli.simulate.adjust import Goal, Path
 from tasp_cli.simulate.context import RunState, SimContext
+from tasp_cli.simulate.mirror import sync
 from tasp_cli.simulate.observation import Observation, observe
 from tasp_cli.simulate.settings import Perturbation
 from tasp_cli.skills.protocol import Motion, SkillOutcome, Status
 
+EXACT = Perturbation()
 
 #: Contact model of a force-controlled tool on its surface: N/m per contact point, N s/m.
 PAD_STIFFNESS, PAD_DAMPING = 1000.0, 40.0
@@ -43,6 +45,7 @@ class SkillCall:
     segment: Path | None = None            # the (re-planned) skill/navigate motion
     goals: list[Goal] = field(default_factory=list)
     termination: Any = None                # where the envelope says the tool ends
+    observation: Observation | None = None  # what the step was planned against
     trajectory: str | None = None          # the manifest's implementation.trajectory
 
 
@@ -98,9 +101,9 @@ class WorldView:
     def param(self, predicate: str, name: str, default: Any) -> Any:
         """``name`` from the params of the skills whose effects mention ``predicate``."""
         for skill in self._manifest.skills.values():
-            if any(predicate in str(e) for e in skill.effects):
-                if name in skill.implementation.params:
-                    return skill.implementation.params[name]
+            mentions = any(e.predicate == predicate for e in skill.effects)
+            if mentions and name in skill.implementation.params:
+                return skill.implementation.params[name]
         return default
 
 
@@ -120,11 +123,14 @@ class SimExecutor:
         self._obs: Observation | None = None
 
     def observe(self) -> Observation:
+        """What the robot perceives; the mirror, which checks motions against the truth,
+        is brought up to date with the exact state at the same time."""
+        sync(self.run.mirror, observe(self.run.sim, EXACT, self.rng))
         self._obs = observe(self.run.sim, self.pert, self.rng)
         return self._obs
 
     def context(self, call: SkillCall) -> SimContext:
-        obs = self._obs if self._obs is not None else self.observe()
+        obs = call.observation or self._obs or self.observe()
         seg = (call.segment.joints, call.segment.points) if call.segment is not None else None
         return SimContext(self.run, skill=call.skill, args=call.args, params=call.params,
                           group=call.group, tool=call.tool, changes=call.changes, segment=seg,

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable, Sequence
-from typing import Any
 
 import numpy as np
 
@@ -73,12 +72,16 @@ Hit = tuple[int, list[str]]
 def check_path(world: World, joints: Sequence[str], path: np.ndarray,
                allowed: frozenset[str], ignore: frozenset[str] = frozenset(),
                extra: Callable[[np.ndarray], list[str]] | None = None,
-               step: float = CHECK_STEP) -> Hit | None:
+               step: float = CHECK_STEP, grazable: frozenset[str] = frozenset()
+               ) -> Hit | None:
     """Walk a joint path densely; the first waypoint index whose following piece
     collides and the names hit, or None. Contacts between the robot side (robot, held
     objects) and ``allowed`` objects are fine; ``ignore`` objects are not checked here
-    (``extra`` checks them, given each configuration)."""
+    (``extra`` checks them, given each configuration). A held object may also graze
+    the ``grazable`` objects (what the step's objects are mounted on: the wall behind
+    the board, the table under the bread); the robot itself may not."""
     robot_side = {world.robot_name, *world.attached()}
+    held = set(world.attached())
     pts = np.asarray(path, dtype=float)
     for i in range(len(pts)):
         seq = [pts[i]]
@@ -89,7 +92,8 @@ def check_path(world: World, joints: Sequence[str], path: np.ndarray,
             world.set_positions(list(joints), q)
             hits = [c for c in world.checker.contacts(ignore)
                     if not ({c.body_a, c.body_b} & allowed
-                            and {c.body_a, c.body_b} <= robot_side | allowed)]
+                            and {c.body_a, c.body_b} <= robot_side | allowed)
+                    and not (c.body_a in held and c.body_b in grazable)]
             names = sorted({n for c in hits for n in (c.body_a, c.body_b)} - robot_side)
             if hits and not names:
                 names = ["itself"]
@@ -102,13 +106,15 @@ def check_path(world: World, joints: Sequence[str], path: np.ndarray,
     return None
 
 
-def dense(path: np.ndarray, step: float) -> np.ndarray:
-    """The path with intermediate points so no two are more than ``step`` apart."""
-    pts = np.asarray(path, dtype=float)
-    out: list[Any] = []
-    for i in range(len(pts) - 1):
-        n = max(1, int(np.ceil(np.max(np.abs(pts[i + 1] - pts[i])) / step)))
-        out += [pts[i] + (pts[i + 1] - pts[i]) * t for t in np.arange(n) / n]
-    if len(pts):
-        out.append(pts[-1])
-    return np.array(out)
+def supports(world: World, names: frozenset[str], gap: float = 0.005) -> frozenset[str]:
+    """Fixed objects touching (within ``gap``) one of ``names`` that nothing holds."""
+    held = set(world.attached())
+    out = set()
+    boxes = [world.aabb(n) for n in names if n not in held and n in world.object_names()]
+    for other in world.object_names():
+        if other in names or other in held or other in world.movable_or_articulated():
+            continue
+        lo, hi = world.aabb(other)
+        if any(np.all(lo <= b[1] + gap) and np.all(hi >= b[0] - gap) for b in boxes):
+            out.add(other)
+    return frozenset(out)

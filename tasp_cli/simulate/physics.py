@@ -26,16 +26,16 @@ is pinned again once it has settled.
 from __future__ import annotations
 
 import contextlib
-import math
 import weakref
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from tasp_cli.simulate.bodies import DynamicBuilder, fixed_constraint, joint_index
+from tasp_cli.simulate.bodies import DynamicBuilder, joint_index
+from tasp_cli.simulate.hands import HandsMixin, Hold
+from tasp_cli.simulate.sim_objects import ObjectsMixin, SimObject
 from tasp_cli.world._pb import p, quiet
 from tasp_cli.world.robot import RobotBody, load_robot, start_configuration
 from tasp_cli.world.transforms import PoseT, as_pose, compose, invert, pose_from
@@ -52,40 +52,7 @@ GRASP_FORCE = 2000.0
 PARK_Z = -1000.0
 
 
-@dataclass
-class SimObject:
-    """One problem object in the physics world."""
-
-    name: str
-    spec: Any                              # tasp_cli.manifest.problem.WorldObject
-    body: int
-    model: str = ""                        # current static model ('' if none)
-    mode: str = "static"                   # static | pinned | free | held | articulated
-    pose: PoseT = field(default_factory=lambda: as_pose((0, 0, 0)))
-    anchor: tuple[str, str | None, PoseT] | None = None   # (parent, frame, local pose)
-    joint: int = -1                        # sim-model joint index
-    link: int = -1                         # the link that joint moves
-    static_bodies: dict[str, int] = field(default_factory=dict)
-
-    @property
-    def sim_model(self) -> Any:
-        return self.spec.sim_model
-
-    @property
-    def dynamic(self) -> bool:
-        return self.mode in ("pinned", "free", "held")
-
-
-@dataclass
-class Hold:
-    obj: str
-    group: str
-    tip: int                               # robot link index
-    local: PoseT                           # object pose in the tip link frame
-    constraint: int
-
-
-class PhysicsWorld:
+class PhysicsWorld(ObjectsMixin, HandsMixin):
     """Robot and objects of one problem, with gravity, in a PyBullet DIRECT client."""
 
     def __init__(self, lp: LoadedProblem) -> None:
@@ -198,11 +165,6 @@ class PhysicsWorld:
                     for k in range(-1, p.getNumJoints(f.body, physicsClientId=cid)):
                         p.setCollisionFilterPair(o.body, f.body, link, k, 0, physicsClientId=cid)
 
-    def _park_body(self, body: int) -> None:
-        self._park += 1
-        p.resetBasePositionAndOrientation(body, [0.0, 10.0 * self._park, PARK_Z], [0, 0, 0, 1],
-                                          physicsClientId=self.client)
-
     # ------------------------------------------------------------------ lifecycle
     def close(self) -> None:
         self._finalizer()
@@ -296,213 +258,6 @@ class PhysicsWorld:
         geo = set(self.rb.geometric)
         return [k for k in sorted(self.rb.gripper_links(group)) if k in geo]
 
-    # ------------------------------------------------------------------ objects
-    def body_of(self, name: str) -> int:
-        if name in self.parts:
-            return self.parts[name]
-        return self.objects[name].body
-
-    def object_pose(self, name: str) -> PoseT:
-        if name in self.parts:
-            return as_pose(*p.getBasePositionAndOrientation(self.parts[name],
-                                                            physicsClientId=self.client))
-        o = self.objects[name]
-        if o.mode in ("free", "held"):
-            o.pose = as_pose(*p.getBasePositionAndOrientation(o.body,
-                                                              physicsClientId=self.client))
-        return o.pose[0].copy(), o.pose[1].copy()
-
-    def set_object_pose(self, name: str, pose: PoseT) -> None:
-        """Move an object that nothing holds (perturbation); dependents follow."""
-        o = self.objects[name]
-        if o.mode == "held":
-            raise ValueError(f"'{name}' is held")
-        o.anchor = None
-        if o.mode == "articulated":
-            com = compose(pose, as_pose(*p.getDynamicsInfo(o.body, -1,
-                                                           physicsClientId=self.client)[3:5]))
-            p.resetBasePositionAndOrientation(o.body, com[0].tolist(), com[1].tolist(),
-                                              physicsClientId=self.client)
-            o.pose = as_pose(*pose)
-        else:
-            self._place(o, pose)
-        self._repose_dependents(name)
-
-    def _place(self, o: SimObject, pose: PoseT) -> None:
-        o.pose = as_pose(*pose)
-        p.resetBasePositionAndOrientation(o.body, o.pose[0].tolist(), o.pose[1].tolist(),
-                                          physicsClientId=self.client)
-        if o.dynamic:
-            p.resetBaseVelocity(o.body, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
-
-    def _anchored(self, anchor: tuple[str, str | None, PoseT]) -> PoseT:
-        parent, frame, local = anchor
-        ref = self.frame_pose(parent, frame) if frame else self.object_pose(parent)
-        return compose(ref, local)
-
-    def _repose_dependents(self, parent: str) -> None:
-        for o in self.objects.values():
-            if o.anchor is None or o.anchor[0] != parent or o.mode != "pinned":
-                continue
-            frame = o.anchor[1]
-            if frame is not None and frame not in self.frames(parent):
-                continue
-            self._place(o, self._anchored(o.anchor))
-            self._repose_dependents(o.name)
-
-    def frames(self, name: str) -> dict[str, Any]:
-        o = self.objects[name]
-        out = dict(o.spec.frames)
-        if o.spec.models is not None:
-            out.update(o.spec.models[self.model_of(name)].frames)
-        return out
-
-    def frame_pose(self, name: str, frame: str) -> PoseT:
-        """A named frame of an object. On a sim model the frame of the nearest static
-        model is carried by the moving link from that model's joint value to now."""
-        o = self.objects[name]
-        frames = self.frames(name)
-        if frame not in frames:
-            raise KeyError(f"object '{name}' has no frame '{frame}'")
-        f = frames[frame]
-        nominal = compose(self.object_pose(name), pose_from(f.xyz, f.rpy))
-        if o.mode != "articulated":
-            return nominal
-        model = self.model_of(name)
-        theta_m = float(o.sim_model.states[model])
-        theta, _ = self.joint_state(name)
-        now = self._link_at(o, theta)
-        then = self._link_at(o, theta_m)
-        return compose(compose(now, invert(then)), nominal)
-
-    def _link_at(self, o: SimObject, theta: float) -> PoseT:
-        cur, vel = self.joint_state(o.name)
-        p.resetJointState(o.body, o.joint, theta, 0.0, physicsClientId=self.client)
-        s = p.getLinkState(o.body, o.link, computeForwardKinematics=1,
-                           physicsClientId=self.client)
-        p.resetJointState(o.body, o.joint, cur, vel, physicsClientId=self.client)
-        return np.array(s[4]), np.array(s[5])
-
-    def joint_state(self, name: str) -> tuple[float, float]:
-        o = self.objects[name]
-        s = p.getJointState(o.body, o.joint, physicsClientId=self.client)
-        return float(s[0]), float(s[1])
-
-    def model_of(self, name: str) -> str:
-        """The current static model; for a sim model, the state nearest its joint."""
-        o = self.objects[name]
-        if o.mode != "articulated":
-            return o.model
-        theta, _ = self.joint_state(name)
-        states = o.sim_model.states
-        return min(states, key=lambda s: abs(float(states[s]) - theta))
-
-    def set_model(self, name: str, state: str) -> None:
-        """Switch a static model (an object without a sim model); pinned dependents and
-        a holding constraint follow."""
-        o = self.objects[name]
-        if o.mode == "articulated":
-            raise ValueError(f"'{name}' moves by its sim model's joint, not by switching")
-        if o.spec.models is None or state not in o.spec.models:
-            raise KeyError(f"object '{name}' has no static model '{state}'")
-        if state == o.model:
-            return
-        pose = self.object_pose(name)
-        if o.static_bodies:
-            self._park_body(o.body)
-            o.body = o.static_bodies[state]
-            o.model = state
-            self._place(o, pose)
-        else:
-            hold = self.holds.get(name)
-            if hold is not None:
-                p.removeConstraint(hold.constraint, physicsClientId=self.client)
-            p.removeBody(o.body, physicsClientId=self.client)
-            o.body = self.builder.build_dynamic(o.spec.models[state].shapes, o.spec.mass, pose)
-            o.model = state
-            if hold is not None:
-                hold.constraint = fixed_constraint(self.client, self.robot, hold.tip, o.body,
-                                                   -1, GRASP_FORCE)
-        self._repose_dependents(name)
-
-    def add_part(self, name: str, shapes: Sequence[Any], mass: float, pose: PoseT) -> int:
-        """A released part (a lid) as a free dynamic body."""
-        body = self.builder.build_dynamic(shapes, mass, pose)
-        self.parts[name] = body
-        return body
-
-    # ------------------------------------------------------------------ grasps
-    def attach(self, name: str, group: str) -> None:
-        """Weld ``name`` to the group's tip where it is now."""
-        if name in self.holds:
-            raise ValueError(f"'{name}' is already held by '{self.holds[name].group}'")
-        body = self.body_of(name)
-        tip = self.rb.link(self.tip_link(group))
-        local = compose(invert(self._link_frame(tip)), self.object_pose(name))
-        c = fixed_constraint(self.client, self.robot, tip, body, -1, GRASP_FORCE)
-        self.holds[name] = Hold(name, group, tip, local, c)
-        if name in self.objects:
-            o = self.objects[name]
-            o.mode, o.anchor = "held", None
-        for link in self.hand_links(group):
-            for k in range(-1, p.getNumJoints(body, physicsClientId=self.client)):
-                p.setCollisionFilterPair(self.robot, body, link, k, 0, physicsClientId=self.client)
-
-    def detach(self, name: str) -> None:
-        """Let go: the object is free and falls where physics takes it."""
-        h = self.holds.pop(name)
-        p.removeConstraint(h.constraint, physicsClientId=self.client)
-        body = self.body_of(name)
-        for link in self.hand_links(h.group):
-            for k in range(-1, p.getNumJoints(body, physicsClientId=self.client)):
-                p.setCollisionFilterPair(self.robot, body, link, k, 1, physicsClientId=self.client)
-        if name in self.objects:
-            self.objects[name].mode = "free"
-
-    def grip(self, group: str, name: str, reach: float) -> bool:
-        """Weld the tip to the nearest link of ``name`` within ``reach`` (a handle)."""
-        body = self.body_of(name)
-        hand = self.hand_links(group)
-        near = [c for link in hand for c in p.getClosestPoints(
-            self.robot, body, reach, linkIndexA=link, physicsClientId=self.client)]
-        if not near:
-            return False
-        link = min(near, key=lambda c: c[8])[4]
-        tip = self.rb.link(self.tip_link(group))
-        c = fixed_constraint(self.client, self.robot, tip, body, link, GRASP_FORCE)
-        self.grips[group] = (c, body)
-        for h in hand:
-            for k in range(-1, p.getNumJoints(body, physicsClientId=self.client)):
-                p.setCollisionFilterPair(self.robot, body, h, k, 0, physicsClientId=self.client)
-        return True
-
-    def ungrip(self, group: str) -> None:
-        c, body = self.grips.pop(group)
-        p.removeConstraint(c, physicsClientId=self.client)
-        for h in self.hand_links(group):
-            for k in range(-1, p.getNumJoints(body, physicsClientId=self.client)):
-                p.setCollisionFilterPair(self.robot, body, h, k, 1, physicsClientId=self.client)
-
-    def held(self) -> dict[str, str]:
-        return {n: h.group for n, h in self.holds.items()}
-
-    def grasp_local(self, name: str) -> PoseT:
-        """The held object's pose in the tip frame, as the physics has it now."""
-        h = self.holds[name]
-        return compose(invert(self._link_frame(h.tip)), self.object_pose(name))
-
-    def free(self, name: str) -> None:
-        o = self.objects[name]
-        if o.mode == "pinned":
-            o.mode, o.anchor = "free", None
-
-    def pin(self, name: str) -> None:
-        o = self.objects[name]
-        if o.mode == "free":
-            o.pose = self.object_pose(name)
-            o.mode = "pinned"
-            self._place(o, o.pose)
-
     # ------------------------------------------------------------------ physics
     def step(self, n: int = 1) -> None:
         cid = self.client
@@ -576,12 +331,6 @@ class PhysicsWorld:
                     out.append(name)
                     break
         return out
-
-
-def angle_of(quat: ArrayLike) -> float:
-    """Tilt of a body's z axis from the world's, rad."""
-    x, y, _, _ = np.asarray(quat, dtype=float)
-    return float(2 * math.asin(min(1.0, math.sqrt(x * x + y * y))))
 
 
 def _disconnect(cid: int) -> None:

@@ -91,7 +91,8 @@ class RunReport:
                 "seed": self.seed, "perturb": self.perturb, "message": self.summary(),
                 "failed_step": f.index if f is not None else None,
                 "goal": self.goal, "steps": [s.to_json() for s in self.steps],
-                "untrusted_code_run": self.untrusted, "displaced": self.displaced, "records": self.records,
+                "untrusted_code_run": self.untrusted, "displaced": self.displaced,
+                "records": self.records,
                 "wall_s": round(self.wall_s, 3)}
 
 

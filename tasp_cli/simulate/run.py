@@ -64,7 +64,7 @@ def code_refs(b: Bundle, lp: Any) -> list[registry.CodeRef]:
                        f"({st.skill}) names no simulated implementation (implementation.sim)")
         refs.append(registry.CodeRef(st.implementation.sim,
                                      f"{where_plan} (step {st.index + 1}, {st.skill})"))
-    for name, spec in m.predicates.items():
+    for name in m.predicates:
         pred = m.predicate(name)
         if pred is not None and pred.kind == "classifier" and pred.classifier:
             refs.append(registry.CodeRef(pred.classifier,
@@ -110,6 +110,7 @@ def _execute(b: Bundle, lp: Any, req: SimulateRequest, loaded: dict[str, Any],
 
     sim = stack.enter_context(PhysicsWorld(lp))
     mirror = stack.enter_context(World.from_problem(unpadded(lp)))
+    # the belief plans with the manifest's padding, the margin refinement planned with
     belief = stack.enter_context(World.from_problem(lp))
     replay = PlanReplay(lp)
     stack.callback(replay.close)
@@ -132,7 +133,8 @@ def _execute(b: Bundle, lp: Any, req: SimulateRequest, loaded: dict[str, Any],
                            np.random.default_rng(derive_seed(req.seed, "observe")), loaded,
                            files, lp.manifest.model, recorder)
     runner = Runner(b.plan.steps, lp.manifest.model, executor, belief, replay,
-                    Adjuster(belief, req.seed), lambda: run.sim_time, progress)
+                    Adjuster(belief, req.seed, plan_world=replay.world), lambda: run.sim_time,
+                    progress)
     runner.run(report)
     if report.failed is None:
         goal, _ = check_classifiers(executor, lp.manifest.model, lp.model.goal, {})

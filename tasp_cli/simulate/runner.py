@@ -105,13 +105,20 @@ class Runner:
 
     # ------------------------------------------------------------------ manipulation
     def _manipulation(self, step: Step, skill: Skill, rep: StepReport) -> None:
-        self.observe()
+        start_obs = self.observe()
         call = self.call_for(step, skill)
+        call.observation = start_obs
         tips = [t for t in step.targets if t.kind == "tip" and t.relative_to != "initiation"]
         goal = self.goal_of(tips[0], call.group or "") if tips else None
         call.goals = [goal] if goal else []
         if goal is not None:
             plan = self.adjust.head(step, skill, goal, call.named)
+            for alt in self._alternatives(step, skill, call, goal) if not plan.ok else []:
+                again = self.adjust.head(step, skill, alt, call.named)
+                if again.ok:   # another grasp of the same set: still inside the envelope
+                    plan, goal = again, alt
+                    call.goals = [goal]
+                    break
             if not plan.ok:
                 return _fail(rep, Status.EXECUTION_FAILURE, f"head of step {step.index + 1} "
                              f"({step.skill}): {plan.failure}")
@@ -123,7 +130,10 @@ class Runner:
                     self.ex.open_gripper(call.group, call)
                 if not self._follow(path, call, rep):
                     return None
-        obs = self.observe()
+        # the checks of a step use the poses it was planned against, not a fresh (and
+        # differently noisy) look: only the joints are read again
+        obs = self.ex.observe()
+        self.belief.set_positions(list(obs.joints), list(obs.joints.values()))
         why = checks.kinematic_preconditions(call, obs)
         if not why and goal is not None:
             err = goal.error(self.adjust.tool_at(goal, self.belief.get_positions(
@@ -147,8 +157,10 @@ class Runner:
         rep.data.update(out.data)
         if not out.ok:
             return _fail(rep, out.status, f"{step.skill} failed: {out.message}")
-        obs = self.observe()
+        obs = self.ex.observe()
+        self.belief.set_positions(list(obs.joints), list(obs.joints.values()))
         why = self._termination(step, call, init_pose, rep)
+        sync(self.belief, obs)
         contacts = {c["object"]: self.ex.resting(c["object"], c["onto"])
                     for c in call.changes if c["kind"] == "detach" and c.get("onto")}
         why = why or checks.effects(call, obs, contacts)
@@ -169,6 +181,20 @@ class Runner:
                 if not self._follow(path, call, rep):
                     return None
         return None
+
+    def _alternatives(self, step: Step, skill: Skill, call: SkillCall, goal: Goal,
+                      most: int = 4) -> list[Goal]:
+        """The grasp set's other grasps of the object as observed, nearest in orientation
+        to the planned one first: the envelope allows any of them."""
+        if skill.grasps is None:
+            return []
+        from tasp_cli.world.transforms import angle_between
+
+        goals = env.grasp_goals(self.belief, self.m, skill.grasps, env.bind(skill, step.args))
+        alts = [Goal(g.group, None, g.pose, g.tol_xyz, g.tol_rpy) for g in goals]
+        alts = [a for a in alts if angle_between(a.pose[1], goal.pose[1]) > 1e-3]
+        alts.sort(key=lambda a: angle_between(a.pose[1], goal.pose[1]))
+        return alts[:most]
 
     def _tool_pose(self, call: SkillCall) -> PoseT | None:
         if call.group is None:
@@ -218,12 +244,15 @@ class Runner:
         seg = Path.of(step.segments[0])
         goal = seg.points[-1].copy()
         goal[2] = float(np.angle(np.exp(1j * goal[2])))
-        region = env.base_region(self.m.skills[nxt.skill]) if nxt is not None else None
-        if region is not None and nxt is not None:
-            obj = env.ref(region.relative_to, env.bind(self.m.skills[nxt.skill], nxt.args))
-            goal = moved_base(goal, self.replay.reference(obj, None),
-                              reference(self.belief, obj, None))
-        plan = self.adjust.navigation(step, goal)
+        goals = [goal]
+        obj = self._base_reference(nxt)
+        if obj is not None:
+            moved = moved_base(goal, self.replay.reference(obj, None),
+                               reference(self.belief, obj, None))
+            if float(np.linalg.norm(moved[:2] - goal[:2])) > 1e-6:
+                goals = [moved, goal]
+        goal = goals[0]
+        plan = self.adjust.navigation(step, np.array(goals))
         if not plan.ok:
             return _fail(rep, Status.EXECUTION_FAILURE, f"step {step.index + 1} "
                          f"({step.skill}): {plan.failure}")
@@ -237,11 +266,28 @@ class Runner:
                          f"({step.skill}) {out.message}")
         obs = self.observe()
         base = np.array([obs.joints[j] for j in self.belief.group_joints("base")])
-        off = float(np.linalg.norm(base[:2] - goal[:2]))
+        off = min(float(np.linalg.norm(base[:2] - g[:2])) for g in goals)
         rep.checks["base_error_m"] = round(off, 4)
         if off > 0.02:
             return _fail(rep, Status.POSTCONDITION_FAILURE, f"the base stopped {off:.2f} m "
                          "from its goal")
+        return None
+
+
+    def _base_reference(self, nxt: Step | None) -> str | None:
+        """The object a navigation goal is relative to: the next step's base region's
+        reference, else what its first target is relative to (where the robot goes to
+        work on something, it should stand where it planned to relative to that)."""
+        if nxt is None:
+            return None
+        skill = self.m.skills[nxt.skill]
+        region = env.base_region(skill)
+        if region is not None:
+            return env.ref(region.relative_to, env.bind(skill, nxt.args))
+        objects = set(self.belief.object_names())
+        for t in nxt.targets:
+            if t.kind == "tip" and t.relative_to in objects:
+                return t.relative_to
         return None
 
 

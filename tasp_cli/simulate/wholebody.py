@@ -26,7 +26,6 @@ from tasp_cli.world.transforms import (
     invert,
     quat_conj,
     quat_mul,
-    quat_to_matrix,
     rotation_vector,
     yaw_quat,
 )
@@ -74,64 +73,100 @@ class TipServo:
         self.lo, self.hi = lo + margin, hi - margin
         self.arm = np.array([j not in base for j in self.joints])
         self.rest = sim.get_positions(self.joints)
+        #: iterations of a solve the posture pull acts in (None: all; 1: a gentle pull
+        #: per control step, for servoing)
+        self.posture_iters: int | None = None
+        #: joint velocities are basis @ (free coordinates): identity, or a base that
+        #: may only sidestep along one direction (see :meth:`sidestep`)
+        self.basis = np.eye(len(self.joints))
+
+    def sidestep(self, direction: np.ndarray) -> None:
+        """Let the base move only along a horizontal world direction, not turn (a robot
+        wiping a board steps along it, never towards it)."""
+        nb = int((~self.arm).sum())
+        if nb != 3:
+            return
+        d = np.asarray(direction, dtype=float)[:2]
+        d = d / (np.linalg.norm(d) or 1.0)
+        basis = np.zeros((len(self.joints), len(self.joints) - 2))
+        basis[0, 0], basis[1, 0] = d
+        basis[3:, 1:] = np.eye(len(self.joints) - 3)
+        self.basis = basis
 
     def tip_pose(self) -> Pose:
         return self.ctx.sim.link_pose(self.ctx.sim.tip_link(self.group))
 
     def solve(self, pos: np.ndarray, quat: np.ndarray | None, *, iters: int = 40,
-              tol: float = 1e-3, seed: np.ndarray | None = None
-              ) -> tuple[np.ndarray, float, float]:
+              tol: float = 1e-3, seed: np.ndarray | None = None,
+              base: np.ndarray | None = None) -> tuple[np.ndarray, float, float]:
         """Joint values near the current ones (or ``seed``) putting the tip (or tool) at
         the target, position only when ``quat`` is None; also the remaining position and
-        rotation errors (rotation about a soft roll axis not counted)."""
+        rotation errors (rotation about a soft roll axis not counted). ``base`` solves as
+        if the planar base stood there (an arm-only servo planning a sidestep). Solved on
+        the belief world's robot with raw joint resets (the hot loop), which is restored."""
         w = self.belief
         cid, robot = w.client, w.robot
         names = self.ctx.sim.rb.movable_names
         full = self.ctx.sim.get_positions(names)
-        w.set_positions(names, full)
+        if base is not None and self.ctx.sim.rb.base_joints:
+            for j, v in zip(self.ctx.sim.rb.base_joints, base, strict=True):
+                full[names.index(j)] = float(v)
+        all_idx = [self.ctx.sim.rb.joint_index[n] for n in names]
+        idx = [all_idx[c] for c in self.cols]
+        saved = [s[0] for s in p.getJointStates(robot, all_idx, physicsClientId=cid)]
+        p.resetJointStatesMultiDof(robot, all_idx, [[v] for v in full], physicsClientId=cid)
         q = full[self.cols].copy() if seed is None else np.asarray(seed, dtype=float).copy()
         err_p = err_r = np.inf
-        offset = self.tool if self.tool is not None else as_pose((0.0, 0.0, 0.0))
-        for _ in range(iters):
-            w.set_positions(self.joints, q)
+        off = self.tool if self.tool is not None else as_pose((0.0, 0.0, 0.0))
+        off_p, off_q = off[0].tolist(), off[1].tolist()
+        target = np.asarray(pos, dtype=float)
+        goal_q = None if quat is None else np.asarray(quat, dtype=float)
+        zeros = [0.0] * len(full)
+        for it in range(iters):
+            p.resetJointStatesMultiDof(robot, idx, [[v] for v in q], physicsClientId=cid)
             ls = p.getLinkState(robot, self.tip, computeForwardKinematics=1, physicsClientId=cid)
-            at = compose((np.asarray(ls[4]), np.asarray(ls[5])), offset)
-            e_p = np.asarray(pos) - at[0]
+            at_p, at_q = p.multiplyTransforms(ls[4], ls[5], off_p, off_q)
+            e_p = target - np.asarray(at_p)
             err_p = float(np.linalg.norm(e_p))
-            rows = [e_p]
-            axis = quat_to_matrix(at[1])[:, 0]
-            soft = np.eye(3) - (1.0 - self.roll_weight) * np.outer(axis, axis)
-            if quat is not None:
-                e_r = soft @ rotation_vector(quat_mul(quat, quat_conj(at[1])))
+            soft = None
+            if goal_q is not None:
+                rot = np.asarray(p.getMatrixFromQuaternion(at_q)).reshape(3, 3)
+                axis = rot[:, 0]
+                soft = np.eye(3) - (1.0 - self.roll_weight) * np.outer(axis, axis)
+                e_r = soft @ rotation_vector(quat_mul(goal_q, quat_conj(np.asarray(at_q))))
                 err_r = float(np.linalg.norm(e_r - self.roll_weight * axis * (axis @ e_r)))
-                rows.append(0.5 * e_r)
-            err = np.concatenate(rows)
-            if err_p < tol and (quat is None or err_r < 5 * tol):
+                err = np.concatenate([e_p, 0.5 * e_r])
+            else:
+                err = e_p
+            if err_p < tol and (goal_q is None or err_r < 5 * tol):
                 break
             full[self.cols] = q
-            local = (quat_to_matrix(ls[1]).T @ (at[0] - np.asarray(ls[0]))).tolist()
-            zeros = [0.0] * len(full)
+            com = np.asarray(p.getMatrixFromQuaternion(ls[1])).reshape(3, 3)
+            local = (com.T @ (np.asarray(at_p) - np.asarray(ls[0]))).tolist()
             jl, ja = p.calculateJacobian(robot, self.tip, local, full.tolist(), zeros, zeros,
                                          physicsClientId=cid)
             jac = np.asarray(jl)[:, self.cols]
-            if quat is not None:
+            if soft is not None:
                 jac = np.vstack([jac, 0.5 * soft @ np.asarray(ja)[:, self.cols]])
-            wj = jac * self.weights
-            pinv = (self.weights[:, None] * jac.T) @ np.linalg.inv(wj @ jac.T
-                                                                  + 1e-4 * np.eye(len(err)))
-            dq = pinv @ err
-            # the arm keeps the posture it started in, in the task's null space: the
-            # base walks instead of the arm stretching into a singularity
-            rest = np.where(self.arm, self.rest - q, 0.0)
-            dq += (np.eye(len(q)) - pinv @ jac) @ (self.posture * rest)
+            jac = jac @ self.basis
+            wts = np.abs(self.basis.T) @ self.weights
+            wj = jac * wts
+            pinv = (wts[:, None] * jac.T) @ np.linalg.inv(wj @ jac.T + 1e-4 * np.eye(len(err)))
+            du = pinv @ err
+            if self.posture and (self.posture_iters is None or it < self.posture_iters):
+                # the arm keeps a posture in the task's null space: for long pushes the
+                # base walks instead of the arm stretching into a singularity
+                rest = self.basis.T @ np.where(self.arm, self.rest - q, 0.0)
+                du += (np.eye(len(du)) - pinv @ jac) @ (self.posture * rest)
+            dq = self.basis @ du
             step = float(np.max(np.abs(dq)))
             if step > 0.2:
                 dq *= 0.2 / step
             q = q + dq
             # turning joints stay continuous (near where they are), the others in limits
             q = np.where(self.wrap, q, np.clip(q, self.lo, self.hi))
-        w.set_positions(names, full)
-        return q, err_p, (0.0 if quat is None else err_r)
+        p.resetJointStatesMultiDof(robot, all_idx, [[v] for v in saved], physicsClientId=cid)
+        return q, err_p, (0.0 if goal_q is None else err_r)
 
     def goto(self, pos: np.ndarray, quat: np.ndarray | None, duration: float,
              tol: float = 0.01) -> Motion:

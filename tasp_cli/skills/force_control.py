@@ -1,24 +1,33 @@
 """The ``force_control`` skill class: Erase, pressing a held tool on a surface.
 
-:func:`wipe` presses the held tool's frame (the eraser's felt, ``tool`` of the step)
+:func:`wipe` presses the held tool's frame (the eraser's felt, the step's ``tool``)
 onto the surface named ``board`` at a target ``normal_force`` (N) and sweeps it over
-the surface in rows, boustrophedon, while a PI loop on the measured normal force
-(summed from the contact points between tool and surface) adjusts how deep the tool
-is commanded into the surface. Cells are marked covered only while the force is in
-``force_band``; the skill succeeds when the covered fraction reaches ``coverage``,
+the surface in rows, boustrophedon, while an admittance loop on the measured normal force
+(summed from the contact points between tool and surface) sets how deep the tool is
+commanded into the surface. The simulator marks cells covered only while the force is
+in ``force_band``; the skill succeeds when the covered fraction reaches ``coverage``,
 then moves the tool to where its termination envelope says it ends.
+
+Why strokes: a 6-DoF arm holding a tool square to a 0.8 m board runs into its wrist
+limits somewhere on it, and which IK branch reaches which part depends on where the
+base stands. So the sweep is planned before the tool touches the board: each row
+becomes one or more strokes, each on the IK branch that reaches the longest stretch of
+it (branches found for earlier rows are tried first); between strokes on different
+branches the tool backs off the surface, the arm changes configuration in free space
+and comes back, every motion checked for collisions. The tool may turn about its own
+normal (a pad does not care), which the IK spends keeping the wrist off its limits.
+What no branch reaches is left out, and the coverage check says if that was enough.
 
 Params (the manifest's ``implementation.params``): ``normal_force`` (15),
 ``force_band`` ([8, 25]), ``rows`` (at least this many rows; more if the tool's
-footprint needs them), ``coverage`` (0.9), ``speed`` (m/s, 0.3), ``rate`` (Hz, 30).
-
-Conventions: the surface object's frame has its origin on the writing surface with
-+x out of it (the board of the Spot manifest); the tool frame's +x points out of
-the tool surface.
+footprint needs them), ``coverage`` (0.9), ``speed`` (m/s, 0.4), ``rate`` (Hz, 30).
+Conventions: the surface object's frame has its origin on the surface with +x out of
+it (the board of the Spot manifest); the tool frame's +x points out of the tool.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -29,227 +38,407 @@ from tasp_cli.skills.protocol import SkillContext, SkillOutcome
 from tasp_cli.world.transforms import as_pose, compose, invert, quat_to_matrix
 
 #: Commanded depth limits, m (negative: off the surface).
-DEPTH = (-0.01, 0.03)
-#: PI gains of the force loop, m per N per control step (for a contact stiffness of a
-#: few kN/m, as a felt pad has).
-KP, KI = 1.0e-4, 1.0e-4
-#: Largest joint step between consecutive control points, rad (more: a branch change).
-JUMP = 0.25
+DEPTH = (-0.01, 0.015)
+#: Gain of the force loop, m per N per control step (for a pad of a few kN/m).
+KP = 1.5e-4
+#: Largest joint step between consecutive points 1 cm apart, rad (more: a new branch).
+JUMP = 0.3
 #: How far the tool backs off the surface to change arm configuration, m.
-CLEARANCE = 0.15
+CLEARANCE = 0.12
+#: How much closer to the surface the base may step for what the arm cannot reach, m.
+STEP_IN = 0.1
+#: Spacing of the reachability check when planning strokes, m.
+PLAN_STEP = 0.04
+
+Point = tuple[float, float]
+
+
+@dataclass
+class Stroke:
+    """A stretch of one row on one IK branch; ``joined``: reached from the previous
+    stroke without leaving the surface."""
+
+    points: list[Point]
+    seeds: list[np.ndarray]
+    joined: bool = False
+    base: np.ndarray | None = None       # where the planar base stands for it
 
 
 @dataclass
 class _Loop:
-    """The force loop's state: where the arm is, how deep the tool is commanded."""
-
     q: np.ndarray
     depth: float = DEPTH[0]
-    integral: float = 0.0
     steps: int = 0
     in_band: int = 0
+    missed: int = 0
     force_sum: float = 0.0
+    covered: float = 0.0
+
+
+class _Wiper:
+    def __init__(self, ctx: SkillContext, board: str) -> None:
+        p = ctx.params
+        self.ctx, self.board = ctx, board
+        self.target = float(p.get("normal_force", 15.0))
+        self.band = tuple(float(v) for v in p.get("force_band", (0.5 * self.target,
+                                                               1.5 * self.target)))
+        self.goal = float(p.get("coverage", 0.9))
+        self.rate = float(p.get("rate", 30.0))
+        self.step = float(p.get("speed", 0.4)) / self.rate
+        assert ctx.tool is not None and ctx.group is not None
+        self.tool, self.group = ctx.tool, ctx.group
+        self.joints = ctx.joints(self.group)
+        self.surface = ctx.object_pose(board)
+        self.start = ctx.tool_pose(self.group, self.tool)
+        lo, hi = ctx.extent(board)
+        self.face = float(hi[0])
+        foot = _footprint(ctx, self.tool, self.surface, self.start)
+        self.rows, horizontal = _rows(hi - lo, foot, int(p.get("rows", 1)))
+        self.pattern = _pattern(lo, hi, foot, self.rows, horizontal)
+        here = self.plane(self.start)
+        if math.dist(here, self.pattern[-1]) < math.dist(here, self.pattern[0]):
+            self.pattern = self.pattern[::-1]      # start at the row nearest the tool
+        end = ctx.termination if ctx.termination is not None else self.start
+        self.end = self.plane(end)
+        self.loop = _Loop(ctx.positions(self.joints))
+        self.known: list[np.ndarray] = []          # branches found so far
+        try:
+            self.base_joints = ctx.joints("base")
+        except KeyError:
+            self.base_joints = []
+        self.base0 = ctx.positions(self.base_joints) if self.base_joints else None
+        self.plan_base: np.ndarray | None = None   # the base IK assumes (None: as it is)
+        self.along = quat_to_matrix(self.surface[1])[:2, 1]  # the surface's y, in the world
+
+    def plane(self, pose: Any) -> Point:
+        local = compose(invert(self.surface), pose)[0]
+        return float(local[1]), float(local[2])
+
+    def pose_at(self, pt: Point, depth: float) -> Any:
+        return compose(self.surface, as_pose((self.face - depth, pt[0], pt[1])))[0], \
+            self.start[1]
+
+    def ik(self, pt: Point, depth: float, seed: np.ndarray) -> np.ndarray | None:
+        return self.ctx.ik(self.group, self.pose_at(pt, depth), tool=self.tool, seed=seed,
+                           tol_xyz=0.002, tol_rpy=0.05, free_roll=True, base=self.plan_base)
+
+    def track(self, points: list[Point], q: np.ndarray, depth: float = 0.0,
+              jump: float = JUMP) -> list[np.ndarray]:
+        """Joint values along the points from ``q``, continuous, as far as they go."""
+        out: list[np.ndarray] = []
+        for pt in points:
+            sol = self.ik(pt, depth, q)
+            if sol is None or float(np.max(np.abs(sol - q))) > jump:
+                break
+            out.append(sol)
+            q = sol
+        return out
+
+    # ------------------------------------------------------------------ planning
+    def plan(self) -> list[Stroke]:
+        """Strokes from where the base stands; then, for what they leave out, strokes
+        from the base stepped sideways along the surface (towards the gap)."""
+        strokes: list[Stroke] = []
+        gaps: list[list[Point]] = []
+        for r in range(0, len(self.pattern), 2):
+            coarse = _densify([self.pattern[r], self.pattern[r + 1]], PLAN_STEP)
+            got = self._row(coarse, strokes)
+            gaps += _gaps(coarse, got)
+        if self.base0 is None:
+            return strokes
+        start_y = self.plane(self.start)[0]
+        normal = quat_to_matrix(self.surface[1])[:2, 0]     # out of the surface
+        for gap in gaps:
+            shift = 0.5 * (gap[0][0] + gap[-1][0]) - start_y
+            # sideways towards the gap, then also a step closer (within the envelope's
+            # base region the planner allowed, it is the arm's reach that is short)
+            for along, closer in ((1.0, 0.0), (0.6, 0.0), (1.0, STEP_IN), (0.5, STEP_IN),
+                                  (0.0, STEP_IN)):
+                offset = self.along * along * shift - normal * closer
+                if float(np.linalg.norm(offset)) < 0.05:
+                    continue
+                self.plan_base = self.base0 + np.array([*offset, 0.0])
+                if self._row(gap, strokes):
+                    break
+            self.plan_base = None
+        return strokes
+
+    def _row(self, coarse: list[Point], strokes: list[Stroke]) -> list[tuple[Point, Point]]:
+        """Append the strokes a row (or a gap) gets from the base at ``plan_base``; the
+        stretches they cover."""
+        covered: list[tuple[Point, Point]] = []
+        base = None if self.plan_base is None else self.plan_base.copy()
+        for (a, b), q_a in self._runs(coarse):
+            fine = _densify([a, b], self.step)
+            seeds = self.track(fine, q_a)
+            if len(seeds) < 2:
+                continue
+            fine = fine[:len(seeds)]
+            joined = False
+            if strokes and _same_base(strokes[-1].base, base):
+                link = _densify([strokes[-1].points[-1], fine[0]], self.step)[1:]
+                got = self.track(link, strokes[-1].seeds[-1])
+                joined = len(got) == len(link) and float(np.max(np.abs(
+                    got[-1] - seeds[0]))) <= JUMP
+            strokes.append(Stroke(fine, seeds, joined, base))
+            self.known += [seeds[-1], seeds[0]]
+            covered.append((fine[0], fine[-1]))
+        return covered
+
+    def _candidates(self) -> list[np.ndarray]:
+        q = self.known[-1] if self.known else self.loop.q
+        rng = self.ctx.rng
+        return [q, *reversed(self.known[:-1]), *(q + rng.normal(0.0, 1.5, len(q))
+                                                   for _ in range(4))]
+
+    def _runs(self, coarse: list[Point]) -> list[tuple[tuple[Point, Point], np.ndarray]]:
+        """Runs covering as much of a row as the arm reaches, in the row's order: the
+        longest, then the longest of what is left on either side of it."""
+        if len(coarse) < 2:
+            return []
+        run = self._longest_run(coarse)
+        if run is None:
+            return []
+        i, j = coarse.index(run[0][0]), coarse.index(run[0][1])
+        return [*self._runs(coarse[:max(0, i - 1)]), run, *self._runs(coarse[j + 2:])]
+
+    def _longest_run(self, coarse: list[Point]
+                     ) -> tuple[tuple[Point, Point], np.ndarray] | None:
+        jump = JUMP * PLAN_STEP / 0.01
+        best: tuple[int, int, np.ndarray] | None = None
+        for seed in self._candidates():
+            start, q_start, q = -1, seed, None
+            for i, pt in enumerate(coarse):
+                sol = self.ik(pt, 0.0, seed if q is None else q)
+                if sol is not None and q is not None and float(np.max(np.abs(sol - q))) > jump:
+                    sol = None
+                if sol is None:
+                    q = None
+                    continue
+                if q is None:
+                    start, q_start = i, sol
+                q = sol
+                if best is None or i - start > best[1] - best[0]:
+                    best = (start, i, q_start)
+            if best is not None and best[1] - best[0] == len(coarse) - 1:
+                break
+        if best is None or best[1] == best[0]:
+            return None
+        return (coarse[best[0]], coarse[best[1]]), best[2]
+
+    # ------------------------------------------------------------------ motion
+    def go(self, pt: Point, seed: np.ndarray) -> str | None:
+        """One control step to ``pt`` at the commanded depth: '' when done, None when
+        the arm cannot get there from where it is (skipped), else why it failed."""
+        for s in (seed, self.loop.q):
+            sol = self.ik(pt, self.loop.depth, s)
+            if sol is not None and float(np.max(np.abs(sol - self.loop.q))) <= JUMP:
+                m = self.ctx.drive(self.joints, sol, 1.0 / self.rate)
+                self.loop.q = sol
+                return "" if m.ok else f"wiping {m.message}"
+        return None
+
+    def regulate(self) -> float:
+        """Admittance: the commanded depth moves with the force error (integral action on
+        the force, no separate integrator to wind up between strokes)."""
+        force = self.ctx.normal_force(self.tool[0], self.board)
+        self.loop.depth = float(np.clip(self.loop.depth + KP * (self.target - force), *DEPTH))
+        return force
+
+    def wipe_at(self, pt: Point, seed: np.ndarray) -> str:
+        self.regulate()
+        why = self.go(pt, seed)
+        if why is None:
+            self.loop.missed += 1
+            return ""
+        if why:
+            return why
+        force = self.ctx.normal_force(self.tool[0], self.board)
+        self.loop.steps += 1
+        self.loop.force_sum += force
+        if self.band[0] <= force <= self.band[1]:
+            self.loop.in_band += 1
+            self.loop.covered = self.ctx.mark_coverage(self.tool[0], self.board)
+        return ""
+
+    def press(self, pt: Point, seed: np.ndarray) -> str:
+        """Press in place until the force is in its band (each reading after a physics
+        step: contact forces exist only once the physics has solved them)."""
+        for _ in range(int(2 * self.rate)):
+            if why := self.go(pt, seed):
+                return why
+            if self.band[0] <= self.regulate() <= self.band[1]:
+                return ""
+        return ""
+
+    def _lift(self, pt: Point, q: np.ndarray, depth: float) -> list[np.ndarray]:
+        """Joint values backing the tool off the surface from ``depth`` at ``pt``, 1 cm
+        at a time, to CLEARANCE (or as far as the arm continuously goes)."""
+        n = max(2, math.ceil((CLEARANCE + depth) / 0.01))
+        out: list[np.ndarray] = []
+        for k in range(1, n + 1):
+            sol = self.ik(pt, depth - (CLEARANCE + depth) * k / n, q)
+            if sol is None or float(np.max(np.abs(sol - q))) > JUMP:
+                break
+            out.append(sol)
+            q = sol
+        return out
+
+    def relocate(self, here: Point, there: Point, q_there: np.ndarray, depth: float,
+                 base: np.ndarray | None = None) -> str:
+        """Back off, change configuration in free space (and step the base to ``base``),
+        come back to ``depth`` over ``there`` on the branch of ``q_there`` (every motion
+        checked)."""
+        ctx = self.ctx
+        self.plan_base = None
+        up = self._lift(here, self.loop.q, self.loop.depth)
+        self.plan_base = base
+        down = self._lift(there, q_there, depth)
+        self.plan_base = None
+        if len(up) < 3 or len(down) < 3:
+            return "the arm cannot back off the surface to change configuration"
+        m = ctx.move(self.joints, np.array([self.loop.q, *up]))
+        if m.ok and base is not None and self.base_joints:
+            now = ctx.positions(self.base_joints)
+            n = max(2, int(np.ceil(float(np.max(np.abs(base - now))) / 0.02)))
+            m = ctx.move(self.base_joints, np.linspace(now, base, n))
+        for path in (np.linspace(up[-1], down[-1], max(2, int(np.ceil(float(np.max(np.abs(
+                     down[-1] - up[-1]))) / 0.02)))), np.array([*down[::-1], q_there])):
+            if not m.ok:
+                break
+            m = ctx.move(self.joints, path)
+        if not m.ok:
+            return f"changing arm configuration {m.message}"
+        self.loop.q, self.loop.depth = np.asarray(q_there), depth
+        return ""
+
+    # ------------------------------------------------------------------ the skill
+    def run(self) -> SkillOutcome:
+        strokes = self.plan()
+        if not strokes:
+            return self._fail(f"no arm configuration reaches {self.board} with the tool "
+                              "square to it")
+        loop = self.loop
+        here = self.plane(self.start)
+        for i, st in enumerate(strokes):
+            fresh = True
+            if i == 0:
+                lead = _densify([here, st.points[0]], self.step)
+                got = self.track(lead, loop.q, DEPTH[0])
+                if len(got) == len(lead) and float(np.max(np.abs(got[-1] - st.seeds[0]))
+                                                   ) <= JUMP:
+                    for pt, s in zip(lead, got, strict=True):
+                        if why := self.go(pt, s):
+                            return self._fail(why)
+                elif why := self.relocate(here, st.points[0], st.seeds[0], DEPTH[0], st.base):
+                    return self._fail(why)
+            elif st.joined and _same_base(st.base, strokes[i - 1].base):
+                fresh = False
+                for pt in _densify([here, st.points[0]], self.step)[1:]:
+                    if why := self.wipe_at(pt, loop.q):
+                        return self._fail(why)
+            else:
+                target = st.base if st.base is not None else self.base0
+                moved = not _same_base(strokes[i - 1].base, st.base)
+                if why := self.relocate(here, st.points[0], st.seeds[0], DEPTH[0],
+                                        target if moved else None):
+                    return self._fail(why)
+            if fresh and (why := self.press(st.points[0], st.seeds[0])):
+                return self._fail(why)
+            for pt, s in zip(st.points, st.seeds, strict=True):
+                if why := self.wipe_at(pt, s):
+                    return self._fail(why)
+            here = st.points[-1]
+            if loop.covered >= self.goal:
+                break
+        if why := self.finish(here):
+            return self._fail(why)
+        data = self._data()
+        if loop.covered < self.goal:
+            return SkillOutcome.failure(f"covered {loop.covered:.0%} of {self.board}, below "
+                                        f"{self.goal:.0%}", **data)
+        return SkillOutcome.success(f"covered {loop.covered:.0%} of {self.board} at a mean "
+                                    f"{data['mean_force']} N", **data)
+
+    def finish(self, here: Point) -> str:
+        """Leave the tool where the termination envelope says the skill ends (the base
+        back where it started)."""
+        path = _densify([here, self.end], self.step)
+        got = self.track(path, self.loop.q, 0.0)
+        stepped = self.base0 is not None and not np.allclose(
+            self.ctx.positions(self.base_joints), self.base0, atol=1e-6)
+        if len(got) == len(path) and not stepped:
+            self.loop.depth = 0.0
+            for pt, s in zip(path, got, strict=True):
+                if why := self.go(pt, s):
+                    return why
+            return ""
+        self.plan_base = self.base0
+        ends = [q for q in (self.ik(self.end, 0.0, seed) for seed in self._candidates())
+                if q is not None]
+        self.plan_base = None
+        for q_end in ends:
+            if not self.relocate(here, self.end, q_end, 0.0, self.base0 if stepped else None):
+                return ""
+        return "the arm cannot reach the end of the skill's envelope"
+
+    def _data(self) -> dict[str, Any]:
+        n = max(1, self.loop.steps)
+        return {"coverage": round(self.loop.covered, 3), "rows": self.rows,
+                "mean_force": round(self.loop.force_sum / n, 2),
+                "in_band": round(self.loop.in_band / n, 3), "missed": self.loop.missed}
+
+    def _fail(self, why: str) -> SkillOutcome:
+        return SkillOutcome.failure(why, **self._data())
 
 
 def wipe(ctx: SkillContext) -> SkillOutcome:
-    p = ctx.params
-    target = float(p.get("normal_force", 15.0))
-    band = tuple(float(v) for v in p.get("force_band", (0.5 * target, 1.5 * target)))
-    goal = float(p.get("coverage", 0.9))
-    speed, rate = float(p.get("speed", 0.3)), float(p.get("rate", 30.0))
     if ctx.tool is None or ctx.group is None:
         return SkillOutcome.failure("force control needs a held tool frame and an arm")
     board = ctx.args.get("board") or next(iter(ctx.args.values()))
-    tool, group = ctx.tool, ctx.group
-    joints = ctx.joints(group)
-    surface = ctx.object_pose(board)
-    start = ctx.tool_pose(group, tool)
-    lo, hi = ctx.extent(board)
-    foot = _footprint(ctx, tool, surface, start)
-    rows, horizontal = _rows(hi - lo, foot, int(p.get("rows", 1)))
-    pattern = _pattern(lo, hi, foot, rows, horizontal)
-    end = ctx.termination if ctx.termination is not None else start
-    end_plane = compose(invert(surface), end)[0]
-    start_plane = compose(invert(surface), start)[0]
-
-    def pose_at(y: float, z: float, depth: float) -> Any:
-        return compose(surface, as_pose((float(hi[0]) - depth, y, z)))[0], start[1]
-
-    # one IK branch for the whole sweep, found before touching the board; rows are cut
-    # back where that arm cannot reach (the coverage check then says if that was enough)
-    found = _plan_sweep(ctx, group, tool, pattern, finish_at=(float(end_plane[1]),
-                                                             float(end_plane[2])),
-                        pose_at=pose_at, step=speed / rate)
-    if found is None:
-        return SkillOutcome.failure(f"no arm configuration reaches {board} with the tool "
-                                    "square to it")
-    pattern, sweep, seeds = found
-    loop = _Loop(ctx.positions(joints))
-    here = (float(start_plane[1]), float(start_plane[2]))
-    lead = _densify([here, pattern[0]], speed / rate)
-    track = _track(ctx, group, tool, [pose_at(y, z, DEPTH[0]) for y, z in lead], loop.q)
-    if len(track) < len(lead) or float(np.max(np.abs(track[-1] - seeds[0]))) > JUMP:
-        why = _reconfigure(ctx, group, tool, joints, loop, here, pattern[0], seeds[0], pose_at)
-        if why:
-            return SkillOutcome.failure(why)
-        here = pattern[0]
-    dt = 1.0 / rate
-
-    def go(y: float, z: float, seed: np.ndarray) -> str:
-        sol = _solve(ctx, group, tool, pose_at(y, z, loop.depth), loop.q, seed)
-        if sol is None:
-            return f"the arm cannot reach the board at ({y:.2f}, {z:.2f})"
-        m = ctx.drive(joints, sol, dt)
-        loop.q = sol
-        return "" if m.ok else f"wiping {m.message}"
-
-    def regulate() -> float:
-        force = ctx.normal_force(tool[0], board)
-        err = target - force
-        loop.integral = float(np.clip(loop.integral + err * dt, -20.0, 20.0))
-        loop.depth = float(np.clip(loop.depth + KP * err + KI * loop.integral, *DEPTH))
-        return force
-
-    covered = ctx.coverage(board)
-    for y, z in _densify([here, pattern[0]], speed / rate):
-        if why := go(y, z, loop.q):
-            return SkillOutcome.failure(why, coverage=round(covered, 3))
-    for _ in range(int(2 * rate)):  # press until the force is in its band
-        if band[0] <= regulate() <= band[1]:
-            break
-        if why := go(*pattern[0], seeds[0]):
-            return SkillOutcome.failure(why, coverage=round(covered, 3))
-    last = 0
-    for k, (y, z) in enumerate(sweep):
-        last = k
-        regulate()
-        if why := go(y, z, seeds[k]):
-            return SkillOutcome.failure(why, coverage=round(covered, 3))
-        force = ctx.normal_force(tool[0], board)
-        loop.steps += 1
-        loop.force_sum += force
-        if band[0] <= force <= band[1]:
-            loop.in_band += 1
-            covered = ctx.mark_coverage(tool[0], board)
-        if covered >= goal and (y, z) in pattern:
-            break
-    loop.depth = 0.0
-    tail = _densify([sweep[last], (float(end_plane[1]), float(end_plane[2]))], speed / rate)
-    for y, z in tail:
-        if why := go(y, z, loop.q):
-            return SkillOutcome.failure(why, coverage=round(covered, 3))
-    n = max(1, loop.steps)
-    data = {"coverage": round(covered, 3), "rows": rows,
-            "mean_force": round(loop.force_sum / n, 2), "in_band": round(loop.in_band / n, 3)}
-    if covered < goal:
-        return SkillOutcome.failure(f"covered {covered:.0%} of {board}, below {goal:.0%}",
-                                    **data)
-    return SkillOutcome.success(f"covered {covered:.0%} of {board} at a mean "
-                                f"{data['mean_force']} N", **data)
+    wiper = _Wiper(ctx, board)
+    wiper.loop.covered = ctx.coverage(board)
+    return wiper.run()
 
 
-def _solve(ctx: SkillContext, group: str, tool: tuple[str, str], pose: Any, q: np.ndarray,
-           seed: np.ndarray) -> np.ndarray | None:
-    """IK near ``seed`` that does not jump away from ``q``."""
-    for s in (seed, q):
-        sol = ctx.ik(group, pose, tool=tool, seed=s, tol_xyz=0.002, free_roll=True)
-        if sol is not None and float(np.max(np.abs(sol - q))) <= JUMP:
-            return sol
-    return None
+def _same_base(a: np.ndarray | None, b: np.ndarray | None) -> bool:
+    if a is None or b is None:
+        return a is None and b is None
+    return bool(np.allclose(a, b, atol=1e-6))
 
 
-def _track(ctx: SkillContext, group: str, tool: tuple[str, str], poses: list[Any],
-           q: np.ndarray) -> list[np.ndarray]:
-    """Joint values along the poses from ``q``, continuous, as far as they go."""
-    out: list[np.ndarray] = []
-    for pose in poses:
-        sol = ctx.ik(group, pose, tool=tool, seed=q, tol_xyz=0.002, free_roll=True)
-        if sol is None or float(np.max(np.abs(sol - q))) > JUMP:
-            break
-        out.append(sol)
-        q = sol
+def _gaps(coarse: list[Point], covered: list[tuple[Point, Point]]) -> list[list[Point]]:
+    """The stretches of a row's points no stroke covers (at least two points long)."""
+    def inside(pt: Point) -> bool:
+        for a, b in covered:
+            lo, hi = sorted((a[0], b[0]))
+            if lo - 1e-6 <= pt[0] <= hi + 1e-6 and abs(pt[1] - a[1]) < 1e-6:
+                return True
+        return False
+
+    out: list[list[Point]] = []
+    run: list[Point] = []
+    for pt in coarse:
+        if inside(pt):
+            if len(run) >= 2:
+                out.append(run)
+            run = []
+        else:
+            run.append(pt)
+    if len(run) >= 2:
+        out.append(run)
     return out
 
 
-def _plan_sweep(ctx: SkillContext, group: str, tool: tuple[str, str],
-                pattern: list[tuple[float, float]], *, finish_at: tuple[float, float],
-                pose_at: Any, step: float, tries: int = 10
-                ) -> tuple[list[tuple[float, float]], list[tuple[float, float]],
-                           list[np.ndarray]] | None:
-    """(pattern, densified sweep, joint seeds along it) on the IK branch that sweeps the
-    most of the surface: the current branch first, then others from perturbed seeds.
-    Each row is cut back from its ends to what that branch reaches continuously."""
-    q0 = ctx.positions(ctx.joints(group))
-    rows = [(pattern[i], pattern[i + 1]) for i in range(0, len(pattern), 2)]
-    full = sum(math.dist(a, b) for a, b in rows)
-    best: tuple[float, Any] | None = None
-    for attempt in range(tries):
-        q: np.ndarray | None = q0 if attempt == 0 else q0 + ctx.rng.normal(0.0, 1.2, len(q0))
-        cut: list[tuple[float, float]] = []
-        for a, b in rows:
-            mid = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
-            qm = ctx.ik(group, pose_at(*mid, 0.0), tool=tool, seed=q, tol_xyz=0.002, free_roll=True)
-            if qm is None:
-                continue
-            for end in (a, b):
-                line = _densify([mid, end], step)
-                got = _track(ctx, group, tool, [pose_at(y, z, 0.0) for y, z in line], qm)
-                cut.append(line[max(0, len(got) - 1)])
-            q = qm
-        if len(cut) < 2:
-            continue
-        sweep = _densify(cut, step)
-        path = sweep + _densify([cut[-1], finish_at], step)[1:]
-        first = ctx.ik(group, pose_at(*path[0], 0.0), tool=tool, seed=q, tol_xyz=0.002, free_roll=True)
-        if first is None:
-            continue
-        seeds = _track(ctx, group, tool, [pose_at(y, z, 0.0) for y, z in path], first)
-        if len(seeds) < len(path):
-            continue
-        length = sum(math.dist(cut[i], cut[i + 1]) for i in range(0, len(cut), 2))
-        if best is None or length > best[0] + 1e-6:
-            best = (length, (cut, sweep, seeds[:len(sweep)]))
-        if length >= full - 1e-6:
-            break
-    return None if best is None else best[1]
-
-
-def _reconfigure(ctx: SkillContext, group: str, tool: tuple[str, str], joints: list[str],
-                 loop: _Loop, here: tuple[float, float], there: tuple[float, float],
-                 q_there: np.ndarray, pose_at: Any) -> str:
-    """Back off the surface, change arm configuration in free space, come back over the
-    first point of the sweep (every motion collision-checked); '' when done."""
-    m = ctx.move_tool(group, pose_at(*here, -CLEARANCE), tool=tool)
-    if not m.ok:
-        return f"cannot back off the surface to change arm configuration: {m.message}"
-    q_up = ctx.ik(group, pose_at(*there, -CLEARANCE), tool=tool, seed=q_there, tol_xyz=0.002, free_roll=True)
-    if q_up is None:
-        return "no configuration above the first row"
-    q_now = ctx.positions(joints)
-    n = max(2, int(np.ceil(float(np.max(np.abs(q_up - q_now))) / 0.02)))
-    m = ctx.move(joints, np.linspace(q_now, q_up, n))
-    if not m.ok:
-        return f"changing arm configuration {m.message}"
-    loop.q = q_up
-    loop.depth = -CLEARANCE
-    for k in range(1, 11):
-        depth = -CLEARANCE + (CLEARANCE + DEPTH[0]) * k / 10
-        sol = _solve(ctx, group, tool, pose_at(*there, depth), loop.q, loop.q)
-        if sol is None or not ctx.move(joints, np.array([loop.q, sol])).ok:
-            return "cannot come back to the surface"
-        loop.q = sol
-    loop.depth = DEPTH[0]
-    return ""
 def _footprint(ctx: SkillContext, tool: tuple[str, str], surface: Any, start: Any
                ) -> np.ndarray:
-    """The tool object's extent along the surface's y and z at the start pose."""
+    """The tool object's extent along the surface's x, y, z at the start pose."""
     lo, hi = ctx.extent(tool[0])
     corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
                         for z in (lo[2], hi[2])])
     obj = ctx.object_pose(tool[0])
     frame = ctx.frame_pose(tool[0], tool[1])
-    # the object where it will be when its tool frame is at ``start``
-    at = compose(start, compose(invert(frame), obj))
+    at = compose(start, compose(invert(frame), obj))   # the object, its frame at start
     world = corners @ quat_to_matrix(at[1]).T + at[0]
     local = (world - surface[0]) @ quat_to_matrix(surface[1])
     return local.max(axis=0) - local.min(axis=0)
@@ -267,11 +456,11 @@ def _rows(size: np.ndarray, foot: np.ndarray, at_least: int) -> tuple[int, bool]
 
 
 def _pattern(lo: np.ndarray, hi: np.ndarray, foot: np.ndarray, rows: int,
-             horizontal: bool) -> list[tuple[float, float]]:
+             horizontal: bool) -> list[Point]:
     """Row end points in the surface's (y, z), the tool inset by half its footprint."""
     ylo, yhi = lo[1] + foot[1] / 2, hi[1] - foot[1] / 2
     zlo, zhi = lo[2] + foot[2] / 2, hi[2] - foot[2] / 2
-    out: list[tuple[float, float]] = []
+    out: list[Point] = []
     for r in range(rows):
         t = r / (rows - 1) if rows > 1 else 0.5
         if horizontal:
@@ -284,15 +473,10 @@ def _pattern(lo: np.ndarray, hi: np.ndarray, foot: np.ndarray, rows: int,
     return out
 
 
-def _at_row_end(y: float, z: float, pattern: list[tuple[float, float]]) -> bool:
-    return any(abs(y - a) < 1e-6 and abs(z - b) < 1e-6 for a, b in pattern)
-
-
-def _densify(points: list[tuple[float, float]], step: float) -> list[tuple[float, float]]:
+def _densify(points: list[Point], step: float) -> list[Point]:
     out = [points[0]]
-    for a, b in zip(points, points[1:], strict=False):
-        d = math.hypot(b[0] - a[0], b[1] - a[1])
-        n = max(1, math.ceil(d / step))
+    for a, b in itertools.pairwise(points):
+        n = max(1, math.ceil(math.dist(a, b) / step))
         out += [(a[0] + (b[0] - a[0]) * k / n, a[1] + (b[1] - a[1]) * k / n)
                 for k in range(1, n + 1)]
     return out

@@ -121,9 +121,11 @@ class SkillContext(Protocol):
     def tool_pose(self, group: str, tool: tuple[str, str] | None = None) -> Pose: ...
     def ik(self, group: str, pose: Pose, *, tool: tuple[str, str] | None = None,
            seed: ArrayLike | None = None, tol_xyz: float = 0.003, tol_rpy: float = 0.03,
-           free_roll: bool = False) -> NDArray[np.float64] | None:
-        """Joint values putting the tip (or tool frame) at ``pose``, near ``seed``; with
-        ``free_roll`` the rotation about the tool's x axis is left (mostly) free."""
+           free_roll: bool = False, base: ArrayLike | None = None
+           ) -> NDArray[np.float64] | None:
+        """Joint values of the group putting the tip (or tool frame) at ``pose``, near
+        ``seed``; with ``free_roll`` the rotation about the tool's x axis is left (mostly)
+        free; ``base`` solves as if the planar base stood there (x, y, yaw)."""
         ...
     def move(self, joints: Sequence[str], path: ArrayLike) -> Motion:
         """Follow a joint path kinematically, checked for collisions (the step's objects
@@ -177,6 +179,13 @@ class SkillContext(Protocol):
     def door_env(self, name: str) -> Any:
         """A ``DoorEnvLike`` (tasp_cli.skills.learned_policy) driving this robot."""
         ...
-    def servo(self) -> Any:
-        """The whole-body tip servo the built-in routines drive (see builtin.py)."""
+    def servo(self, tool: tuple[str, str] | None = None, *, free_roll: bool = False,
+              posture: float = 0.0, base: bool = True, centre: bool = False) -> Any:
+        """A whole-body servo (base and arm) for the step's arm: ``solve(pos, quat, seed=)``
+        -> (joints, position error, rotation error), ``joints``, ``goto(pos, quat, dt)``.
+        It positions ``tool`` (a held object's frame) if given; ``free_roll`` leaves the
+        rotation about the tool's x axis soft; ``posture`` pulls the arm towards the
+        posture it had when the servo was made (with ``centre``: towards the middle of
+        the joint ranges), so the base walks instead of the arm stretching; ``base``
+        False leaves the base out."""
         ...

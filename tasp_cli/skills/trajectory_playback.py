@@ -1,11 +1,13 @@
 """The ``trajectory_playback`` skill class: an object-relative tool trajectory, replayed.
 
 The black box is a recorded motion of the tip (or of a held tool's frame): waypoints
-``path`` (metres) and an optional total ``twist`` (radians about the frame's z axis,
-spread along the path by length), given in the tool frame at initiation
-(``frame: initiation``, the only frame supported). The playback starts where the
-skill starts: offsets are taken relative to the first waypoint, so a recording may
-begin anywhere. The motion comes from ``params`` or from a file in the manifest's
+``path`` (metres) and an optional ``twist`` (radians about the frame's z axis, spread
+along the path by length: the turn that unscrews a lid), given in the tool frame at
+initiation (``frame: initiation``, the only frame supported). After a twist the hand
+turns back where the path ends, as a hand unscrewing a lid re-grips, so the tool ends
+oriented as it started (what the Open skill's termination envelope says). The playback
+starts where the skill starts: offsets are taken relative to the first waypoint, so a
+recording may begin anywhere. The motion comes from ``params`` or from a file in the manifest's
 folder (``params.file``, or the manifest's ``implementation.trajectory``): JSON with
 the same keys, or CSV rows ``x, y, z[, twist]``.
 
@@ -23,12 +25,14 @@ without a sim model (their static models are all the simulation knows of them).
 from __future__ import annotations
 
 import json
-from typing import Any
 
 import numpy as np
 
 from tasp_cli.skills.protocol import SkillContext, SkillOutcome
 from tasp_cli.world.transforms import compose, pose_from
+
+#: How closely the tool follows each waypoint, m and rad.
+TOL = (0.005, 0.05)
 
 
 def load_motion(ctx: SkillContext) -> tuple[np.ndarray, float]:
@@ -70,6 +74,9 @@ def waypoints(path: np.ndarray, twist: float, step: float = 0.01,
     if len(path) == 1 and twist:
         n = max(1, int(np.ceil(abs(twist) / turn)))
         out += [(rel[0], twist * k / n) for k in range(1, n + 1)]
+    if twist:  # the hand turns back where the path ends (a hand unscrewing re-grips)
+        n = max(1, int(np.ceil(abs(twist) / turn)))
+        out += [(rel[-1], twist * (1 - k / n)) for k in range(1, n + 1)]
     return out
 
 
@@ -92,8 +99,14 @@ def follow(ctx: SkillContext) -> SkillOutcome:
     coverage: dict[str, float] = {}
     for k, (offset, angle) in enumerate(waypoints(path, twist)[1:], start=1):
         target = compose(start, pose_from(offset.tolist(), [0.0, 0.0, angle]))
-        sol = ctx.ik(group, target, tool=tool, seed=q)
-        if sol is None or float(np.max(np.abs(sol - q))) > 0.4:
+        sol = None
+        for attempt in range(4):   # a nudge gets an arm out of a singularity or a limit
+            seed = q if attempt == 0 else q + ctx.rng.normal(0.0, 0.05, len(q))
+            sol = ctx.ik(group, target, tool=tool, seed=seed, tol_xyz=TOL[0], tol_rpy=TOL[1])
+            if sol is not None and float(np.max(np.abs(sol - q))) <= 0.4:
+                break
+            sol = None
+        if sol is None:
             return SkillOutcome.failure(f"waypoint {k} of the trajectory is out of reach")
         m = ctx.move(joints, np.array([q, sol]))
         if not m.ok:

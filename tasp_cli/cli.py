@@ -347,7 +347,9 @@ def simulate_(
         for path in report.records[-1:]:
             console.print(f"  recorded {len(report.records)} files in {record} ({path})",
                           markup=False)
-        console.print(f"simulate: {report.summary()} ({report.wall_s:.1f} s)", markup=False)
+        if report.success:  # a failure is reported once, as the error below
+            console.print(f"simulate: {report.summary()} ({report.wall_s:.1f} s)",
+                          markup=False)
     if not report.success:
         raise ExecutionFailed(report)
 

@@ -37,6 +37,8 @@ from tasp_cli.world.transforms import PoseT, angle_between
 
 #: Configurations closer than this (max-norm) are "the same" (rad or m).
 SAME_Q = 1e-4
+#: IK attempts seeded near the planned configuration before random restarts.
+NEAR_TRIES = 6
 #: An object this far (m, rad) from where the plan has it has moved.
 MOVED = 1e-3
 
@@ -148,13 +150,23 @@ class Adjuster:
 
     def _ik(self, goal: Goal, pose: PoseT, seed_q: Any, key: tuple[Any, ...],
             named: frozenset[str], allow: bool) -> np.ndarray | None:
+        """IK near the planned configuration first (small nudges of it: the planner
+        checked the skill's nominal motion from that branch), then anywhere."""
         pairs = touching(self.w, sorted(named), goal.group) if allow else []
         ctx = self.w.checker.allowed(pairs) if pairs else contextlib.nullcontext()
+        rng = self._rng(*key, "ik")
+        seed = np.asarray(seed_q, dtype=float)
         with ctx:
-            r = ik(self.w, goal.group, pose[0], pose[1], goal.tol_xyz, goal.tol_rpy,
-                   self._rng(*key, "ik"), tool=goal.tool, seed=seed_q, max_restarts=10,
-                   ignore=named if allow else frozenset())
-        return np.asarray(r.q) if r.ok and r.q is not None else None
+            for attempt in range(NEAR_TRIES + 1):
+                near = attempt < NEAR_TRIES
+                start = seed if attempt == 0 else (seed + rng.normal(0.0, 0.15, len(seed))
+                                                   if near else seed)
+                r = ik(self.w, goal.group, pose[0], pose[1], goal.tol_xyz, goal.tol_rpy, rng,
+                       tool=goal.tool, seed=start, max_restarts=1 if near else 10,
+                       ignore=named if allow else frozenset())
+                if r.ok and r.q is not None:
+                    return np.asarray(r.q)
+        return None
 
     # ------------------------------------------------------------------ head
     def head(self, step: Step, skill: Skill, goal: Goal, named: frozenset[str]) -> Plan:

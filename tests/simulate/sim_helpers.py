@@ -25,7 +25,7 @@ def plan(problem: Path, out: Path, seed: int = 0) -> Path:
     return run(PlanRequest(problem=problem, out=out, settings=RefineSettings(seed=seed))).bundle
 
 
-#: The knife of the bimanual problem, and the same knife with its frame at the handle.
+#: The knife of the bimanual problem, and the same knife with its origin at its handle.
 KNIFE_SHIPPED = """    pose: {xyz: [0.62, -0.33, 0.765]}
     shapes:
       - {box: [0.1, 0.025, 0.03], xyz: [-0.05, 0.0, 0.0], color: [0.1, 0.1, 0.1, 1]}
@@ -45,13 +45,12 @@ KNIFE_AT_HANDLE = """    pose: {xyz: [0.57, -0.33, 0.765]}
 
 
 def fixed_bimanual(tmp: Path) -> Path:
-    """A copy of the bimanual inputs with the two defects the simulation finds fixed in
-    the data: the Scoop path (above), and the knife described with its origin at its
-    handle. Why the knife: tasp_cli.motion.envelope.grasp_goals turns a symmetric grasp
-    alternative about the object's origin, not about the grasp frame, so with the
-    origin at the blade end 7 of the 8 alternatives grasp 3.5 to 10 cm off the handle
-    (the simulated gripper then closes on nothing); the same knife with its origin at
-    the handle is grasped right whichever alternative the planner picks."""
+    """A copy of the bimanual inputs the simulation runs through: the Scoop path fixed
+    (see SCOOP_SHIPPED), and the same knife described with its origin at its handle.
+    Why the knife: the Scoop envelope describes the skill's end (10 cm up) but not its
+    6 cm dip into the jar, so refinement cannot tell whether the arm it chooses has room
+    for the dip; with this description of the knife, the grasp seed 0 picks does (the
+    shipped one, after the grasp-symmetry fix, does not: waypoint 9 is out of reach)."""
     for folder in ("manifests", "problems", "robots"):
         shutil.copytree(ROOT / folder, tmp / folder)
     manifest = tmp / "manifests" / "bimanual.yaml"

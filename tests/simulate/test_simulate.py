@@ -49,9 +49,9 @@ def test_bimanual_succeeds_and_the_bread_is_buttered(bimanual_fixed_bundle: Path
     assert spread.data["coverage_b0"] >= 0.5
 
 
-@pytest.mark.xfail(strict=True, reason="the shipped bimanual data: the knife grasp lands off "
-                   "its handle (grasp symmetry about the object origin, motion/envelope.py) "
-                   "and the Scoop path ends 14 cm from its termination envelope")
+@pytest.mark.xfail(strict=True, reason="the shipped bimanual manifest: the Scoop path moves "
+                   "along the blade frame's z, not its x, and ends 14 cm from the Scoop "
+                   "termination envelope (see sim_helpers.SCOOP_SHIPPED)")
 def test_bimanual_shipped_succeeds(bimanual_bundle: Path) -> None:
     report = simulate(SimulateRequest(bimanual_bundle))
     assert report.success, report.summary()

@@ -86,17 +86,6 @@ def from_motion(result: MotionResult, kind: str) -> SegmentOut:
     return SegmentOut(kind, tuple(traj.joint_names), traj.positions, traj.time_from_start)
 
 
-def _slerp(q0: np.ndarray, q1: np.ndarray, t: float) -> np.ndarray:
-    d = float(np.dot(q0, q1))
-    if d < 0:
-        q1, d = -q1, -d
-    if d > 0.9995:
-        q = q0 + t * (q1 - q0)
-        return q / np.linalg.norm(q)
-    th = np.arccos(d)
-    return (np.sin((1 - t) * th) * q0 + np.sin(t * th) * q1) / np.sin(th)
-
-
 def cartesian(world: World, group: str, q0: np.ndarray, pose0: Any, pose1: Any, kind: str,
               *, tool: tuple[str, str] | None, rng: np.random.Generator,
               step: float = 0.01, tol_xyz: float = 0.003, tol_rpy: float = 0.03
@@ -105,6 +94,7 @@ def cartesian(world: World, group: str, q0: np.ndarray, pose0: Any, pose1: Any, 
     IK seeded from the previous waypoint (so the arm does not swing between solutions).
     Returns (segment, [], final q) or (None, objects hit or [], None)."""
     from tasp_cli.world.kinematics import ik
+    from tasp_cli.world.transforms import slerp
 
     joints = world.group_joints(group)
     dist = float(np.linalg.norm(np.asarray(pose1[0]) - np.asarray(pose0[0])))
@@ -116,7 +106,7 @@ def cartesian(world: World, group: str, q0: np.ndarray, pose0: Any, pose1: Any, 
     for k in range(1, n + 1):
         t = k / n
         pos = (1 - t) * np.asarray(pose0[0]) + t * np.asarray(pose1[0])
-        quat = _slerp(np.asarray(pose0[1]), np.asarray(pose1[1]), t)
+        quat = slerp(np.asarray(pose0[1]), np.asarray(pose1[1]), t)
         res = ik(world, group, pos, quat, tol_xyz, tol_rpy, rng, tool=tool, max_restarts=1,
                  seed=q)
         if not res.ok:

@@ -33,7 +33,7 @@ from tasp_cli.motion.seeding import derive_seed
 from tasp_cli.simulate.mirror import check_path
 from tasp_cli.world.kinematics import ik, tool_pose
 from tasp_cli.world.scene import World
-from tasp_cli.world.transforms import PoseT, angle_between
+from tasp_cli.world.transforms import PoseT, angle_between, slerp
 
 #: Configurations closer than this (max-norm) are "the same" (rad or m).
 SAME_Q = 1e-4
@@ -347,18 +347,6 @@ def approach_offset(skill: Skill) -> tuple[float, float, float] | None:
     d = np.asarray(a.direction, dtype=float)
     d = d / (np.linalg.norm(d) or 1.0) * a.distance
     return (float(d[0]), float(d[1]), float(d[2]))
-
-
-def slerp(q0: np.ndarray, q1: np.ndarray, t: float) -> np.ndarray:
-    q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
-    d = float(np.dot(q0, q1))
-    if d < 0:
-        q1, d = -q1, -d
-    if d > 0.9995:
-        q = q0 + t * (q1 - q0)
-        return q / np.linalg.norm(q)
-    th = np.arccos(d)
-    return (np.sin((1 - t) * th) * q0 + np.sin(t * th) * q1) / np.sin(th)
 
 
 def _wrap(d: np.ndarray) -> np.ndarray:

@@ -168,7 +168,7 @@ class SimContext:
     def cartesian(self, group: str, pose0: Pose, pose1: Pose, tool: tuple[str, str] | None,
                   step: float = 0.01, tol_xyz: float = 0.003) -> np.ndarray | None:
         """IK along a straight tool line (seeded waypoint to waypoint), or None."""
-        from tasp_cli.simulate.adjust import slerp
+        from tasp_cli.world.transforms import slerp
 
         joints = self.joints(group)
         dist = float(np.linalg.norm(pose1[0] - pose0[0]))

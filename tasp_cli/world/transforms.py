@@ -144,3 +144,16 @@ def pose_from(xyz: Sequence[float], rpy: Sequence[float] | None = None,
     if quat is not None:
         return as_pose(xyz, quat)
     return as_pose(xyz, rpy_to_quat(rpy) if rpy is not None else None)
+
+
+def slerp(q0: ArrayLike, q1: ArrayLike, t: float) -> Array:
+    """Spherical interpolation between two quaternions, the short way round."""
+    a, b = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
+    d = float(np.dot(a, b))
+    if d < 0:
+        b, d = -b, -d
+    if d > 0.9995:
+        q = a + t * (b - a)
+        return q / np.linalg.norm(q)
+    th = math.acos(d)
+    return (math.sin((1 - t) * th) * a + math.sin(t * th) * b) / math.sin(th)

@@ -1,6 +1,6 @@
 """The ``tasp`` command line: thin commands, stable exit codes, data only on stdout.
 
-Human output (progress, messages, errors) goes through rich to stderr; stdout
+Human output (progress, messages, errors) goes to stderr (``console.py``); stdout
 carries only data (JSON with ``--format json``, or a path), so shell pipelines can
 rely on it. Every user error becomes a message and an exit code in one place,
 ``_run``; a bug keeps its traceback only under ``--debug`` (exit 1 otherwise).
@@ -10,10 +10,16 @@ Heavy libraries are imported inside the commands that need them.
 from __future__ import annotations
 
 import json
+import os
 import sys
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any
+
+# pydantic scans every installed distribution's entry points for plugins when the first
+# model is built (~20-40 ms of every command); tasp's models use none. A user who sets
+# the variable keeps their choice.
+os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
 
 import typer
 
@@ -41,9 +47,9 @@ _state: dict[str, Any] = {"debug": False}
 
 
 def _stderr() -> Any:
-    from rich.console import Console
+    from tasp_cli.console import stderr_console
 
-    return Console(stderr=True, highlight=False, soft_wrap=True)
+    return stderr_console()
 
 
 def _emit_json(data: Any) -> None:

@@ -157,7 +157,9 @@ def loads(text: str, path: Path) -> Document:
     yaml = YAML(typ="safe", pure=True)
     yaml.Scanner = _scanner_class()
     try:
-        nodes = list(_compose_all(yaml, text))
+        nodes = _compose_fast(yaml, text)
+        if nodes is None:
+            nodes = list(_compose_all(yaml, text))
     except _TooDeep as exc:
         raise _fail(path, "too-deep", f"nesting is deeper than {MAX_DEPTH} levels",
                     exc.mark.line + 1, exc.mark.column + 1) from None
@@ -191,6 +193,17 @@ def loads(text: str, path: Path) -> Document:
     if builder.diagnostics:
         raise InputError(builder.diagnostics)
     return doc
+
+
+def _compose_fast(yaml: Any, text: str) -> list[Any] | None:
+    """The plain subset composed quickly (see yamlfast.py); None leaves it to ruamel."""
+    from tasp_cli.manifest import yamlfast
+
+    try:
+        root = yamlfast.compose(text, yaml.resolver)
+    except yamlfast.Unsupported:
+        return None
+    return [] if root is None else [root]
 
 
 def _compose_all(yaml: Any, text: str) -> Iterator[Any]:

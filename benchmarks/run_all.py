@@ -1,0 +1,305 @@
+"""Run every benchmark problem and scaled family, and report time, growth and memory.
+
+Every run is a whole process (`python -m tasp_cli.cli plan PROBLEM --seed N --format
+json`), as a user or a CI pipeline sees it. Per run: success, wall time (start-up
+included), the planner's time per phase (from the plan's statistics), plan length,
+task plans tried, facts learned, and peak memory (the maximum resident set of the
+process tree, from `wait4`, so Fast Downward's processes count).
+
+Per problem: success count, median and spread of wall time, median phases. Per family
+(generated into a temporary folder by `benchmarks/gen/<family>.py`): the same per
+size, and the slope of log(planning time) against log(size + offset), fitted by least
+squares over the medians. *Planning time* is the sum of the planner's phases (task
+compilation, task planning, refinement motion, blame): the process start-up and the
+one-off imports are left out because, being constant, they would flatten the slope and
+hide growth. The slope is also given for whole-process wall time, for comparison.
+
+    python benchmarks/run_all.py [--quick] [--seeds 5] [--out FILE] [--only NAME ...]
+
+`--quick` runs a subset (fewer seeds, the families' QUICK_SIZES) meant to finish in
+about two minutes; CI runs it and reports its figures, never asserting them. Exit 0
+when the harness ran (unsolved instances are figures, not errors); 2 on bad options.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[1]
+GEN = Path(__file__).resolve().parent / "gen"
+
+#: The fixed problems, with the whole-process median wall-time target (s) of issue 7
+#: (the shipped scenarios carry the targets of the refinement issue).
+PROBLEMS: dict[str, tuple[Path, float | None]] = {
+    "kuka_cook": (ROOT / "problems" / "bench" / "kuka_cook.yaml", 0.9),
+    "packed_blocks": (ROOT / "problems" / "bench" / "packed_blocks.yaml", 7.0),
+    "spot_erase_board": (ROOT / "problems" / "spot_erase_board.yaml", 3.0),
+    "bimanual_peanut_butter": (ROOT / "problems" / "bimanual_peanut_butter.yaml", 2.0),
+}
+QUICK_PROBLEMS = ("kuka_cook", "packed_blocks")
+FAMILIES = ("rooms", "clutter", "packed")
+SLOPE_TARGET = 1.2
+RUN_TIMEOUT_S = 600
+
+
+@dataclass(frozen=True)
+class Job:
+    """One planning process to run: which problem, which seed, where its bundle goes."""
+
+    problem: Path
+    seed: int
+    out: Path
+
+
+def run_process(cmd: list[str], timeout_s: float) -> tuple[int, str, str, float, int]:
+    """Run `cmd`; return (exit, stdout, stderr, wall s, peak RSS of the tree in KiB).
+
+    `os.wait4` gives the resource use of this child including the descendants it waited
+    for (Fast Downward's translator and search), which `resource.getrusage` cannot
+    attribute to one run.
+    """
+    t0 = time.perf_counter()
+    with tempfile.TemporaryFile() as out_f, tempfile.TemporaryFile() as err_f:
+        proc = subprocess.Popen(cmd, stdout=out_f, stderr=err_f, cwd=ROOT)
+        deadline = t0 + timeout_s
+        while True:
+            pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
+            if pid:
+                break
+            if time.perf_counter() > deadline:
+                proc.kill()
+                pid, status, usage = os.wait4(proc.pid, 0)
+                break
+            time.sleep(0.005)
+        wall = time.perf_counter() - t0
+        proc.returncode = os.waitstatus_to_exitcode(status)  # Popen must not reap it again
+        out_f.seek(0)
+        err_f.seek(0)
+        return (proc.returncode, out_f.read().decode(errors="replace"),
+                err_f.read().decode(errors="replace"), wall, int(usage.ru_maxrss))
+
+
+def run_plan(job: Job) -> dict[str, Any]:
+    """Plan one problem with one seed in its own process and collect its figures."""
+    cmd = [sys.executable, "-m", "tasp_cli.cli", "plan", str(job.problem), "-o", str(job.out),
+           "--seed", str(job.seed), "--format", "json"]
+    code, out, err, wall, rss_kib = run_process(cmd, RUN_TIMEOUT_S)
+    rec: dict[str, Any] = {"seed": job.seed, "exit": code, "wall_s": round(wall, 3),
+                           "peak_rss_mib": round(rss_kib / 1024, 1)}
+    if code != 0:
+        lines = [ln for ln in err.strip().splitlines() if ln.strip()]
+        rec["error"] = lines[-1] if lines else f"exit {code}"
+        return rec
+    summary = json.loads(out)
+    st = summary["statistics"]
+    phases = {k: float(v) for k, v in st.get("phases_s", {}).items()}
+    rec.update(steps=summary["length"], task_plans=st["task_plans"], facts=st["facts"],
+               phases_s=phases, planning_s=round(sum(phases.values()), 4),
+               in_process_s=st["wall_s"], startup_s=round(wall - st["wall_s"], 3))
+    return rec
+
+
+def _median(values: list[float]) -> float | None:
+    return round(statistics.median(values), 4) if values else None
+
+
+def summarize(name: str, runs: list[dict[str, Any]], target_s: float | None) -> dict[str, Any]:
+    """Medians and spread over the seeds of one problem (or one family member)."""
+    ok = [r for r in runs if r["exit"] == 0]
+    walls = sorted(r["wall_s"] for r in runs)
+    phases = {k: _median([r["phases_s"].get(k, 0.0) for r in ok])
+              for k in sorted({k for r in ok for k in r["phases_s"]})}
+    med = _median(walls)
+    res: dict[str, Any] = {
+        "name": name, "runs": len(runs), "solved": len(ok),
+        "wall_median_s": med, "wall_min_s": walls[0] if walls else None,
+        "wall_max_s": walls[-1] if walls else None,
+        "planning_median_s": _median([r["planning_s"] for r in ok]),
+        "startup_median_s": _median([r["startup_s"] for r in ok]),
+        "phases_median_s": phases,
+        "steps_median": _median([r["steps"] for r in ok]),
+        "task_plans_median": _median([r["task_plans"] for r in ok]),
+        "facts_median": _median([r["facts"] for r in ok]),
+        "peak_rss_max_mib": max((r["peak_rss_mib"] for r in runs), default=None),
+        "errors": sorted({r["error"] for r in runs if "error" in r}),
+        "per_run": runs,
+    }
+    if target_s is not None:
+        res["target_wall_s"] = target_s
+        res["meets_target"] = bool(ok) and len(ok) == len(runs) and med is not None \
+            and med <= target_s
+    return res
+
+
+def loglog_slope(points: list[tuple[float, float]]) -> float | None:
+    """Least-squares slope of log(y) against log(x); None with fewer than two sizes."""
+    pts = [(math.log(x), math.log(y)) for x, y in points if x > 0 and y and y > 0]
+    if len(pts) < 2:
+        return None
+    mx = statistics.fmean(p[0] for p in pts)
+    my = statistics.fmean(p[1] for p in pts)
+    sxx = sum((p[0] - mx) ** 2 for p in pts)
+    if sxx == 0:
+        return None
+    return round(sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx, 3)
+
+
+def load_family(name: str) -> ModuleType:
+    """Import `benchmarks/gen/<name>.py` by path (benchmarks/ is not a package)."""
+    path = GEN / f"{name}.py"
+    if not path.is_file():
+        raise SystemExit(f"error: family generator {path.relative_to(ROOT)} not found")
+    spec = importlib.util.spec_from_file_location(f"tasp_bench_gen_{name}", path)
+    assert spec and spec.loader
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    for attr in ("NAME", "SIZES", "QUICK_SIZES", "SIZE_OFFSET", "write"):
+        if not hasattr(mod, attr):
+            raise SystemExit(f"error: {path.relative_to(ROOT)} lacks {attr} "
+                             "(see benchmarks/gen/__init__.py)")
+    return mod
+
+
+def run_problem(name: str, problem: Path, seeds: range, tmp: Path,
+                target_s: float | None) -> dict[str, Any]:
+    if not problem.is_file():
+        raise SystemExit(f"error: benchmark problem {problem} not found")
+    runs = [run_plan(Job(problem, s, tmp / f"{name}-s{s}")) for s in seeds]
+    return summarize(name, runs, target_s)
+
+
+def run_family(mod: ModuleType, sizes: tuple[int, ...], seeds: range,
+               tmp: Path) -> dict[str, Any]:
+    members = []
+    for size in sizes:
+        folder = tmp / f"{mod.NAME}-{size}"
+        folder.mkdir()
+        problem = Path(mod.write(size, folder))
+        runs = [run_plan(Job(problem, s, folder / f"bundle-s{s}")) for s in seeds]
+        member = summarize(f"{mod.NAME}[{size}]", runs, None)
+        member["size"] = size
+        members.append(member)
+        _progress(member)
+    off = int(mod.SIZE_OFFSET)
+    solved_all = all(m["solved"] == m["runs"] for m in members)
+    slope = loglog_slope([(m["size"] + off, m["planning_median_s"]) for m in members
+                          if m["solved"]])
+    wall_slope = loglog_slope([(m["size"] + off, m["wall_median_s"]) for m in members
+                               if m["solved"]])
+    return {"family": mod.NAME, "sizes": list(sizes), "size_offset": off,
+            "all_solved": solved_all, "slope_planning": slope, "slope_wall": wall_slope,
+            "slope_target": SLOPE_TARGET,
+            "meets_target": solved_all and slope is not None and slope <= SLOPE_TARGET,
+            "members": members}
+
+
+def startup_figures(reps: int) -> dict[str, Any]:
+    """Median wall time of `tasp --version` and `tasp validate` on the Spot problem."""
+    py = sys.executable
+    probes = {"version": [py, "-m", "tasp_cli.cli", "--version"],
+              "validate_spot": [py, "-m", "tasp_cli.cli", "validate",
+                                str(ROOT / "problems" / "spot_erase_board.yaml")]}
+    targets = {"version": 0.3, "validate_spot": 0.6}
+    res: dict[str, Any] = {}
+    for key, cmd in probes.items():
+        walls = [run_process(cmd, 60)[3] for _ in range(reps)]
+        med = round(statistics.median(walls), 3)
+        res[key] = {"median_s": med, "min_s": round(min(walls), 3), "target_s": targets[key],
+                    "meets_target": med <= targets[key]}
+    return res
+
+
+def _fmt(v: float | None, spec: str = ".2f") -> str:
+    return "-" if v is None else format(v, spec)
+
+
+def _progress(r: dict[str, Any]) -> None:
+    print(f"  {r['name']:<26} {r['solved']}/{r['runs']} solved, median "
+          f"{_fmt(r['wall_median_s'])} s", file=sys.stderr, flush=True)
+
+
+def print_table(report: dict[str, Any]) -> None:
+    print(f"{'problem':<26} {'ok':>5} {'median s':>9} {'min-max s':>12} {'plan s':>7} "
+          f"{'start s':>7} {'steps':>6} {'plans':>6} {'facts':>6} {'MiB':>6}  target")
+    rows = list(report["problems"]) + [m for f in report["families"] for m in f["members"]]
+    for r in rows:
+        target = ""
+        if "target_wall_s" in r:
+            target = f"<= {r['target_wall_s']} s: {'met' if r['meets_target'] else 'MISSED'}"
+        print(f"{r['name']:<26} {r['solved']:>2}/{r['runs']:<2} {_fmt(r['wall_median_s']):>9} "
+              f"{_fmt(r['wall_min_s']):>5}-{_fmt(r['wall_max_s']):<6} "
+              f"{_fmt(r['planning_median_s']):>7} {_fmt(r['startup_median_s']):>7} "
+              f"{_fmt(r['steps_median'], '.0f'):>6} {_fmt(r['task_plans_median'], '.0f'):>6} "
+              f"{_fmt(r['facts_median'], '.0f'):>6} {_fmt(r['peak_rss_max_mib'], '.0f'):>6}  "
+              f"{target}")
+        for e in r["errors"]:
+            print(f"{'':<26} error: {e}")
+    for f in report["families"]:
+        print(f"family {f['family']:<10} sizes {f['sizes']} (+{f['size_offset']}): slope of "
+              f"log(planning time) {_fmt(f['slope_planning'], '.2f')} (whole process "
+              f"{_fmt(f['slope_wall'], '.2f')}), all solved: {f['all_solved']}; target slope "
+              f"<= {f['slope_target']}: {'met' if f['meets_target'] else 'MISSED'}")
+    for key, s in report["startup"].items():
+        print(f"start-up {key:<14} median {s['median_s']:.3f} s (min {s['min_s']:.3f}); "
+              f"target <= {s['target_s']} s: {'met' if s['meets_target'] else 'MISSED'}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="a subset for CI (~2 minutes)")
+    ap.add_argument("--seeds", type=int, help="seeds per problem (default 5, quick 2)")
+    ap.add_argument("--out", type=Path, help="write every figure as JSON to this file")
+    ap.add_argument("--only", nargs="+", metavar="NAME",
+                    help=f"problems and families to run: {', '.join([*PROBLEMS, *FAMILIES])}")
+    args = ap.parse_args(argv)
+    names = args.only or ([*QUICK_PROBLEMS, *FAMILIES] if args.quick
+                          else [*PROBLEMS, *FAMILIES])
+    unknown = [n for n in names if n not in PROBLEMS and n not in FAMILIES]
+    if unknown:
+        ap.error(f"unknown problem or family: {', '.join(unknown)}")
+    n_seeds = args.seeds if args.seeds is not None else (2 if args.quick else 5)
+    seeds = range(n_seeds)
+    family_seeds = range(1 if args.quick else min(n_seeds, 3))
+    t0 = time.perf_counter()
+    report: dict[str, Any] = {"benchmark": "run_all", "quick": args.quick, "seeds": n_seeds,
+                              "machine": {"cpus": os.cpu_count(), "python": sys.version.split()[0]},
+                              "problems": [], "families": []}
+    with tempfile.TemporaryDirectory(prefix="tasp-bench-") as tmp_s:
+        tmp = Path(tmp_s)
+        for name in names:
+            if name in PROBLEMS:
+                problem, target = PROBLEMS[name]
+                r = run_problem(name, problem, seeds, tmp, target)
+                _progress(r)
+                report["problems"].append(r)
+        for name in names:
+            if name in FAMILIES:
+                mod = load_family(name)
+                sizes = tuple(mod.QUICK_SIZES if args.quick else mod.SIZES)
+                report["families"].append(run_family(mod, sizes, family_seeds, tmp))
+    report["startup"] = startup_figures(3 if args.quick else 7)
+    report["harness_wall_s"] = round(time.perf_counter() - t0, 1)
+    print_table(report)
+    print(f"harness wall time {report['harness_wall_s']} s")
+    if args.out:
+        tmp_out = args.out.with_name(args.out.name + ".tmp")
+        tmp_out.write_text(json.dumps(report, indent=1) + "\n")
+        os.replace(tmp_out, args.out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

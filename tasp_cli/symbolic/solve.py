@@ -1,7 +1,8 @@
-"""Planner engines: Fast Downward's driver run directly, or any unified-planning engine.
+"""Planner engines: Fast Downward run directly, or any unified-planning engine.
 
-Why the driver directly: it is what ``up_fast_downward`` ships, run on our PDDL in a temp
-dir; measured here it costs one subprocess (~0.15-0.2 s) and no unified-planning import,
+Why Fast Downward directly: it is what ``up_fast_downward`` ships, run on our PDDL in a
+temp dir, its translator and search started as its driver starts them (``run_driver``);
+measured here it costs two short subprocesses (~0.1 s) and no unified-planning import,
 where ``OneshotPlanner`` first pays the 1.2-1.4 s engine import and then ~0.2 s a call
 (docs/task-level.md has the numbers). Other engines (``pyperplan``, ...) go through
 unified-planning, with what they cannot handle (negative preconditions, conditional
@@ -14,6 +15,7 @@ the search binary as well as the driver, and nothing it prints reaches our stdou
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import math
 import os
@@ -71,47 +73,107 @@ class Deadline:
         return left is not None and left <= 0
 
 
-def driver_path() -> Path:
-    """``fast-downward.py`` inside the installed up_fast_downward (found without importing
-    it: its ``__init__`` imports unified-planning's engines)."""
+def _fd_root() -> Path:
+    """``downward/`` inside the installed up_fast_downward (found without importing it:
+    its ``__init__`` imports unified-planning's engines)."""
     spec = importlib.util.find_spec("up_fast_downward")
     if spec is None or not spec.submodule_search_locations:
         raise UserError("Fast Downward is not installed (pip install up-fast-downward)")
-    path = Path(next(iter(spec.submodule_search_locations))) / "downward" / "fast-downward.py"
+    return Path(next(iter(spec.submodule_search_locations))) / "downward"
+
+
+def driver_path() -> Path:
+    """Fast Downward's own driver script, ``fast-downward.py``."""
+    path = _fd_root() / "fast-downward.py"
     if not path.is_file():
         raise UserError(f"Fast Downward's driver is missing from the installation: {path}")
     return path
+
+
+@dataclass(frozen=True)
+class Components:
+    """Fast Downward's two components as the driver runs them: the translator (a Python
+    package) and the search binary."""
+
+    bin_dir: Path
+    search: Path
+
+    def translate_cmd(self) -> list[str]:
+        # -I -S: the translator needs only the standard library; skipping site (and the
+        # user's environment) saves ~20 ms of start-up on every call.
+        boot = (f"import runpy, sys; sys.path.insert(0, {str(self.bin_dir)!r}); "
+                "sys.argv[0] = 'translate'; "
+                "runpy.run_module('fast_downward.translate', run_name='__main__')")
+        return [sys.executable, "-I", "-S", "-c", boot,
+                "domain.pddl", "problem.pddl", "--sas-file", "output.sas"]
+
+
+def components() -> Components | None:
+    """The translator and search of the installed build; None when the layout is not
+    the one expected (then the driver script is used, at one more process per call)."""
+    bin_dir = _fd_root() / "builds" / "release" / "bin"
+    search = bin_dir / "downward"
+    if (bin_dir / "fast_downward" / "translate" / "__main__.py").is_file() \
+            and os.access(search, os.X_OK):
+        return Components(bin_dir, search)
+    return None
+
+
+def search_args(planner: str) -> list[str]:
+    """The search options of a configuration: our optimal A* with LM-cut, or the
+    driver's own ``lama-first`` alias (read from the installed driver, not copied)."""
+    if planner != SATISFICING:
+        return ["--search", "astar(lmcut())"]
+    # aliases.py imports its package, so its ALIASES literal is read, not imported
+    return _alias((_fd_root() / "driver" / "aliases.py").read_text(), "lama-first")
+
+
+def _alias(text: str, name: str) -> list[str]:
+    """``ALIASES[name] = [...]`` from aliases.py, evaluated as a literal."""
+    import ast
+
+    for node in ast.parse(text).body:
+        if (isinstance(node, ast.Assign) and len(node.targets) == 1
+                and isinstance(node.targets[0], ast.Subscript)
+                and isinstance(node.targets[0].slice, ast.Constant)
+                and node.targets[0].slice.value == name):
+            value = ast.literal_eval(node.value)
+            if isinstance(value, list) and all(isinstance(v, str) for v in value):
+                return value
+    raise UserError(f"Fast Downward's driver has no '{name}' alias")
 
 
 def run_driver(domain: str, problem: str, planner: str, *, deadline: Deadline,
                budget: float | None = None) -> EngineRun:
     """One Fast Downward call. ``budget`` bounds the search's CPU time in whole seconds (the
     driver's resolution; exit 23 -> Outcome.BUDGET); the deadline is enforced on the wall
-    clock by killing the process group."""
+    clock by killing the process group.
+
+    Why the components directly: the driver is a Python process that starts the
+    translator (another) and then the search; running the two ourselves, exactly as the
+    driver does, saves a Python start-up and the driver's imports (~0.1 s a call,
+    measured in docs/task-level.md). The exit codes are the driver's.
+    """
     left = deadline.remaining()
     if left is not None and left <= 0:
         return EngineRun(Outcome.TIMEOUT, [], message="time limit reached before the search")
-    cmd = [sys.executable, str(driver_path()), "--plan-file", "sas_plan"]
-    if budget is not None:
-        cmd += ["--search-time-limit", f"{max(1, math.ceil(budget))}s"]  # whole CPU seconds
-    if planner == SATISFICING:
-        cmd += ["--alias", "lama-first", "domain.pddl", "problem.pddl"]
-    else:
-        cmd += ["domain.pddl", "problem.pddl", "--search", "astar(lmcut())"]
+    comp = components()
     with tempfile.TemporaryDirectory(prefix="tasp-fd-") as tmp:
         Path(tmp, "domain.pddl").write_text(domain)
         Path(tmp, "problem.pddl").write_text(problem)
-        proc = subprocess.Popen(cmd, cwd=tmp, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                stderr=subprocess.STDOUT, text=True, start_new_session=True)
-        try:
-            output, _ = proc.communicate(timeout=left)
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.communicate()
+        if comp is None:
+            code, output = _run_driver_script(tmp, planner, deadline, budget)
+        else:
+            code, output = _run(comp.translate_cmd(), tmp, deadline, None, None)
+            if code == 0:
+                cmd = [str(comp.search), *search_args(planner),
+                       "--internal-plan-file", "sas_plan"]
+                code, more = _run(cmd, tmp, deadline, Path(tmp, "output.sas"), budget)
+                output += more
+        if code is None:
             return EngineRun(Outcome.TIMEOUT, [], message="time limit reached during the search")
         plan_file = Path(tmp, "sas_plan")
         plan_text = plan_file.read_text() if plan_file.is_file() else ""
-    code = proc.returncode
     if code == 0 and plan_text:
         from tasp_cli.symbolic.pddl import parse_plan
 
@@ -120,8 +182,51 @@ def run_driver(domain: str, problem: str, planner: str, *, deadline: Deadline,
         return EngineRun(Outcome.UNSOLVABLE, [], message="search space exhausted")
     if code in (21, 23):
         return EngineRun(Outcome.BUDGET, [], message="search budget exhausted")
+    if budget is not None and code in (-signal.SIGXCPU, -signal.SIGKILL):
+        return EngineRun(Outcome.BUDGET, [], message="search budget exhausted")
     tail = "\n".join(output.strip().splitlines()[-8:])
     return EngineRun(Outcome.ERROR, [], message=f"Fast Downward exited with {code}:\n{tail}")
+
+
+def _run(cmd: list[str], cwd: str, deadline: Deadline, stdin: Path | None,
+         cpu_budget: float | None) -> tuple[int | None, str]:
+    """Run one component in its own session; (exit code, output), None at the deadline.
+
+    The CPU budget is set on the child with prlimit right after it starts (as the
+    driver's setrlimit does, in whole seconds: soft limit -> SIGXCPU, which the search
+    catches and turns into exit 23; hard limit one second later)."""
+    left = deadline.remaining()
+    if left is not None and left <= 0:
+        return None, ""
+    with open(stdin or os.devnull, "rb") as fin:
+        proc = subprocess.Popen(cmd, cwd=cwd, stdin=fin, stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, start_new_session=True)
+        if cpu_budget is not None:
+            import resource
+
+            secs = max(1, math.ceil(cpu_budget))
+            with contextlib.suppress(OSError, ValueError):
+                resource.prlimit(proc.pid, resource.RLIMIT_CPU, (secs, secs + 1))
+        try:
+            out, _ = proc.communicate(timeout=left)
+        except subprocess.TimeoutExpired:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate()
+            return None, ""
+    return proc.returncode, out.decode(errors="replace")
+
+
+def _run_driver_script(tmp: str, planner: str, deadline: Deadline,
+                       budget: float | None) -> tuple[int | None, str]:
+    cmd = [sys.executable, str(driver_path()), "--plan-file", "sas_plan"]
+    if budget is not None:
+        cmd += ["--search-time-limit", f"{max(1, math.ceil(budget))}s"]  # whole CPU seconds
+    if planner == SATISFICING:
+        cmd += ["--alias", "lama-first", "domain.pddl", "problem.pddl"]
+    else:
+        cmd += ["domain.pddl", "problem.pddl", *search_args(planner)]
+    return _run(cmd, tmp, deadline, None, None)
 
 
 # ------------------------------------------------------------ unified-planning engines

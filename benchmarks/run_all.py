@@ -39,7 +39,6 @@ from types import ModuleType
 from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
-GEN = Path(__file__).resolve().parent / "gen"
 
 #: The fixed problems, with the whole-process median wall-time target (s) of issue 7
 #: (the shipped scenarios carry the targets of the refinement issue).
@@ -158,18 +157,15 @@ def loglog_slope(points: list[tuple[float, float]]) -> float | None:
 
 
 def load_family(name: str) -> ModuleType:
-    """Import `benchmarks/gen/<name>.py` by path (benchmarks/ is not a package)."""
-    path = GEN / f"{name}.py"
-    if not path.is_file():
-        raise SystemExit(f"error: family generator {path.relative_to(ROOT)} not found")
-    spec = importlib.util.spec_from_file_location(f"tasp_bench_gen_{name}", path)
+    """`benchmarks/gen/<name>.py`, through families.py (the one place that imports them)."""
+    spec = importlib.util.spec_from_file_location("tasp_bench_families",
+                                                  Path(__file__).resolve().parent
+                                                  / "families.py")
     assert spec and spec.loader
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    for attr in ("NAME", "SIZES", "QUICK_SIZES", "SIZE_OFFSET", "write"):
-        if not hasattr(mod, attr):
-            raise SystemExit(f"error: {path.relative_to(ROOT)} lacks {attr} "
-                             "(see benchmarks/gen/__init__.py)")
+    families = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = families
+    spec.loader.exec_module(families)
+    mod: ModuleType = families.load(name)
     return mod
 
 
@@ -262,6 +258,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quick", action="store_true", help="a subset for CI (~2 minutes)")
     ap.add_argument("--seeds", type=int, help="seeds per problem (default 5, quick 2)")
     ap.add_argument("--out", type=Path, help="write every figure as JSON to this file")
+    ap.add_argument("--startup-reps", type=int, help="runs of each start-up probe "
+                    "(default 7, quick 3)")
     ap.add_argument("--only", nargs="+", metavar="NAME",
                     help=f"problems and families to run: {', '.join([*PROBLEMS, *FAMILIES])}")
     args = ap.parse_args(argv)
@@ -290,7 +288,8 @@ def main(argv: list[str] | None = None) -> int:
                 mod = load_family(name)
                 sizes = tuple(mod.QUICK_SIZES if args.quick else mod.SIZES)
                 report["families"].append(run_family(mod, sizes, family_seeds, tmp))
-    report["startup"] = startup_figures(3 if args.quick else 7)
+    reps = args.startup_reps if args.startup_reps is not None else (3 if args.quick else 7)
+    report["startup"] = startup_figures(max(1, reps))
     report["harness_wall_s"] = round(time.perf_counter() - t0, 1)
     print_table(report)
     print(f"harness wall time {report['harness_wall_s']} s")

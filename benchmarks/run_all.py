@@ -28,6 +28,7 @@ import importlib.util
 import json
 import math
 import os
+import signal
 import statistics
 import subprocess
 import sys
@@ -51,7 +52,7 @@ PROBLEMS: dict[str, tuple[Path, float | None]] = {
 QUICK_PROBLEMS = ("kuka_cook", "packed_blocks")
 FAMILIES = ("rooms", "clutter", "packed")
 SLOPE_TARGET = 1.2
-RUN_TIMEOUT_S = 600
+RUN_TIMEOUT_S = {"full": 600.0, "quick": 120.0}
 
 
 @dataclass(frozen=True)
@@ -72,14 +73,15 @@ def run_process(cmd: list[str], timeout_s: float) -> tuple[int, str, str, float,
     """
     t0 = time.perf_counter()
     with tempfile.TemporaryFile() as out_f, tempfile.TemporaryFile() as err_f:
-        proc = subprocess.Popen(cmd, stdout=out_f, stderr=err_f, cwd=ROOT)
+        proc = subprocess.Popen(cmd, stdout=out_f, stderr=err_f, cwd=ROOT,
+                                start_new_session=True)
         deadline = t0 + timeout_s
         while True:
             pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
             if pid:
                 break
             if time.perf_counter() > deadline:
-                proc.kill()
+                os.killpg(proc.pid, signal.SIGKILL)
                 pid, status, usage = os.wait4(proc.pid, 0)
                 break
             time.sleep(0.005)
@@ -91,16 +93,18 @@ def run_process(cmd: list[str], timeout_s: float) -> tuple[int, str, str, float,
                 err_f.read().decode(errors="replace"), wall, int(usage.ru_maxrss))
 
 
-def run_plan(job: Job) -> dict[str, Any]:
+def run_plan(job: Job, timeout_s: float) -> dict[str, Any]:
     """Plan one problem with one seed in its own process and collect its figures."""
     cmd = [sys.executable, "-m", "tasp_cli.cli", "plan", str(job.problem), "-o", str(job.out),
            "--seed", str(job.seed), "--format", "json"]
-    code, out, err, wall, rss_kib = run_process(cmd, RUN_TIMEOUT_S)
+    code, out, err, wall, rss_kib = run_process(cmd, timeout_s)
     rec: dict[str, Any] = {"seed": job.seed, "exit": code, "wall_s": round(wall, 3),
                            "peak_rss_mib": round(rss_kib / 1024, 1)}
     if code != 0:
         lines = [ln for ln in err.strip().splitlines() if ln.strip()]
         rec["error"] = lines[-1] if lines else f"exit {code}"
+        if wall >= timeout_s:
+            rec["error"] = f"killed after the harness's {timeout_s:g} s limit"
         return rec
     summary = json.loads(out)
     st = summary["statistics"]
@@ -170,21 +174,21 @@ def load_family(name: str) -> ModuleType:
 
 
 def run_problem(name: str, problem: Path, seeds: range, tmp: Path,
-                target_s: float | None) -> dict[str, Any]:
+                target_s: float | None, timeout_s: float) -> dict[str, Any]:
     if not problem.is_file():
         raise SystemExit(f"error: benchmark problem {problem} not found")
-    runs = [run_plan(Job(problem, s, tmp / f"{name}-s{s}")) for s in seeds]
+    runs = [run_plan(Job(problem, s, tmp / f"{name}-s{s}"), timeout_s) for s in seeds]
     return summarize(name, runs, target_s)
 
 
 def run_family(mod: ModuleType, sizes: tuple[int, ...], seeds: range,
-               tmp: Path) -> dict[str, Any]:
+               tmp: Path, timeout_s: float) -> dict[str, Any]:
     members = []
     for size in sizes:
         folder = tmp / f"{mod.NAME}-{size}"
         folder.mkdir()
         problem = Path(mod.write(size, folder))
-        runs = [run_plan(Job(problem, s, folder / f"bundle-s{s}")) for s in seeds]
+        runs = [run_plan(Job(problem, s, folder / f"bundle-s{s}"), timeout_s) for s in seeds]
         member = summarize(f"{mod.NAME}[{size}]", runs, None)
         member["size"] = size
         members.append(member)
@@ -271,6 +275,7 @@ def main(argv: list[str] | None = None) -> int:
     n_seeds = args.seeds if args.seeds is not None else (2 if args.quick else 5)
     seeds = range(n_seeds)
     family_seeds = range(1 if args.quick else min(n_seeds, 3))
+    timeout_s = RUN_TIMEOUT_S["quick" if args.quick else "full"]
     t0 = time.perf_counter()
     report: dict[str, Any] = {"benchmark": "run_all", "quick": args.quick, "seeds": n_seeds,
                               "machine": {"cpus": os.cpu_count(), "python": sys.version.split()[0]},
@@ -280,14 +285,14 @@ def main(argv: list[str] | None = None) -> int:
         for name in names:
             if name in PROBLEMS:
                 problem, target = PROBLEMS[name]
-                r = run_problem(name, problem, seeds, tmp, target)
+                r = run_problem(name, problem, seeds, tmp, target, timeout_s)
                 _progress(r)
                 report["problems"].append(r)
         for name in names:
             if name in FAMILIES:
                 mod = load_family(name)
                 sizes = tuple(mod.QUICK_SIZES if args.quick else mod.SIZES)
-                report["families"].append(run_family(mod, sizes, family_seeds, tmp))
+                report["families"].append(run_family(mod, sizes, family_seeds, tmp, timeout_s))
     reps = args.startup_reps if args.startup_reps is not None else (3 if args.quick else 7)
     report["startup"] = startup_figures(max(1, reps))
     report["harness_wall_s"] = round(time.perf_counter() - t0, 1)

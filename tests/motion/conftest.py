@@ -1,45 +1,26 @@
-"""Worlds for the motion tests: the shipped problems, set up as refinement would."""
+"""Worlds for the motion tests (the shipped problems, loaded in tests/conftest.py) and the
+independent dense re-check of a path."""
 
 from __future__ import annotations
 
 import itertools
 from collections.abc import Iterator
-from pathlib import Path
 
 import numpy as np
 import pytest
+from worlds import open_world
 
-from tasp_cli.manifest.load import LoadedProblem, load_problem
-
-ROOT = Path(__file__).resolve().parents[2]
-SPOT = ROOT / "problems" / "spot_erase_board.yaml"
-BIMANUAL = ROOT / "problems" / "bimanual_peanut_butter.yaml"
-
-
-@pytest.fixture(scope="session")
-def spot_lp() -> LoadedProblem:
-    return load_problem(SPOT)
-
-
-@pytest.fixture(scope="session")
-def bimanual_lp() -> LoadedProblem:
-    return load_problem(BIMANUAL)
+from tasp_cli.manifest.load import LoadedProblem
 
 
 @pytest.fixture
 def spot(spot_lp: LoadedProblem) -> Iterator[object]:
-    from tasp_cli.world.scene import World
-
-    with World.from_problem(spot_lp) as w:
-        yield w
+    yield from open_world(spot_lp)
 
 
 @pytest.fixture
 def bimanual(bimanual_lp: LoadedProblem) -> Iterator[object]:
-    from tasp_cli.world.scene import World
-
-    with World.from_problem(bimanual_lp) as w:
-        yield w
+    yield from open_world(bimanual_lp)
 
 
 def _densely_free(world, joints, path: np.ndarray, step: float) -> bool:

@@ -78,3 +78,46 @@ def open_door(ctx: SkillContext) -> SkillOutcome:
     routine = VendorDoorOpener(door, **{k: float(v) for k, v in ctx.params.items()
                                         if k in ("speed", "tol")})
     return routine.run(ctx)
+
+
+@dataclass(frozen=True)
+class StationRoutine:
+    """A station's own routine (a sink's tap, a stove's burner): it works on whatever
+    rests on the station, and the arm takes no part. It runs for ``duration`` seconds of
+    simulated time and leaves a mark in the run memory (``state["treated"][mark]``) only
+    if the object rests on the station, free of the hand, the whole time; the attribute
+    classifiers (``tasp_cli.skills.classifiers:treated_clean``, ``:treated_cook``) read
+    that mark, so a plan that treats food it is still holding, or food that fell off,
+    fails its postcondition."""
+
+    obj: str
+    station: str
+    mark: str
+    duration: float = 1.0
+
+    def run(self, robot: Any) -> SkillOutcome:
+        steps = max(1, round(self.duration * 240))
+        for k in range(0, steps, 24):
+            if not robot.in_contact(self.obj, self.station, 0.003):
+                return SkillOutcome.failure(f"{self.obj} does not rest on {self.station}")
+            if robot.group is not None and robot.hand_contacts(robot.group, self.obj):
+                return SkillOutcome.failure(f"{self.obj} is still in the hand")
+            robot.step(min(24, steps - k))
+        robot.state.setdefault("treated", {}).setdefault(self.mark, [])
+        if self.obj not in robot.state["treated"][self.mark]:
+            robot.state["treated"][self.mark].append(self.obj)
+        return SkillOutcome.success(f"{self.obj} treated ({self.mark}) on {self.station}")
+
+
+def treat(ctx: SkillContext) -> SkillOutcome:
+    """The ``sim:`` entry point of a station skill (Clean at a sink, Cook at a stove).
+    ``params``: ``object`` and ``station`` name the skill's parameters for the object and
+    the station, ``mark`` the attribute it gives, ``duration`` (s, default 1)."""
+    obj = ctx.args.get(str(ctx.params.get("object", "obj")))
+    station = ctx.args.get(str(ctx.params.get("station", "station")))
+    mark = ctx.params.get("mark")
+    if obj is None or station is None or not mark:
+        return SkillOutcome.failure("treat needs params 'object' and 'station' naming the "
+                                    "skill's parameters, and a 'mark'")
+    duration = float(ctx.params.get("duration", 1.0))
+    return StationRoutine(obj, station, str(mark), duration).run(ctx)

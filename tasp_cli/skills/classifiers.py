@@ -26,3 +26,19 @@ def bread_covered(view: Any, bread: str) -> bool:
     """buttered(bread): enough of the bread's top spread over by the knife blade."""
     need = float(view.param("buttered", "coverage", BREAD_COVERAGE))
     return bool(view.coverage(bread) >= need)
+
+
+def treated(view: Any, mark: str, obj: str) -> bool:
+    """Whether a station routine (``tasp_cli.skills.builtin:treat``) gave ``obj`` the
+    ``mark``, as the simulator recorded it while the object rested on the station."""
+    return obj in view.state.get("treated", {}).get(mark, ())
+
+
+def treated_clean(view: Any, obj: str) -> bool:
+    """cleaned(obj): washed by a sink's routine (``mark: clean``)."""
+    return treated(view, "clean", obj)
+
+
+def treated_cook(view: Any, obj: str) -> bool:
+    """cooked(obj): heated by a stove's routine (``mark: cook``)."""
+    return treated(view, "cook", obj)

@@ -33,9 +33,12 @@ BUILTIN: frozenset[str] = frozenset({
     "tasp_cli.skills.trajectory_playback:follow",
     "tasp_cli.skills.force_control:wipe",
     "tasp_cli.skills.builtin:open_door",
+    "tasp_cli.skills.builtin:treat",
     "tasp_cli.skills.learned_policy:close_door",
     "tasp_cli.skills.classifiers:board_dirty",
     "tasp_cli.skills.classifiers:bread_covered",
+    "tasp_cli.skills.classifiers:treated_clean",
+    "tasp_cli.skills.classifiers:treated_cook",
 })
 
 

@@ -1,15 +1,15 @@
-"""Planner engines: Fast Downward's driver run directly, or any unified-planning engine.
+"""Planner engines: Fast Downward's components run directly, or any unified-planning engine.
 
-Why the driver directly: it is what ``up_fast_downward`` ships, run on our PDDL in a temp
-dir; measured here it costs one subprocess (~0.15-0.2 s) and no unified-planning import,
-where ``OneshotPlanner`` first pays the 1.2-1.4 s engine import and then ~0.2 s a call
+Why Fast Downward directly: it is what ``up_fast_downward`` ships, run on our PDDL in a
+temp dir (its translator, then its search binary); measured here it costs ~0.09 s a call
+on a small task and no unified-planning import, where ``OneshotPlanner`` first pays the 1.2-1.4 s engine import and then ~0.2 s a call
 (docs/task-level.md has the numbers). Other engines (``pyperplan``, ...) go through
 unified-planning, with what they cannot handle (negative preconditions, conditional
 effects) compiled away and their plans mapped back.
 
 Engines return raw steps ``(action, args)``; ``task.py`` maps them into the user's terms.
 The process tree of each call lives in its own session, so the wall-clock failsafe can kill
-the search binary as well as the driver, and nothing it prints reaches our stdout.
+the search binary as well as the translator, and nothing it prints reaches our stdout.
 """
 
 from __future__ import annotations
@@ -83,35 +83,72 @@ def driver_path() -> Path:
     return path
 
 
+#: The search options of Fast Downward's ``lama-first`` alias (its driver/aliases.py).
+LAMA_FIRST = [
+    "--search",
+    "let(hlm, eval_modify_costs(landmark_sum(lm_factory=lm_reasonable_orders_hps(lm_rhw()),"
+    "pref=false),cost_type=one),"
+    "let(hff, eval_modify_costs(ff(),cost_type=one),"
+    "lazy_greedy([hff,hlm],preferred=[hff,hlm],cost_type=one,reopen_closed=false)))"]
+OPTIMAL_SEARCH = ["--search", "astar(lmcut())"]
+
+
+def _components(driver: Path) -> tuple[Path, Path]:
+    """The translator's package folder and the search binary next to the driver."""
+    bin_dir = driver.parent / "builds" / "release" / "bin"
+    search = bin_dir / "downward"
+    if not (bin_dir / "fast_downward" / "translate").is_dir() or not search.is_file():
+        raise UserError(f"Fast Downward's translator or search binary is missing from {bin_dir}")
+    return bin_dir, search
+
+
+def _cpu_limit(seconds: int | None) -> Any:
+    """A preexec function capping the child's CPU time as the driver does (soft limit:
+    SIGXCPU, which the search turns into exit 23; hard limit one second later)."""
+    if seconds is None:
+        return None
+
+    def limit() -> None:
+        import resource
+
+        resource.setrlimit(resource.RLIMIT_CPU, (seconds, seconds + 1))
+    return limit
+
+
 def run_driver(domain: str, problem: str, planner: str, *, deadline: Deadline,
                budget: float | None = None) -> EngineRun:
-    """One Fast Downward call. ``budget`` bounds the search's CPU time in whole seconds (the
-    driver's resolution; exit 23 -> Outcome.BUDGET); the deadline is enforced on the wall
-    clock by killing the process group."""
-    left = deadline.remaining()
-    if left is not None and left <= 0:
-        return EngineRun(Outcome.TIMEOUT, [], message="time limit reached before the search")
-    cmd = [sys.executable, str(driver_path()), "--plan-file", "sas_plan"]
-    if budget is not None:
-        cmd += ["--search-time-limit", f"{max(1, math.ceil(budget))}s"]  # whole CPU seconds
-    if planner == SATISFICING:
-        cmd += ["--alias", "lama-first", "domain.pddl", "problem.pddl"]
-    else:
-        cmd += ["domain.pddl", "problem.pddl", "--search", "astar(lmcut())"]
+    """One Fast Downward call: its translator, then its search binary, run directly.
+
+    Why not its driver script: the driver is one more Python process (interpreter,
+    ``site`` with every installed package's path hooks, the driver's imports) around the
+    two components, about half of a call on this small a task (measured: 0.15 s through
+    the driver, 0.09 s direct). The translator runs with ``-S``: it needs only the
+    standard library and its own package. ``budget`` bounds the search's CPU time in
+    whole seconds, as the driver's ``--search-time-limit`` does (exit 23 ->
+    Outcome.BUDGET); the deadline is enforced on the wall clock by killing the process
+    group."""
+    bin_dir, search = _components(driver_path())
+    options = LAMA_FIRST if planner == SATISFICING else OPTIMAL_SEARCH
     with tempfile.TemporaryDirectory(prefix="tasp-fd-") as tmp:
         Path(tmp, "domain.pddl").write_text(domain)
         Path(tmp, "problem.pddl").write_text(problem)
-        proc = subprocess.Popen(cmd, cwd=tmp, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                stderr=subprocess.STDOUT, text=True, start_new_session=True)
-        try:
-            output, _ = proc.communicate(timeout=left)
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.communicate()
-            return EngineRun(Outcome.TIMEOUT, [], message="time limit reached during the search")
+        env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+            [str(bin_dir), *filter(None, [os.environ.get("PYTHONPATH")])])}
+        translate = [sys.executable, "-S", "-m", "fast_downward.translate",
+                     "domain.pddl", "problem.pddl", "--sas-file", "output.sas"]
+        code, output = _call(translate, tmp, deadline, env=env)
+        if code is None:
+            return EngineRun(Outcome.TIMEOUT, [], message=output)
+        if code == 0:
+            cpu = max(1, math.ceil(budget)) if budget is not None else None  # whole seconds
+            cmd = [str(search), *options, "--internal-plan-file", "sas_plan"]
+            code, output = _call(cmd, tmp, deadline, stdin="output.sas", preexec=_cpu_limit(cpu))
+            if code is None:
+                return EngineRun(Outcome.TIMEOUT, [], message=output)
+            if code in (-signal.SIGXCPU, -signal.SIGKILL) and cpu is not None:
+                code = 23  # the hard CPU limit: the search did not stop gracefully
         plan_file = Path(tmp, "sas_plan")
         plan_text = plan_file.read_text() if plan_file.is_file() else ""
-    code = proc.returncode
     if code == 0 and plan_text:
         from tasp_cli.symbolic.pddl import parse_plan
 
@@ -122,6 +159,26 @@ def run_driver(domain: str, problem: str, planner: str, *, deadline: Deadline,
         return EngineRun(Outcome.BUDGET, [], message="search budget exhausted")
     tail = "\n".join(output.strip().splitlines()[-8:])
     return EngineRun(Outcome.ERROR, [], message=f"Fast Downward exited with {code}:\n{tail}")
+
+
+def _call(cmd: list[str], cwd: str, deadline: Deadline, *, env: dict[str, str] | None = None,
+          stdin: str | None = None, preexec: Any = None) -> tuple[int | None, str]:
+    """Run one component in its own session: (exit code, output), or (None, why) when
+    the deadline passed (the whole process group is killed)."""
+    left = deadline.remaining()
+    if left is not None and left <= 0:
+        return None, "time limit reached before the search"
+    with open(Path(cwd, stdin)) if stdin else open(os.devnull) as inp:
+        proc = subprocess.Popen(cmd, cwd=cwd, stdin=inp, stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, text=True, start_new_session=True,
+                                env=env, preexec_fn=preexec)
+        try:
+            output, _ = proc.communicate(timeout=left)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate()
+            return None, "time limit reached during the search"
+    return proc.returncode, output
 
 
 # ------------------------------------------------------------ unified-planning engines

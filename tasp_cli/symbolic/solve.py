@@ -2,10 +2,11 @@
 
 Why Fast Downward directly: it is what ``up_fast_downward`` ships, run on our PDDL in a
 temp dir (its translator, then its search binary); measured here it costs ~0.09 s a call
-on a small task and no unified-planning import, where ``OneshotPlanner`` first pays the 1.2-1.4 s engine import and then ~0.2 s a call
-(docs/task-level.md has the numbers). Other engines (``pyperplan``, ...) go through
-unified-planning, with what they cannot handle (negative preconditions, conditional
-effects) compiled away and their plans mapped back.
+on a small task and no unified-planning import, where ``OneshotPlanner`` first pays the
+1.2-1.4 s engine import and then ~0.2 s a call (docs/task-level.md has the numbers).
+Other engines (``pyperplan``, ...) go through unified-planning, with what they cannot
+handle (negative preconditions, conditional effects) compiled away and their plans
+mapped back.
 
 Engines return raw steps ``(action, args)``; ``task.py`` maps them into the user's terms.
 The process tree of each call lives in its own session, so the wall-clock failsafe can kill

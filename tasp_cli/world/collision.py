@@ -93,10 +93,14 @@ class CollisionChecker:
         reset, detect = p.resetJointStatesMultiDof, p.performCollisionDetection
         contacts, link_state = p.getContactPoints, p.getLinkState
         mult, place = p.multiplyTransforms, p.resetBasePositionAndOrientation
+        column = np.asarray
         tol = -TOL
 
         def valid(values: Sequence[float]) -> bool:
-            reset(robot, idx, [[v] for v in values], physicsClientId=cid)
+            # one C call builds the [[v], ...] pybullet wants (a comprehension over a
+            # numpy array cost a third of the reset)
+            reset(robot, idx, column(values, dtype=float).reshape(-1, 1).tolist(),
+                  physicsClientId=cid)
             for body, tip, gp, gq in att:
                 ls = link_state(robot, tip, computeForwardKinematics=1, physicsClientId=cid)
                 pos, orn = mult(ls[4], ls[5], gp, gq)

@@ -33,10 +33,7 @@ from tasp_cli.world.transforms import (
     as_pose,
     compose,
     planar,
-    quat_conj,
-    quat_mul,
     quat_to_matrix,
-    rotation_vector,
     wrap_angle,
 )
 
@@ -107,7 +104,11 @@ def tool_pose(world: World, group: str, tool: tuple[str, str] | None = None) -> 
 
 
 class _Solver:
-    """One IK problem: DLS iterations from a seed, on the group's joints only."""
+    """One IK problem: DLS iterations from a seed, on the group's joints only.
+
+    The loop runs hundreds of times per plan step, so it stays on plain floats and
+    pybullet's own transform math where numpy's per-call overhead would dominate a
+    7-vector (measured: about half the time of an iteration)."""
 
     def __init__(self, world: World, group: str, target: PoseT, tool: PoseT,
                  pos_only: bool) -> None:
@@ -119,32 +120,39 @@ class _Solver:
         self.cols = [rb.movable.index(j) for j in self.idx]
         self.lo, self.hi = world.joint_limits(self.joints)
         self.wrap = (self.hi - self.lo) >= 2 * math.pi - 1e-9
+        self.any_wrap = bool(self.wrap.any())
         self.full = world.get_positions(rb.movable_names)
         self.zeros = [0.0] * len(self.full)
         self.target, self.tool, self.pos_only = target, tool, pos_only
+        self._tool = (tool[0].tolist(), tool[1].tolist())
+        self._tq = target[1].tolist()
+        self.eye = 1e-4 * np.eye(3 if pos_only else 6)   # lambda^2 I of the damped solve
         ls = p.getLinkState(self.robot, self.tip, physicsClientId=self.cid)
         # the Jacobian point is given in the link's centre-of-mass frame
         r_in = quat_to_matrix(ls[3])
         self.local = (r_in.T @ (tool[0] - np.array(ls[2]))).tolist()
 
     def error(self, q: Array) -> tuple[Array, Array]:
-        p.resetJointStatesMultiDof(self.robot, self.idx, [[v] for v in q],
+        p.resetJointStatesMultiDof(self.robot, self.idx, q.reshape(-1, 1).tolist(),
                                    physicsClientId=self.cid)
         ls = p.getLinkState(self.robot, self.tip, computeForwardKinematics=1,
                             physicsClientId=self.cid)
-        pos, quat = compose((np.array(ls[4]), np.array(ls[5])), self.tool)
-        return self.target[0] - pos, rotation_vector(quat_mul(self.target[1], quat_conj(quat)))
+        pos, quat = p.multiplyTransforms(ls[4], ls[5], self._tool[0], self._tool[1],
+                                         physicsClientId=self.cid)
+        return self.target[0] - pos, _rotation_error(self._tq, quat)
 
     def solve(self, q: Array, conv_p: float, conv_r: float, iters: int
               ) -> tuple[Array, float, float]:
         best = (q.copy(), math.inf, math.inf)
-        lam2, stall = 1e-4, 0
+        best_score = math.inf
+        stall = 0
         for _ in range(iters):
             e_p, e_r = self.error(q)
-            ep, er = float(np.linalg.norm(e_p)), float(np.linalg.norm(e_r))
+            ep = math.sqrt(e_p[0] * e_p[0] + e_p[1] * e_p[1] + e_p[2] * e_p[2])
+            er = math.sqrt(e_r[0] * e_r[0] + e_r[1] * e_r[1] + e_r[2] * e_r[2])
             score = ep + (0.0 if self.pos_only else 0.3 * er)
-            if score < best[1] + (0.0 if self.pos_only else 0.3 * best[2]) - 1e-7:
-                best, stall = (q.copy(), ep, er), 0
+            if score < best_score - 1e-7:
+                best, best_score, stall = (q.copy(), ep, er), score, 0
             else:
                 stall += 1
             if (ep <= conv_p and (self.pos_only or er <= conv_r)) or stall > 12:
@@ -152,18 +160,37 @@ class _Solver:
             self.full[self.cols] = q
             jl, ja = p.calculateJacobian(self.robot, self.tip, self.local, self.full.tolist(),
                                          self.zeros, self.zeros, physicsClientId=self.cid)
-            jac = np.asarray(jl)[:, self.cols]
-            err = e_p
-            if not self.pos_only:
-                jac = np.vstack([jac, 0.5 * np.asarray(ja)[:, self.cols]])
+            if self.pos_only:
+                jac, err = np.asarray(jl)[:, self.cols], e_p
+            else:
+                jac = np.asarray((*jl, *(tuple(0.5 * v for v in row) for row in ja)))[:, self.cols]
                 err = np.concatenate([e_p, 0.5 * e_r])
-            dq = jac.T @ np.linalg.solve(jac @ jac.T + lam2 * np.eye(len(err)), err)
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + self.eye, err)
             step = float(np.max(np.abs(dq)))
             if step > 0.4:
                 dq *= 0.4 / step
             q = q + dq
-            q = np.where(self.wrap, wrap_angle(q), np.clip(q, self.lo, self.hi))
+            q = np.where(self.wrap, wrap_angle(q), np.clip(q, self.lo, self.hi)) \
+                if self.any_wrap else np.clip(q, self.lo, self.hi)
         return best
+
+
+def _rotation_error(target: list[float], quat: tuple[float, ...]) -> Array:
+    """The rotation vector of target * conj(quat), the short way round (plain floats:
+    the same as ``rotation_vector(quat_mul(target, quat_conj(quat)))``)."""
+    ax, ay, az, aw = target
+    bx, by, bz, bw = -quat[0], -quat[1], -quat[2], quat[3]
+    x = aw * bx + ax * bw + ay * bz - az * by
+    y = aw * by - ax * bz + ay * bw + az * bx
+    z = aw * bz + ax * by - ay * bx + az * bw
+    w = aw * bw - ax * bx - ay * by - az * bz
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    if w < 0:
+        n = -n
+    x, y, z, w = x / n, y / n, z / n, w / n
+    s = math.sqrt(x * x + y * y + z * z)
+    k = 2.0 if s < 1e-12 else 2.0 * math.atan2(s, w) / s
+    return np.array((k * x, k * y, k * z))
 
 
 def ik(world: World, group: str, target_pos: ArrayLike, target_quat: ArrayLike,

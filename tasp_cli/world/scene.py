@@ -188,7 +188,7 @@ class World:
     def set_positions(self, joints: Sequence[str], values: ArrayLike) -> None:
         """Reset joints (no dynamics); held objects follow the tip."""
         idx = self._indices(joints)
-        vals = [[float(v)] for v in np.asarray(values, dtype=float).reshape(-1)]
+        vals = np.asarray(values, dtype=float).reshape(-1, 1).tolist()
         if len(vals) != len(idx):
             raise ValueError(f"{len(idx)} joints but {len(vals)} values")
         p.resetJointStatesMultiDof(self.robot, idx, vals, physicsClientId=self.client)

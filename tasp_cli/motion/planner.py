@@ -27,6 +27,12 @@ Validity = Callable[[Array], bool]
 Explain = Callable[[Array], Sequence[str]]
 
 
+#: How far past a joint limit a start or goal may be and count as at the limit: the
+#: rounding of positions in a bundle (1e-6, docs/refinement.md), so that a configuration
+#: planned at a limit (IK clips there) and read back from plan.json is still valid.
+ROUNDING = 1e-6
+
+
 @dataclass(frozen=True)
 class PlannerSettings:
     """Budgets are counts, never seconds, so results are reproducible.
@@ -108,12 +114,13 @@ def plan_motion(problem: MotionProblem, start: ArrayLike | None,
     if goal is None:
         raise MotionError("no goal given")
     ompl_backend.check_planner(cfg.planner)
-    q0 = space.normalize(space.check_dim(start, "the start"))
+    q0 = space.snap(space.normalize(space.check_dim(start, "the start")), ROUNDING)
     garr = np.asarray(goal, dtype=float)
     if garr.size == 0:
         raise MotionError("the goal region has no configurations")
     goals = [garr] if garr.ndim == 1 else list(garr)
-    goals = [space.normalize(space.check_dim(g, f"goal {i}")) for i, g in enumerate(goals)]
+    goals = [space.snap(space.normalize(space.check_dim(g, f"goal {i}")), ROUNDING)
+             for i, g in enumerate(goals)]
     if cfg.validate_factor < 1:
         raise MotionError("validate_factor must be >= 1")
     step = cfg.step if cfg.step is not None else \

@@ -97,6 +97,16 @@ class JointSpace:
             arr[..., self.wrap] = wrap_angle(arr[..., self.wrap])
         return arr
 
+    def snap(self, q: Array, tol: float) -> Array:
+        """``q`` with values at most ``tol`` outside a bound moved onto it (wrapping
+        dimensions untouched): a configuration written at a joint limit and read back
+        rounded (bundles keep 1e-6) is at the limit, not past it."""
+        lo, hi = self.lower, self.upper
+        near = ((q < lo) & (q >= lo - tol)) | ((q > hi) & (q <= hi + tol))
+        if not np.any(near & ~self.wrap):
+            return q
+        return np.where(near & ~self.wrap, np.clip(q, lo, hi), q)
+
     def out_of_bounds(self, q: Array, tol: float = 1e-9) -> list[str]:
         """Names of the joints of ``q`` outside their bounds (wrapping ones never are)."""
         bad = ((q < self.lower - tol) | (q > self.upper + tol)) & ~self.wrap

@@ -29,6 +29,7 @@ from tasp_cli.world._pb import p
 
 ROOT = Path(__file__).resolve().parents[2]
 PROBLEM = ROOT / "problems" / "bench" / "kuka_cook.yaml"
+MANIFEST = ROOT / "manifests" / "bench" / "kuka_cook.yaml"
 URDF = ROOT / "robots" / "kuka_iiwa_gripper.urdf"
 KUKA_SOURCE = Path(pybullet_data.getDataPath()) / "kuka_iiwa" / "model.urdf"
 EXPECTED = [("Pick", ["celery", "floor"]), ("Place", ["celery", "sink"]),
@@ -73,6 +74,19 @@ def edit_plan(src: Path, dst: Path, change: Any) -> Path:
 def test_problem_validates(capsys: pytest.CaptureFixture[str]) -> None:
     assert _run(["validate", str(PROBLEM)]) == 0
     assert "ok: " in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("path", [PROBLEM, MANIFEST], ids=lambda p: p.parent.parent.name)
+def test_files_satisfy_the_schema_their_modeline_names(path: Path) -> None:
+    jsonschema = pytest.importorskip("jsonschema")
+    from tasp_cli.manifest.schema import json_schema
+    from tasp_cli.manifest.yamlio import load
+
+    assert path.read_text().splitlines()[0] == \
+        "# yaml-language-server: $schema=../../docs/tasp.schema.json"
+    assert (path.parent / "../../docs/tasp.schema.json").is_file()
+    validator = jsonschema.Draft202012Validator(json_schema())
+    assert [e.message for e in validator.iter_errors(load(path).data)] == []
 
 
 def test_robot_is_the_pybullet_data_iiwa() -> None:

@@ -11,6 +11,7 @@ the Python side and OMPL never disagree about bounds, and code that runs without
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -149,9 +150,15 @@ class JointSpace:
 
 
 def bisection_order(n: int) -> Array:
-    """1..n-1 in van der Corput order: n/2 first, then the quarters, and so on."""
+    """1..n-1 in van der Corput order: n/2 first, then the quarters, and so on (cached:
+    dense validation asks for the same few hundred counts over and over)."""
+    return np.array(_bisection(n), dtype=float)
+
+
+@functools.lru_cache(maxsize=1024)
+def _bisection(n: int) -> tuple[int, ...]:
     if n <= 1:
-        return np.empty(0)
+        return ()
     order: list[int] = []
     seen = {0, n}
     queue = [(0, n)]
@@ -166,7 +173,7 @@ def bisection_order(n: int) -> Array:
                 order.append(mid)
             nxt += [(lo, mid), (mid, hi)]
         queue = nxt
-    return np.asarray(order, dtype=float)
+    return tuple(order)
 
 
 def concat(spaces: Sequence[JointSpace]) -> JointSpace:

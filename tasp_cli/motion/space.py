@@ -11,6 +11,7 @@ the Python side and OMPL never disagree about bounds, and code that runs without
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -97,6 +98,16 @@ class JointSpace:
             arr[..., self.wrap] = wrap_angle(arr[..., self.wrap])
         return arr
 
+    def snap(self, q: Array, tol: float) -> Array:
+        """``q`` with values at most ``tol`` outside a bound moved onto it (wrapping
+        dimensions untouched): a configuration written at a joint limit and read back
+        rounded (bundles keep 1e-6) is at the limit, not past it."""
+        lo, hi = self.lower, self.upper
+        near = ((q < lo) & (q >= lo - tol)) | ((q > hi) & (q <= hi + tol))
+        if not np.any(near & ~self.wrap):
+            return q
+        return np.where(near & ~self.wrap, np.clip(q, lo, hi), q)
+
     def out_of_bounds(self, q: Array, tol: float = 1e-9) -> list[str]:
         """Names of the joints of ``q`` outside their bounds (wrapping ones never are)."""
         bad = ((q < self.lower - tol) | (q > self.upper + tol)) & ~self.wrap
@@ -139,9 +150,15 @@ class JointSpace:
 
 
 def bisection_order(n: int) -> Array:
-    """1..n-1 in van der Corput order: n/2 first, then the quarters, and so on."""
+    """1..n-1 in van der Corput order: n/2 first, then the quarters, and so on (cached:
+    dense validation asks for the same few hundred counts over and over)."""
+    return np.array(_bisection(n), dtype=float)
+
+
+@functools.lru_cache(maxsize=1024)
+def _bisection(n: int) -> tuple[int, ...]:
     if n <= 1:
-        return np.empty(0)
+        return ()
     order: list[int] = []
     seen = {0, n}
     queue = [(0, n)]
@@ -156,7 +173,7 @@ def bisection_order(n: int) -> Array:
                 order.append(mid)
             nxt += [(lo, mid), (mid, hi)]
         queue = nxt
-    return np.asarray(order, dtype=float)
+    return tuple(order)
 
 
 def concat(spaces: Sequence[JointSpace]) -> JointSpace:

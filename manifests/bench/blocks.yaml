@@ -1,0 +1,99 @@
+# yaml-language-server: $schema=../../docs/tasp.schema.json
+# Spot with arm, reduced to what table-top packing needs: walk, pick a block from the
+# top, put it down at a placement sampled on a surface. The robot and its configuration
+# are those of manifests/spot.yaml; used by problems/bench/packed_blocks.yaml and the
+# `packed` family (benchmarks/gen/packed.py).
+tasp: 1
+name: spot_blocks
+description: Spot with a 6-DoF arm packing blocks onto a plate.
+robot:
+  name: spot
+  urdf: ../../robots/spot_arm.urdf
+  base:
+    kind: planar
+    joints: [base_x, base_y, base_yaw]
+    footprint: {box: [1.1, 0.5], padding: 0.05}
+  groups:
+    arm:
+      joints: [arm_sh0, arm_sh1, arm_el0, arm_el1, arm_wr0, arm_wr1]
+      tip: gripper_tip
+      gripper: {joints: [arm_f1x], open: [-1.0], closed: [0.0]}
+  configurations:
+    stow: {arm: [0.0, -3.1, 3.1, 0.0, 0.0, 0.0]}
+  padding: 0.01
+
+types:
+  location: object
+  support: object        # something blocks rest on
+  block: object
+
+predicates:
+  robot_at: [location]
+  near:
+    args: [location, object]
+    kind: derived
+    relation: near
+    description: the place reaches the object (its near list)
+  hand_empty: []
+  holding: [block]
+  on:
+    args: [block, support]
+    kind: derived
+    relation: on
+    description: the block rests on the support (derived from the poses)
+
+skills:
+  GoTo:
+    description: Navigate the base to a place (lattice A* over the footprint).
+    params: {to: location}
+    navigate: {to: ?to, at: robot_at}
+    implementation:
+      class: motion_planned
+      sim: tasp_cli.skills.motion_planned:navigate
+
+  Pick:
+    description: Grasp a block from the top, motion planned.
+    params: {obj: block, src: support, at: location}
+    pre:
+      - hand_empty()
+      - robot_at(?at)
+      - near(?at, ?obj)
+      - on(?obj, ?src)
+    effects:
+      - holding(?obj)
+      - not hand_empty()
+      - not on(?obj, ?src)
+    grasps:
+      object: ?obj
+      poses:
+        # from the top: tip +x down, 2 cm below the block's top face; the hand stays
+        # inside the block's footprint, so blocks standing next to it are not hit
+        - {xyz: [0.0, 0.0, 0.03], rpy: [0.0, 1.5708, 1.5708]}
+      symmetry: {axis: z, count: 4}
+      approach: {direction: [1.0, 0.0, 0.0], distance: 0.08}
+      tol: {xyz: 0.005, rpy: 0.05}
+    envelope:
+      changes: [{attach: ?obj, group: arm}]
+    tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.12}, then: stow}
+    implementation:
+      class: motion_planned
+      sim: tasp_cli.skills.motion_planned:pick
+
+  Place:
+    description: Put the held block down at a placement sampled on a support.
+    params: {obj: block, dst: support, at: location}
+    pre:
+      - holding(?obj)
+      - robot_at(?at)
+      - near(?at, ?dst)
+    effects:
+      - not holding(?obj)
+      - hand_empty()
+      - on(?obj, ?dst)
+    envelope:
+      changes: [{detach: ?obj, onto: ?dst}]
+    head: {approach: {direction: [1.0, 0.0, 0.0], distance: 0.08}}
+    tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.12}, then: stow}
+    implementation:
+      class: motion_planned
+      sim: tasp_cli.skills.motion_planned:place

@@ -66,15 +66,16 @@ skills:
     grasps:
       object: ?obj
       poses:
-        # from the top: tip +x down, 2 cm below the block's top face; the hand stays
+        # from the top: tip +x down, 2 cm below the top face (the block frame is at its
+        # bottom); the jaws reach 2 cm past the tip and the hand stays
         # inside the block's footprint, so blocks standing next to it are not hit
-        - {xyz: [0.0, 0.0, 0.03], rpy: [0.0, 1.5708, 1.5708]}
+        - {xyz: [0.0, 0.0, 0.08], rpy: [0.0, 1.5708, 1.5708]}
       symmetry: {axis: z, count: 4}
-      approach: {direction: [1.0, 0.0, 0.0], distance: 0.08}
+      approach: {direction: [1.0, 0.0, 0.0], distance: 0.05}
       tol: {xyz: 0.005, rpy: 0.05}
     envelope:
       changes: [{attach: ?obj, group: arm}]
-    tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.12}, then: stow}
+    tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.05}, then: stow}
     implementation:
       class: motion_planned
       sim: tasp_cli.skills.motion_planned:pick
@@ -92,8 +93,8 @@ skills:
       - on(?obj, ?dst)
     envelope:
       changes: [{detach: ?obj, onto: ?dst}]
-    head: {approach: {direction: [1.0, 0.0, 0.0], distance: 0.08}}
-    tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.12}, then: stow}
+    head: {approach: {direction: [1.0, 0.0, 0.0], distance: 0.05}}
+    tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.05}, then: stow}
     implementation:
       class: motion_planned
       sim: tasp_cli.skills.motion_planned:place

@@ -233,11 +233,19 @@ def _rested_extent(world: World, name: str, quat: np.ndarray) -> tuple[np.ndarra
 
 def placement_poses(world: World, surface_obj: str, held: str, rng: np.random.Generator,
                     n: int, *, region: tuple[tuple[float, float], tuple[float, float, float],
-                                             float], rest_quat: np.ndarray) -> list[PoseT]:
-    """``n`` stable poses of ``held`` on a surface: uniform in the surface's region less
-    its margin and the object's half footprint, upright as it rested (``rest_quat``, its
-    orientation when it last stood on something), yaw in steps of a quarter turn, its
-    bottom on the surface. ``region`` is (size, xyz, margin) in the surface's frame."""
+                                             float], rest_quat: np.ndarray,
+                    avoid: Sequence[tuple[np.ndarray, np.ndarray]] = (), gap: float = 0.01,
+                    draws: int = 10) -> list[PoseT]:
+    """Up to ``n`` stable poses of ``held`` on a surface: uniform in the surface's region
+    less its margin and the object's half footprint, upright as it rested (``rest_quat``,
+    its orientation when it last stood on something), yaw in steps of a quarter turn, its
+    bottom on the surface. ``region`` is (size, xyz, margin) in the surface's frame.
+
+    Why ``avoid``: on a crowded surface most uniform draws land on objects already
+    there, and each such draw costs a full IK with restarts before it is refused. A
+    draw whose box (``gap`` wider) overlaps one of the ``avoid`` boxes (world AABBs of
+    the objects standing around) is skipped for free; at most ``draws`` x ``n`` draws
+    are made, so a full surface returns fewer poses (none: no room left)."""
     size, xyz, margin = region
     quat = np.asarray(rest_quat, dtype=float)
     lo, hi = _rested_extent(world, held, quat)
@@ -248,13 +256,25 @@ def placement_poses(world: World, surface_obj: str, held: str, rng: np.random.Ge
     surface = world.object_pose(surface_obj)
     _, _, yaw_now = quat_to_rpy(quat)
     tilt = quat_mul(yaw_quat(-float(yaw_now)), quat)   # the object's upright part
-    out = []
-    for _ in range(n):
+    # the rested box's corners (world-aligned at ``quat``); a draw turns them about z
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                        for z in (lo[2], hi[2])])
+    out: list[PoseT] = []
+    for _ in range(max(n, draws * n if avoid else n)):
+        if len(out) >= n:
+            break
         u = rng.uniform(-1.0, 1.0, size=2)
         k = int(rng.integers(0, 4))
         local = np.array([xyz[0] + u[0] * sx, xyz[1] + u[1] * sy, xyz[2]])
         wpos, wquat = compose(surface, as_pose(local))
         _, _, syaw = planar((wpos, wquat))
         q = quat_mul(yaw_quat(float(syaw) + k * math.pi / 2.0 + float(yaw_now)), tilt)
-        out.append((np.array([wpos[0], wpos[1], wpos[2] + bottom + 1e-3]), q))
+        pos = np.array([wpos[0], wpos[1], wpos[2] + bottom + 1e-3])
+        if avoid:
+            pts = corners @ quat_to_matrix(yaw_quat(float(syaw) + k * math.pi / 2.0)).T + pos
+            lo_c, hi_c = pts.min(axis=0) - gap, pts.max(axis=0) + gap
+            if any(bool(np.all(lo_c < b_hi) and np.all(b_lo < hi_c)) for b_lo, b_hi in avoid):
+                continue
+        out.append((pos, q))
     return out
+

@@ -92,9 +92,17 @@ def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
         if group is None:
             return []
         grasp = w.grasp_of(obj)   # object in tip frame
-        poses = env.placement_poses(w, surface, obj, rng, ctx.settings.samples_per_step,
+        n = ctx.settings.samples_per_step
+        poses = env.placement_poses(w, surface, obj, rng, _DRAWS * n,
                                     region=(spec.size, spec.xyz, spec.margin),
-                                    rest_quat=ctx.rest.get(obj, w.object_pose(obj)[1]))
+                                    rest_quat=ctx.rest.get(obj, w.object_pose(obj)[1]),
+                                    avoid=[w.aabb(o) for o in _standing(w, obj, surface)])
+        # nearest the arm's root first: an arm reaches near placements more often than
+        # far ones, and every unreachable draw costs a full IK with restarts (measured
+        # on packed_blocks: half the plate is out of reach from either side)
+        root = _arm_root(w, group)
+        dist = [float(np.hypot(*(pos[:2] - root[:2]))) for pos, _ in poses]
+        poses = [poses[k] for k in sorted(range(len(poses)), key=lambda k: (dist[k], k))][:n]
         approach = None
         if skill.head and skill.head.approach:
             d = np.asarray(skill.head.approach.direction, dtype=float)
@@ -107,6 +115,26 @@ def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
                                    tuple(pos.tolist()), (0.0, 0.0, 0.0), approach))
         return out
     return []
+
+
+def _arm_root(w: World, group: str) -> np.ndarray:
+    """Where the group's first joint is, in the world (an arm's shoulder)."""
+    from tasp_cli.world._pb import p
+
+    link = w._indices(w.group_joints(group)[:1])[0]
+    return np.asarray(p.getLinkState(w.robot, link, computeForwardKinematics=1,
+                                     physicsClientId=w.client)[4])
+
+
+#: placement draws per sample kept: the nearest of them to the arm are tried
+_DRAWS = 4
+
+
+def _standing(w: World, held: str, surface: str) -> list[str]:
+    """The movable objects standing in the world (not held): placements keep clear of
+    them (fixed geometry is left to the IK's exact collision check)."""
+    return [o for o in w.movable_or_articulated()
+            if w.is_movable(o) and o not in w.attached() and o not in (held, surface)]
 
 
 def _change(skill: Skill, kind: type) -> Any:
@@ -156,6 +184,9 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     rng = stream(ctx.settings.seed, *key, "init")
     goals = initiation_goals(ctx, skill, binding, rng)
     if not goals:
+        full = _full_surface(ctx, skill, binding)
+        if full is not None:
+            return full
         return _no_arm_motion(ctx, skill, binding)
     colliders: list[str] = []
     reasons: list[str] = []
@@ -169,9 +200,35 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
         reasons.append(out.reason)
         colliders += [c for c in out.colliders if c not in colliders]
         groups += [g for g in out.detail.get("groups", []) if g not in groups]
+    if len(goals) < ctx.settings.samples_per_step:
+        # the surface had room for fewer placements than asked: what stands on it is in
+        # the way too (a back-jump can move the latest of them)
+        full = _full_surface(ctx, skill, binding)
+        if full is not None:
+            colliders += [c for c in full.colliders if c not in colliders]
     query = tuple(_aabb_of(g) for g in goals[:4])
     return StepFailure(reason=_summary(reasons), colliders=tuple(colliders), query=query,
                        detail={"groups": groups} if groups else {})
+
+
+def _full_surface(ctx: StepContext, skill: Skill, binding: dict[str, str]
+                  ) -> StepFailure | None:
+    """A placement skill whose surface has no room left: the objects on it are in the
+    way, so refinement jumps back to the step that put the latest of them there."""
+    detach = _change(skill, DetachChange)
+    if detach is None or detach.onto is None:
+        return None
+    w = ctx.world
+    obj, surface = env.ref(detach.detach, binding), env.ref(detach.onto, binding)
+    if obj not in w.attached() or ctx.lp.model.objects[surface].surface is None:
+        return None
+    s_lo, s_hi = w.aabb(surface)
+    on = []
+    for o in _standing(w, obj, surface):
+        lo, hi = w.aabb(o)
+        if np.all(lo[:2] < s_hi[:2]) and np.all(s_lo[:2] < hi[:2]) and lo[2] >= s_hi[2] - 0.01:
+            on.append(o)
+    return StepFailure(f"no free placement left on '{surface}'", tuple(on))
 
 
 def _summary(reasons: list[str]) -> str:

@@ -46,6 +46,9 @@ skills:
   GoTo:
     description: Navigate the base to a place (lattice A* over the footprint).
     params: {to: location}
+    # walk with an empty hand: a block carried round the table would crowd the half of
+    # the plate the other place reaches (each place reaches only its half)
+    pre: [hand_empty()]
     navigate: {to: ?to, at: robot_at}
     implementation:
       class: motion_planned

@@ -62,7 +62,7 @@ def test_packed_blocks_plans_every_block_onto_the_plate(tmp_path: Path) -> None:
 
 
 def test_generator_is_deterministic_and_valid(tmp_path: Path) -> None:
-    assert packed.SIZES == tuple(range(1, 9)) and packed.SIZE_OFFSET == 0
+    assert tuple(range(1, 9)) == packed.SIZES and packed.SIZE_OFFSET == 0
     assert set(packed.QUICK_SIZES) <= set(packed.SIZES)
     sides = [packed.plate_side(m) for m in packed.SIZES]
     assert sides == sorted(sides) and sides[4] == 0.27

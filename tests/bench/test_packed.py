@@ -4,6 +4,7 @@ the generator writes valid, deterministic instances."""
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import math
 from pathlib import Path
@@ -11,12 +12,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from benchmarks.gen import packed
 from tasp_cli.manifest.load import load_problem
 from tasp_cli.refine.run import PlanRequest, run
 from tasp_cli.refine.settings import RefineSettings
 
 ROOT = Path(__file__).parents[2]
+# loaded by path: `benchmarks` is not an installed package, and pytest need not run
+# from the repository's root
+_SPEC = importlib.util.spec_from_file_location("packed_gen", ROOT / "benchmarks" / "gen" /
+                                               "packed.py")
+assert _SPEC is not None and _SPEC.loader is not None
+packed = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(packed)
 PACKED_BLOCKS = ROOT / "problems" / "bench" / "packed_blocks.yaml"
 BLOCK = 0.07
 

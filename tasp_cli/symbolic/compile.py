@@ -39,13 +39,18 @@ class Vocabulary:
     ``state_predicates`` maps a static model name to its predicate; ``models`` each
     articulated task object to its model names; ``at_pose`` is the pose predicate and
     ``symbols`` maps each placement symbol to the object or surface it belongs to (both
-    empty when no placement symbols were created)."""
+    empty when no placement symbols were created). ``initial`` names each movable
+    object's initial pose (``e1_pose0``) whenever the task can speak of it: as a
+    placement symbol, or, without placement symbols, through ``unmoved``, a predicate
+    true of an object until a skill first takes it (see ``compile_problem``)."""
 
     state_predicates: Mapping[str, str] = field(default_factory=dict)
     models: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
     at_pose: str | None = None
     symbols: Mapping[str, str] = field(default_factory=dict)
     names: frozenset[str] = frozenset()
+    initial: Mapping[str, str] = field(default_factory=dict)
+    unmoved: str | None = None
 
 
 @dataclass(frozen=True)
@@ -84,9 +89,18 @@ def _lca(types: Mapping[str, str | None], names: Iterable[str]) -> str:
     return common[0] if common else ROOT
 
 
-def compile_problem(lp: LoadedProblem, *, placements: bool | None = None) -> Compiled:
+def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
+                    initial_poses: bool = False) -> Compiled:
     """Build the task. ``placements`` forces placement symbols on or off (default: only
-    where a skill puts objects onto a surface with more than one slot)."""
+    where a skill puts objects onto a surface with more than one slot).
+
+    ``initial_poses`` makes each movable object's initial pose speakable when there are
+    no placement symbols (which speak of it already): a predicate ``unmoved(?o)``, true
+    at the start for every object a skill can take and deleted by each skill that takes
+    it. Refinement asks for it so that an obstruction fact can be conditioned on an
+    obstructer that has been in the way from the start ("while c1 is at c1_pose0, Pick
+    (t) is blocked"): moving the object makes the condition false for good, the cheap
+    half of what placement symbols say, without a symbol per slot."""
     m, p = lp.manifest.model, lp.model
     types = {t: (None if parent in (None, ROOT) else parent)
              for t, parent in known_types(m).items() if t != ROOT}
@@ -130,6 +144,10 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None) -> Com
 
     builder = _Builder(lp, types, objects, predicates, namer, state_preds, init)
     at_pose, symbols = builder.placements(placements)
+    initial = {o: s for s, o in symbols.items() if s in builder.initial}
+    unmoved = None
+    if at_pose is None and initial_poses:
+        unmoved, initial = builder.unmoved_poses()
     actions: list[Action] = []
     for sname, skill in m.skills.items():
         actions.extend(builder.skill_actions(sname, skill))
@@ -145,7 +163,7 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None) -> Com
     )
     vocab = Vocabulary(state_predicates=state_preds, models=models,
                        at_pose=at_pose, symbols=symbols,
-                       names=frozenset(namer.taken))
+                       names=frozenset(namer.taken), initial=initial, unmoved=unmoved)
     return Compiled(task, vocab)
 
 
@@ -165,6 +183,8 @@ class _Builder:
         self.predicates, self.namer, self.state_preds, self.init = (
             predicates, namer, state_preds, init)
         self.pose: dict[str, str] = {}  # placement predicates and type, when enabled
+        self.initial: dict[str, str] = {}  # initial pose symbol -> its movable object
+        self.unmoved: str | None = None    # the initial-pose predicate, when enabled
 
     def _is(self, t: str, sup: str) -> bool:
         return is_subtype({**self.types, ROOT: None}, t, sup)
@@ -192,6 +212,8 @@ class _Builder:
                 if a != b:
                     eff += [Lit(predicate=a, args=(ch.model,), negated=True),
                             Lit(predicate=b, args=(ch.model,))]
+            elif isinstance(ch, AttachChange) and self.unmoved:
+                eff.append(Lit(predicate=self.unmoved, args=(ch.attach,), negated=True))
             elif isinstance(ch, AttachChange) and self.pose:
                 at, free = self.pose["at_pose"], self.pose["slot_free"]
                 v = hidden("pose", self.pose["type"])
@@ -284,6 +306,34 @@ class _Builder:
 
     # -------------------------------------------------------- placements
 
+    def _attach_types(self) -> list[str]:
+        return [_ref_type(skill, ch.attach, self.objects)
+                for skill in self.lp.manifest.model.skills.values()
+                for ch in (skill.envelope.changes if skill.envelope else [])
+                if isinstance(ch, AttachChange)]
+
+    def _takeable(self, attach_types: list[str]) -> list[str]:
+        """Movable task objects some attach skill can take, not held at the start."""
+        p = self.lp.model
+        return [o for o, obj in sorted(p.objects.items()) if obj.movable and o in
+                self.objects and o not in p.robot.holding and
+                any(self._is(self.objects[o], t) for t in attach_types)]
+
+    def unmoved_poses(self) -> tuple[str | None, dict[str, str]]:
+        """The ``unmoved`` predicate and each takeable object's initial pose name (a name
+        for facts, not a PDDL object: without placement symbols there is no pose type)."""
+        attach_types = self._attach_types()
+        movables = self._takeable(attach_types)
+        if not movables:
+            return None, {}
+        self.unmoved = self.namer.fresh("unmoved")
+        self.predicates[self.unmoved] = (_lca(self.types, attach_types),)
+        out = {}
+        for o in movables:
+            out[o] = self.namer.fresh(f"{o}_pose0")
+            self.init.add((self.unmoved, o))
+        return self.unmoved, out
+
     def placements(self, force: bool | None) -> tuple[str | None, dict[str, str]]:
         """Entity abstraction for placements: a symbol per surface slot and per movable
         object's initial pose, with hidden pose/slot parameters on the skills that attach
@@ -307,10 +357,8 @@ class _Builder:
             return None, {}
         ptype = self.namer.fresh("placement")
         self.types[ptype] = None
-        movables = [o for o, obj in sorted(p.objects.items()) if obj.movable and o in
-                    self.objects and o not in p.robot.holding and
-                    any(self._is(self.objects[o], t) for t in attach_types)]
-        initial = {self.namer.fresh(f"{o}_pose0"): o for o in movables}
+        initial = {self.namer.fresh(f"{o}_pose0"): o for o in self._takeable(attach_types)}
+        self.initial = dict(initial)
         slots = {self.namer.fresh(f"{o}_slot{i}"): o
                  for o in targets for i in range(1, surfaces[o].slots + 1)}
         self.pose = {"type": ptype, "at_pose": self.namer.fresh("at_pose"),

@@ -11,7 +11,9 @@ groundings are split by *which* facts apply to them:
   ``(not (guarded_erase ?board ?eraser ?at))``;
 - each distinct set of conditions gets a copy of the schema, ``erase_guarded_1``, limited
   to its groundings by a static ``(guarded_erase_1 ...)`` and carrying the negated
-  conditions, e.g. ``(not (state_open d1))``.
+  conditions, e.g. ``(not (state_open d1))``, ``(not (at_pose c1 f1_slot2))`` or, for an
+  object that has been in the way since the start and the task has no placement symbols,
+  ``(not (unmoved c1))``.
 The partition is exact even when facts overlap, and the copies have the original effects,
 so a plan found with the copies means the same as one without (``ir.step_action``).
 """
@@ -82,10 +84,17 @@ def check_fact(task: Task, vocab: Vocabulary, fact: ObstructionFact) -> Obstruct
             raise UserError(f"obstruction fact: '{fact.obstructer}' has no static model "
                             f"'{fact.state}'{did_you_mean(fact.state, models)}")
     elif fact.kind == "pose":
-        if vocab.at_pose is None:
+        if vocab.unmoved is not None and vocab.at_pose is None:
+            start = vocab.initial.get(fact.obstructer)
+            if fact.state != start:
+                raise UserError(f"obstruction fact: '{fact.state}' is not the initial pose "
+                                f"of '{fact.obstructer}'"
+                                + (f" (that is '{start}')" if start else
+                                   " (no skill takes it)"))
+        elif vocab.at_pose is None:
             raise UserError("obstruction fact of kind 'pose': this task has no placement "
                             "symbols (compile with placements enabled)")
-        if fact.state not in vocab.symbols:
+        elif fact.state not in vocab.symbols:
             raise UserError(f"obstruction fact: unknown placement symbol '{fact.state}'"
                             f"{did_you_mean(fact.state, vocab.symbols)}")
     else:
@@ -110,9 +119,23 @@ def check_fact(task: Task, vocab: Vocabulary, fact: ObstructionFact) -> Obstruct
 def condition(vocab: Vocabulary, fact: ObstructionFact) -> Atom:
     """The atom that is true exactly while the obstructer is in the fact's state."""
     if fact.kind == "pose":
-        assert vocab.at_pose is not None
+        if vocab.at_pose is None:
+            assert vocab.unmoved is not None
+            return (vocab.unmoved, fact.obstructer)
         return (vocab.at_pose, fact.obstructer, fact.state)
     return (vocab.state_predicates[fact.state], fact.obstructer)
+
+
+def pose_symbol(vocab: Vocabulary, state: Iterable[Atom], obj: str) -> str | None:
+    """The pose symbol ``obj`` is at in a symbolic state: a placement symbol, or its
+    initial pose while it is unmoved; None when the task cannot name where it is (moved
+    by a skill, no placement symbols): a fact about it could then say nothing true."""
+    for atom in sorted(state):
+        if vocab.at_pose is not None and atom[0] == vocab.at_pose and atom[1] == obj:
+            return atom[2]
+        if vocab.unmoved is not None and atom == (vocab.unmoved, obj):
+            return vocab.initial.get(obj)
+    return None
 
 
 def matches(fact: ObstructionFact, args: Sequence[str]) -> bool:

@@ -51,17 +51,22 @@ class TaskProblem:
         self.compile_s = 0.0
 
     @classmethod
-    def from_loaded(cls, lp: LoadedProblem, *, placements: bool | None = None) -> TaskProblem:
+    def from_loaded(cls, lp: LoadedProblem, *, placements: bool | None = None,
+                    initial_poses: bool = False) -> TaskProblem:
+        """Compile ``lp``; ``initial_poses`` lets facts name an unmoved object's initial
+        pose without placement symbols (``compile_problem``)."""
         t0 = time.perf_counter()
-        out = cls(compile_problem(lp, placements=placements))
+        out = cls(compile_problem(lp, placements=placements, initial_poses=initial_poses))
         out.compile_s = time.perf_counter() - t0
         return out
 
     @classmethod
-    def from_file(cls, path: str | Path, *, placements: bool | None = None) -> TaskProblem:
+    def from_file(cls, path: str | Path, *, placements: bool | None = None,
+                  initial_poses: bool = False) -> TaskProblem:
         from tasp_cli.manifest.load import load_problem
 
-        return cls.from_loaded(load_problem(path), placements=placements)
+        return cls.from_loaded(load_problem(path), placements=placements,
+                               initial_poses=initial_poses)
 
     # ---------------------------------------------------------------- model
 

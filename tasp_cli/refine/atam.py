@@ -310,7 +310,7 @@ def _groups_moved(r: StepRefinement) -> set[str]:
 def refine_problem(lp: LoadedProblem, settings: RefineSettings,
                    progress: Progress | None = None) -> Outcome:
     """The whole TASP loop on a loaded problem (see the module docstring)."""
-    from tasp_cli.symbolic.obstruction import ObstructionFact
+    from tasp_cli.symbolic.obstruction import ObstructionFact, pose_symbol
     from tasp_cli.symbolic.results import SolveStatus
     from tasp_cli.symbolic.task import TaskProblem
     from tasp_cli.world.scene import World
@@ -318,7 +318,7 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
     say = progress or (lambda _m: None)
     clock = _Clock(settings.time_limit)
     t0 = time.perf_counter()
-    tp = TaskProblem.from_loaded(lp)
+    tp = TaskProblem.from_loaded(lp, initial_poses=settings.learning)
     clock.add("task_compile", time.perf_counter() - t0)
     best: Outcome | None = None
     last_failure: Failure | None = None
@@ -349,7 +349,7 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
                         "with fresh samples")
                     revisited = True
                     learned = list(tp.facts)
-                    tp = TaskProblem.from_loaded(lp)
+                    tp = TaskProblem.from_loaded(lp, initial_poses=settings.learning)
                     round_ += 1
                     continue
                 break
@@ -382,17 +382,28 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
                                              if c not in world.movable_or_articulated()])
             say(f"refinement failed at {last_failure.describe()}")
             new = 0
+            state = tp.state_after(plan[:i]) if any(o.kind == "pose" for o in found) else None
             for o in found:
-                if o.kind != "model":
-                    continue   # movable obstructers: pose symbols need placement entities
+                where = o.state
+                if o.kind == "pose":
+                    # a movable is conditioned on the pose symbol it is at (its initial
+                    # pose while unmoved, a placement symbol); where the task cannot
+                    # name its pose, back-jumping to the step that put it there is
+                    # what helps instead
+                    sym = pose_symbol(tp.vocab, state or (), o.obstructer)
+                    if sym is None:
+                        continue
+                    where = sym
                 fact = ObstructionFact(
-                    obstructer=o.obstructer, state=o.state, kind="model", skill=target.skill,
+                    obstructer=o.obstructer, state=where, kind=o.kind, skill=target.skill,
                     args=tuple(target.args),
                     provenance={"plan": [str(s) for s in plan], "step": skill_step,
                                 "step_refined": i, "reason": failure.reason,
                                 "freed_by": o.freed_by, "contacts": o.evidence.get(
                                     "colliders", []), "query": [list(map(list, q)) for q in
-                                                                failure.query]})
+                                                                failure.query],
+                                **{k: o.evidence[k] for k in ("test", "with_out", "pose")
+                                   if k in o.evidence}})
                 before = len(tp.facts)
                 tp.add_fact(fact)
                 if len(tp.facts) > before:

@@ -1,10 +1,11 @@
 """Blame: which changeable object, in which discrete state, makes a step fail.
 
-A step that cannot be refined is retested with one candidate changed at a time: an
-articulated object switched to each of its other static models, a movable object
-taken out of the world. A candidate whose change makes the step refinable is an
-obstructer; the learned fact is conditional on the state it is in now (DESIGN.md
-section 1). Candidates are only objects some skill can change, pre-filtered by what
+A step that cannot be refined is retested with candidates changed: an articulated
+object switched to each of its other static models, one at a time; the movable
+candidates taken out of the world together, then each put back alone (several movable
+objects often block one step together). A candidate whose change makes the step
+refinable is an obstructer; the learned fact is conditional on the state it is in now
+(DESIGN.md section 1). Candidates are only objects some skill can change, pre-filtered by what
 the failed queries touched and by bounding-box overlap; fixed geometry is never
 blamed (the step is simply infeasible there).
 """
@@ -41,38 +42,80 @@ def candidates(world: World, failure: StepFailure, exclude: Sequence[str]) -> li
 
 
 def find_obstructions(world: World, failure: StepFailure, exclude: Sequence[str],
-                      retest: Callable[[], bool], *, max_candidates: int = 6
+                      retest: Callable[[], bool], *, max_candidates: int = 8
                       ) -> tuple[list[Obstruction], list[str]]:
     """(obstructions, fixed colliders). ``retest`` refines the step again in the world
     as it is and says whether it succeeded; the world is restored after each trial."""
     fixed = sorted(c for c in failure.colliders
                    if c not in world.movable_or_articulated() and c in world.object_names())
     found: list[Obstruction] = []
+    movables: list[str] = []
     for name in candidates(world, failure, exclude)[:max_candidates]:
-        snap = world.snapshot()
         model = world.model_of(name)
+        if model is None:
+            if world.is_movable(name):
+                movables.append(name)
+            continue
+        snap = world.snapshot()
         try:
-            if model is not None:
-                for other in [m for m in world.models(name) if m != model]:
-                    world.set_model(name, other)
-                    ok = retest()
-                    world.restore(snap)
-                    if ok:
-                        found.append(Obstruction(name, model, "model", other,
-                                                 {"colliders": list(failure.colliders),
-                                                  "reason": failure.reason}))
-                        break
-            elif world.is_movable(name):
-                pos, quat = world.object_pose(name)
-                world.set_object_pose(name, _FAR, quat)
+            for other in [m for m in world.models(name) if m != model]:
+                world.set_model(name, other)
                 ok = retest()
                 world.restore(snap)
                 if ok:
-                    found.append(Obstruction(name, "present", "pose", "removal",
+                    found.append(Obstruction(name, model, "model", other,
                                              {"colliders": list(failure.colliders),
-                                              "reason": failure.reason,
-                                              "pose": [list(map(float, pos)),
-                                                       list(map(float, quat))]}))
+                                              "reason": failure.reason}))
+                    break
         finally:
             world.restore(snap)
+    found += _movable_obstructers(world, movables, failure, retest)
     return found, fixed
+
+
+def _movable_obstructers(world: World, names: Sequence[str], failure: StepFailure,
+                         retest: Callable[[], bool]) -> list[Obstruction]:
+    """Movable candidates that block the step each on its own.
+
+    Several movables often block one step together (cans in a row in front of the one
+    to pick): taking any single one out frees nothing. So all are taken out at once
+    first; if the step is then refinable, each is put back *alone* (the others still
+    out): one whose presence alone makes the step fail is an obstructer on its own, and
+    "while o is where it is, the step is blocked" holds whatever the others do. Movables
+    that block only jointly (each leaves a gap the other closes) yield no fact: a
+    conjunction of conditions is not a fact this version encodes."""
+    if not names:
+        return []
+    snap = world.snapshot()
+    poses = {n: world.object_pose(n) for n in names}
+
+    def out_except(keep: str | None) -> None:
+        for n in names:
+            if n != keep:
+                world.set_object_pose(n, _FAR, poses[n][1])
+
+    try:
+        out_except(None)
+        ok = retest()
+        world.restore(snap)
+        if not ok:
+            return []
+        found = []
+        for name in names:
+            if len(names) > 1:
+                out_except(name)
+                alone_ok = retest()
+                world.restore(snap)
+                if alone_ok:
+                    continue
+            pos, quat = poses[name]
+            found.append(Obstruction(name, "present", "pose", "removal",
+                                     {"colliders": list(failure.colliders),
+                                      "reason": failure.reason,
+                                      "test": "alone" if len(names) > 1 else "removal",
+                                      "with_out": [n for n in names if n != name],
+                                      "pose": [list(map(float, pos)),
+                                               list(map(float, quat))]}))
+        return found
+    finally:
+        world.restore(snap)

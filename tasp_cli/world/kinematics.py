@@ -42,6 +42,14 @@ from tasp_cli.world.transforms import (
 
 Resolver = Callable[[str], str] | Mapping[str, str] | None
 
+#: Converged solutions that collide only through the hand (and what it holds) after
+#: which IK gives up. The hand is rigid with the tip and every converged solution puts
+#: the tip within a fraction of a millimetre of the same pose, so when the hand itself
+#: is in the way (fingers under a shelf's ceiling, against the neighbour of the object
+#: to grasp) no other arm configuration frees it: the remaining restarts would be spent
+#: on a target that is infeasible as posed (measured: most of a blocked grasp's cost).
+HAND_BLOCKED = 3
+
 
 class IKStatus(StrEnum):
     SOLVED = "solved"
@@ -185,6 +193,8 @@ def ik(world: World, group: str, target_pos: ArrayLike, target_quat: ArrayLike,
     conv_p = max(1e-5, min(0.1 * tol_xyz, 1e-3))
     conv_r = max(1e-4, min(0.1 * tol_rpy, 1e-2))
     best_p, best_r, status, contacts = math.inf, math.inf, IKStatus.UNREACHABLE, ()
+    rigid = _rigid_with_tip(world, group) if check_collisions else None
+    hand_hits = attempt = 0
     try:
         for attempt in range(1, max_restarts + 1):
             seed_q = q0 if attempt == 1 else rng.uniform(sv.lo, sv.hi)
@@ -199,11 +209,28 @@ def ik(world: World, group: str, target_pos: ArrayLike, target_quat: ArrayLike,
                 found = world.checker.contacts(ignore)
                 if found:
                     status, contacts = IKStatus.COLLISION, tuple(found)
+                    if rigid is not None and all(rigid(c) for c in found):
+                        hand_hits += 1
+                        if hand_hits >= HAND_BLOCKED:
+                            break
                     continue
             return IKResult(IKStatus.SOLVED, q, ep, er, attempt, tuple(sv.joints))
-        return IKResult(status, None, best_p, best_r, max_restarts, tuple(sv.joints), contacts)
+        return IKResult(status, None, best_p, best_r, attempt, tuple(sv.joints), contacts)
     finally:
         world.set_positions(sv.joints, start)
+
+
+def _rigid_with_tip(world: World, group: str) -> Callable[[Contact], bool]:
+    """Whether a contact's moving side is rigid with the group's tip: a hand link (the
+    fingers' joints are not the group's, so IK does not move them) or an object held by
+    the group."""
+    hand = set(world.hand_links(group))
+    held = {o for o, g in world.attached().items() if g == group}
+
+    def rigid(c: Contact) -> bool:
+        return (c.body_a == world.robot_name and c.link_a in hand) or c.body_a in held
+
+    return rigid
 
 
 # ------------------------------------------------------------------ base poses

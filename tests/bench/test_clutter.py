@@ -1,0 +1,75 @@
+"""The clutter family (benchmarks/gen/clutter.py) and the movable obstructers it needs:
+every size is valid and written byte-identically twice; blame finds each block in the
+row that blocks the target on its own; K = 1 plans end to end, learning "while c1 is at
+c1_pose0, Pick(t, shelf) is blocked" and clearing c1 before the target is picked."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from bench_helpers import family, load, plan, written
+
+from tasp_cli.refine.atam import Refiner
+from tasp_cli.refine.result import StepFailure
+from tasp_cli.refine.settings import RefineSettings
+from tasp_cli.symbolic.task import TaskProblem
+from tasp_cli.world.scene import World
+
+CLUTTER = family("clutter")
+
+
+def test_interface() -> None:
+    assert CLUTTER.NAME == "clutter" and CLUTTER.SIZE_OFFSET == 1
+    assert tuple(range(0, 7)) == CLUTTER.SIZES
+    assert set(CLUTTER.QUICK_SIZES) <= set(CLUTTER.SIZES)
+
+
+def test_every_size_is_valid_and_deterministic(tmp_path: Path) -> None:
+    for k in CLUTTER.SIZES:
+        first = written("clutter", k, tmp_path / f"a{k}")
+        assert set(first) == {f"clutter_{k}.yaml", "clutter_spot.yaml"}
+        assert first == written("clutter", k, tmp_path / f"b{k}"), k
+        lp = load("clutter", k, tmp_path / f"c{k}")
+        blocks = sorted(o for o, s in lp.model.objects.items() if s.movable and o != "t")
+        assert blocks == sorted(f"c{j}" for j in range(1, k + 1)), k
+        tp = TaskProblem.from_loaded(lp, initial_poses=True)
+        on = {a for a in tp.task.init if a[0] == "on"}
+        assert on == {("on", o, "shelf") for o in ["t", *blocks]}, k
+
+
+def test_blame_finds_each_block_that_blocks_alone(tmp_path: Path) -> None:
+    lp = load("clutter", 2, tmp_path)
+    tp = TaskProblem.from_loaded(lp, initial_poses=True)
+    [pick] = tp.solve().plan
+    assert str(pick) == "Pick(t, shelf)"
+    with World.from_problem(lp) as world:
+        ref = Refiner(lp, world, RefineSettings())
+        refs, i, failure = ref.refine_plan([pick], 0)
+        assert refs is None and isinstance(failure, StepFailure) and i == 0
+        step, found, fixed = ref.blame([pick], 0, failure, 0)
+    assert step == 0 and "cubby_top" in fixed
+    assert sorted(o.obstructer for o in found) == ["c1", "c2"]
+    for o in found:
+        assert o.kind == "pose" and o.freed_by == "removal"
+        assert o.evidence["test"] == "alone" and o.evidence["with_out"] == (
+            ["c2"] if o.obstructer == "c1" else ["c1"])
+
+
+def test_one_block_is_moved_before_the_target_is_picked(tmp_path: Path) -> None:
+    out = plan(load("clutter", 1, tmp_path))
+    assert out.status == "solved"
+    assert [str(s) for s in out.plan] == ["Pick(c1, shelf)", "Place(c1, side)",
+                                          "Pick(t, shelf)"]
+    [fact] = out.facts
+    assert (fact.obstructer, fact.state, fact.kind, fact.skill, fact.args) == (
+        "c1", "c1_pose0", "pose", "Pick", ("t", "shelf"))
+    prov = fact.provenance
+    assert prov["plan"] == ["Pick(t, shelf)"] and prov["step"] == 0
+    assert prov["freed_by"] == "removal" and prov["test"] == "removal"
+    assert "c1" in prov["contacts"] and prov["context"] == "root"
+    assert abs(prov["pose"][0][0] - (CLUTTER.XT - CLUTTER.PITCH)) < 1e-9
+    assert out.stats["task_plans"] == 2 and out.stats["facts"] == 1
+    # the obstructer really moved: the refined Place put c1 on the side table
+    place = out.refinements[1]
+    [detach] = [e for e in place.events if e.kind == "detach"]
+    assert detach.object == "c1" and detach.pose is not None and detach.pose[0][1] > 0.2

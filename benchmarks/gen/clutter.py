@@ -157,10 +157,10 @@ def text(k: int) -> str:
         f"pose: {{xyz: {_v(XT + 0.065, -0.12, H + 0.0725)}}}}}",
         "  side:",
         "    type: table",
-        f"    pose: {{xyz: {_v(0.72, 0.34, 0.0)}}}",
-        f"    shape: {{box: {_v(0.3, 0.22, H)}, xyz: {_v(0.0, 0.0, H / 2)}, "
+        f"    pose: {{xyz: {_v(0.3, 0.47, 0.0)}}}",          # beside the robot, in reach
+        f"    shape: {{box: {_v(0.6, 0.26, H)}, xyz: {_v(0.0, 0.0, H / 2)}, "
         "color: [0.5, 0.5, 0.55, 1]}",
-        f"    surface: {{size: [0.26, 0.18], xyz: {_v(0.0, 0.0, H)}, margin: 0.02}}",
+        f"    surface: {{size: [0.56, 0.22], xyz: {_v(0.0, 0.0, H)}, margin: 0.01}}",
     ]
     out += _block("t", XT, 0.0, "[0.9, 0.2, 0.2, 1]")
     for j in range(1, k + 1):

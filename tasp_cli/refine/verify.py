@@ -51,7 +51,8 @@ def summarize(b: Bundle) -> dict[str, Any]:
                       "attempts": timing.get(s.index + 1, {}).get("attempts")})
     return {"problem": b.info.problem, "status": b.info.status, "seed": b.info.seed,
             "tasp_version": b.info.tasp_version, "steps": steps,
-            "facts": [{"fact": f"while {f['obstructer']} is {f['state']}, "
+            "facts": [{"fact": f"while {f['obstructer']} is "
+                               f"{'at ' if f.get('kind') == 'pose' else ''}{f['state']}, "
                                f"{f['skill']}({', '.join(f['args'])}) is blocked",
                        "why": f.get("provenance", {}).get("reason"),
                        "found_at_step": _one_based(f.get("provenance", {}).get("step"))}

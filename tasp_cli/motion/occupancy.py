@@ -17,7 +17,7 @@ from collections.abc import Collection, Iterator
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from tasp_cli.motion.grid import OccupancyGrid, convex_hull
 
@@ -150,17 +150,31 @@ def robot_band(world: Any) -> tuple[float, float]:
 
 def world_occupancy(world: Any, *, resolution: float = 0.05,
                     band: tuple[float, float] | None = None,
-                    exclude: Collection[str] = ()) -> OccupancyGrid:
+                    exclude: Collection[str] = (),
+                    window: tuple[ArrayLike, ArrayLike] | None = None) -> OccupancyGrid:
     """The grid over the world's objects (not the robot, nor what it holds, nor
-    ``exclude``), one layer per object, for the robot's height band by default."""
+    ``exclude``), one layer per object, for the robot's height band by default.
+
+    ``window`` (x, y lo and hi) limits the grid to that part of the world, and the
+    objects drawn to those that reach into it: a walk between two places in a large
+    world need not pay for the whole floor. Cells stay aligned to multiples of the
+    resolution, so a windowed grid is a sub-grid of the whole one."""
     z_lo, z_hi = band if band is not None else robot_band(world)
     held = set(world.attached())
     names = [n for n in world.object_names() if n not in held and n not in exclude]
     if not names:
         raise ValueError("the world has no objects to build a grid from")
-    boxes = [world.aabb(n) for n in names]
-    lo = np.min([np.asarray(b[0], dtype=float) for b in boxes], axis=0)
-    hi = np.max([np.asarray(b[1], dtype=float) for b in boxes], axis=0)
+    boxes = {n: world.aabb(n) for n in names}
+    lo = np.min([np.asarray(b[0], dtype=float) for b in boxes.values()], axis=0)[:2]
+    hi = np.max([np.asarray(b[1], dtype=float) for b in boxes.values()], axis=0)[:2]
+    if window is not None:
+        lo = np.maximum(lo, np.asarray(window[0], dtype=float)[:2])
+        hi = np.minimum(hi, np.asarray(window[1], dtype=float)[:2])
+        if np.any(hi <= lo):
+            raise ValueError("the navigation window lies outside the world")
+        names = [n for n in names
+                 if np.all(np.asarray(boxes[n][0], dtype=float)[:2] <= hi)
+                 and np.all(np.asarray(boxes[n][1], dtype=float)[:2] >= lo)]
     grid = OccupancyGrid.covering(lo, hi, resolution)
     for n in names:
         for pts in body_solids(world.body_of(n), world.client):

@@ -30,6 +30,8 @@ from tasp_cli.world.kinematics import sample_base
 #: navigation lattice: cell size (m) and headings
 RESOLUTION = 0.05
 HEADINGS = 16
+#: how far (m) the first navigation grid reaches beyond the start and the goals
+WINDOW_MARGIN = 2.0
 
 
 def footprint_polygon(base: PlanarBase) -> np.ndarray:
@@ -106,7 +108,6 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
     w.set_positions(base, start)
     manifest = ctx.manifest
     assert isinstance(manifest.robot.base, PlanarBase)
-    grid = world_occupancy(w, resolution=RESOLUTION)
     fk = footprint_kernels(footprint_polygon(manifest.robot.base), RESOLUTION, HEADINGS)
     lo, hi = w.joint_limits(base)
     space = JointSpace(tuple(base), lo, hi, kind="se2")
@@ -119,11 +120,24 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
                     out.append(n)
         return out
 
-    res = navigate(grid, fk, space, start, np.array(free[: ctx.settings.samples_per_step]),
-                   is_valid=lambda q: bool(valid(q)), velocity=w.velocity_limits(base),
-                   seed=sub_seed(ctx.settings.seed, *key, "nav"), explain=explain,
-                   candidates=w.movable_or_articulated())
-    w.set_positions(base, start)
+    goals_now = np.array(free[: ctx.settings.samples_per_step])
+    # First on the part of the world around the start and the goals (a path found there
+    # is a path; the grid and its cost stay those of the neighbourhood however large
+    # the world is); only when that fails, on the whole world, which also gives the
+    # definite "no path" and the objects that close it.
+    pts = np.vstack([start[None, :2], goals_now[:, :2]])
+    window = (pts.min(axis=0) - WINDOW_MARGIN, pts.max(axis=0) + WINDOW_MARGIN)
+    res = None
+    for win in (window, None):
+        grid = world_occupancy(w, resolution=RESOLUTION, window=win)
+        res = navigate(grid, fk, space, start, goals_now,
+                       is_valid=lambda q: bool(valid(q)), velocity=w.velocity_limits(base),
+                       seed=sub_seed(ctx.settings.seed, *key, "nav"), explain=explain,
+                       candidates=w.movable_or_articulated())
+        w.set_positions(base, start)
+        if res.solved:
+            break
+    assert res is not None
     if not res.solved:
         blocked = tuple(res.blame) or tuple(getattr(res, "bounding", ()))
         g = free[0]

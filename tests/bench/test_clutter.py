@@ -73,3 +73,31 @@ def test_one_block_is_moved_before_the_target_is_picked(tmp_path: Path) -> None:
     place = out.refinements[1]
     [detach] = [e for e in place.events if e.kind == "detach"]
     assert detach.object == "c1" and detach.pose is not None and detach.pose[0][1] > 0.2
+
+
+def test_ik_gives_up_when_only_the_hand_is_blocked(tmp_path: Path) -> None:
+    """The target's top grasp puts the fingers into the cubby's ceiling: every converged
+    solution collides through the hand alone, so IK stops after HAND_BLOCKED of them
+    instead of spending all its restarts; the front grasp is solved as before."""
+    import numpy as np
+
+    from tasp_cli.motion import envelope as env
+    from tasp_cli.world.kinematics import HAND_BLOCKED, IKStatus, ik
+
+    lp = load("clutter", 0, tmp_path)
+    skill = lp.manifest.model.skills["Pick"]
+    with World.from_problem(lp) as world:
+        top, front = env.grasp_goals(world, lp.manifest.model, skill.grasps,
+                                     env.bind(skill, ["t", "shelf"]))
+        named = frozenset({"t", "shelf"})
+        blocked = ik(world, top.group, top.pos, top.quat, top.tol_xyz, top.tol_rpy,
+                     np.random.default_rng(0), max_restarts=30, ignore=named)
+        hand = set(world.hand_links(top.group))
+        free = ik(world, front.group, front.pos, front.quat, front.tol_xyz, front.tol_rpy,
+                  np.random.default_rng(0), max_restarts=30, ignore=named)
+    assert blocked.status is IKStatus.COLLISION and blocked.attempts <= 30
+    assert {c.body_b for c in blocked.contacts} == {"cubby_top"}
+    assert all(c.link_a in hand for c in blocked.contacts)
+    hits = blocked.attempts
+    assert hits >= HAND_BLOCKED and hits < 30
+    assert free.ok

@@ -27,6 +27,7 @@ from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.refine.blame import find_obstructions
 from tasp_cli.refine.cip import StepContext, refine_manipulation
 from tasp_cli.refine.navstep import refine_navigation
+from tasp_cli.refine.prefetch import FirstPlan
 from tasp_cli.refine.result import StepFailure, StepRefinement
 from tasp_cli.refine.settings import RefineSettings
 
@@ -308,8 +309,9 @@ def _groups_moved(r: StepRefinement) -> set[str]:
 
 
 def refine_problem(lp: LoadedProblem, settings: RefineSettings,
-                   progress: Progress | None = None) -> Outcome:
-    """The whole TASP loop on a loaded problem (see the module docstring)."""
+                   progress: Progress | None = None, first: FirstPlan | None = None) -> Outcome:
+    """The whole TASP loop on a loaded problem (see the module docstring). `first` is
+    the compiled task with its first search already started (refine/prefetch.py)."""
     from tasp_cli.symbolic.obstruction import ObstructionFact, pose_symbol
     from tasp_cli.symbolic.results import SolveStatus
     from tasp_cli.symbolic.task import TaskProblem
@@ -317,9 +319,13 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
 
     say = progress or (lambda _m: None)
     clock = _Clock(settings.time_limit)
-    t0 = time.perf_counter()
-    tp = TaskProblem.from_loaded(lp, initial_poses=settings.learning)
-    clock.add("task_compile", time.perf_counter() - t0)
+    if first is None:
+        t0 = time.perf_counter()
+        tp = TaskProblem.from_loaded(lp, initial_poses=settings.learning)
+        clock.add("task_compile", time.perf_counter() - t0)
+    else:
+        tp = first.task
+        clock.add("task_compile", first.compile_s)
     best: Outcome | None = None
     last_failure: Failure | None = None
     curve: list[dict[str, float]] = []
@@ -333,9 +339,13 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
         ref.clock = clock
         while plans_tried < budget:
             clock.check()
-            t1 = time.perf_counter()
-            res = tp.solve(time_limit=clock.remaining())
-            clock.add("task_planning", time.perf_counter() - t1)
+            if first is not None and not first.taken and first.task is tp:
+                res, searched_s = first.result()     # searched while the world was built
+                clock.add("task_planning", searched_s)
+            else:
+                t1 = time.perf_counter()
+                res = tp.solve(time_limit=clock.remaining())
+                clock.add("task_planning", time.perf_counter() - t1)
             if res.status is SolveStatus.TIMEOUT:
                 raise TimeLimitError(f"time limit reached while task planning: {res.reason}")
             if res.status is not SolveStatus.SOLVED:

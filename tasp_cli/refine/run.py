@@ -37,12 +37,17 @@ def default_out(problem: Path) -> Path:
 def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> PlanReport:
     """Plan and write the bundle; raise the UserError that maps to the exit code."""
     from tasp_cli.manifest.load import load_problem
-    from tasp_cli.refine import output
-    from tasp_cli.refine.atam import refine_problem
+    from tasp_cli.refine import prefetch
 
     t0 = time.perf_counter()
     lp = load_problem(req.problem)
-    outcome = refine_problem(lp, req.settings, progress)
+    # The first task plan is searched (Fast Downward, in subprocesses) while the
+    # geometric stack is imported and the world built: see refine/prefetch.py.
+    first = prefetch.start(lp, req.settings.time_limit, initial_poses=req.settings.learning)
+    from tasp_cli.refine import output
+    from tasp_cli.refine.atam import refine_problem
+
+    outcome = refine_problem(lp, req.settings, progress, first)
     if outcome.status != "solved":
         f = outcome.failure
         facts = "; ".join(str(x) for x in outcome.facts)

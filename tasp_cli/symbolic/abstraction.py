@@ -1,6 +1,6 @@
 """The abstraction function: symbolic facts read off the problem's geometry.
 
-Why here and with plain numpy: the task level needs a handful of facts that follow from
+Why here and in plain Python: the task level needs a handful of facts that follow from
 where things are (which room a place is in, what rests on or in what), and computing them
 from the YAML poses keeps ``symbolic`` free of PyBullet (DESIGN.md section 4). Poses follow
 the manifest conventions: metres, URDF ``rpy`` (fixed axes X, Y, Z, so R = Rz Ry Rx), frames
@@ -18,8 +18,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping
-
-import numpy as np
+from dataclasses import dataclass
 
 from tasp_cli.manifest.common import BoxShape, CylinderShape, Shape, SphereShape
 from tasp_cli.manifest.model import PredicateSpec
@@ -27,26 +26,66 @@ from tasp_cli.manifest.names import is_subtype
 from tasp_cli.manifest.problem import Frame, Problem, WorldObject
 
 Atom = tuple[str, ...]
+Vec = tuple[float, float, float]
 
 #: How far above or below a surface an object's bottom may be and still rest on it, m.
 ON_TOLERANCE = 0.02
 
 
-def rotation(rpy: Iterable[float]) -> np.ndarray:
+@dataclass(frozen=True)
+class Pose:
+    """A rigid transform: rotation rows and translation, in plain floats.
+
+    Why not numpy: the task level is compiled (and its first search started, see
+    refine/prefetch.py) before the geometric stack is imported; these few dozen 3x3
+    products do not need numpy, and leaving it out keeps its import off that path.
+    """
+
+    rot: tuple[Vec, Vec, Vec]
+    pos: Vec
+
+    def __matmul__(self, other: Pose) -> Pose:
+        a, b = self.rot, other.rot
+        rot = tuple(tuple(sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3))
+                    for i in range(3))
+        return Pose(rot, self.apply(other.pos))  # type: ignore[arg-type]
+
+    def apply(self, v: Iterable[float]) -> Vec:
+        x, y, z = (float(c) for c in v)
+        r, t = self.rot, self.pos
+        return (r[0][0] * x + r[0][1] * y + r[0][2] * z + t[0],
+                r[1][0] * x + r[1][1] * y + r[1][2] * z + t[1],
+                r[2][0] * x + r[2][1] * y + r[2][2] * z + t[2])
+
+    def inverse(self) -> Pose:
+        r = self.rot
+        rt = ((r[0][0], r[1][0], r[2][0]), (r[0][1], r[1][1], r[2][1]),
+              (r[0][2], r[1][2], r[2][2]))
+        t = self.pos
+        return Pose(rt, tuple(-sum(rt[i][k] * t[k] for k in range(3))  # type: ignore[arg-type]
+                              for i in range(3)))
+
+    def column(self, j: int) -> Vec:
+        """The world direction of the frame's axis j (0 = x)."""
+        return (self.rot[0][j], self.rot[1][j], self.rot[2][j])
+
+
+IDENTITY = Pose(((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)), (0.0, 0.0, 0.0))
+
+
+def rotation(rpy: Iterable[float]) -> tuple[Vec, Vec, Vec]:
+    """R = Rz(yaw) Ry(pitch) Rx(roll), as URDF's fixed-axis rpy."""
     r, p, y = (float(v) for v in rpy)
     cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), \
         math.cos(y), math.sin(y)
-    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
-    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
-    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
-    return rz @ ry @ rx
+    return ((cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
+            (sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
+            (-sp, cp * sr, cp * cr))
 
 
-def transform(xyz: Iterable[float], rpy: Iterable[float]) -> np.ndarray:
-    t = np.eye(4)
-    t[:3, :3] = rotation(rpy)
-    t[:3, 3] = [float(v) for v in xyz]
-    return t
+def transform(xyz: Iterable[float], rpy: Iterable[float]) -> Pose:
+    x, y, z = (float(v) for v in xyz)
+    return Pose(rotation(rpy), (x, y, z))
 
 
 def frames_of(obj: WorldObject) -> dict[str, Frame]:
@@ -67,17 +106,17 @@ def shapes_of(obj: WorldObject) -> list[Shape]:
     return []
 
 
-def world_poses(problem: Problem) -> dict[str, np.ndarray]:
-    """Every object's pose in the world as a 4x4 transform (cycles are rejected by validate)."""
-    out: dict[str, np.ndarray] = {}
+def world_poses(problem: Problem) -> dict[str, Pose]:
+    """Every object's pose in the world (cycles are rejected by validate)."""
+    out: dict[str, Pose] = {}
 
-    def pose(name: str, depth: int = 0) -> np.ndarray:
+    def pose(name: str, depth: int = 0) -> Pose:
         if name in out:
             return out[name]
         obj = problem.objects[name]
         p = obj.pose
         local = transform(p.xyz, p.orientation_rpy())
-        parent = np.eye(4)
+        parent = IDENTITY
         if p.relative_to != "world" and p.relative_to in problem.objects and depth < 64:
             parent = pose(p.relative_to, depth + 1)
             if p.frame:
@@ -92,38 +131,39 @@ def world_poses(problem: Problem) -> dict[str, np.ndarray]:
     return out
 
 
-def _half_extents(shape: Shape) -> np.ndarray | None:
+def _half_extents(shape: Shape) -> Vec | None:
     if isinstance(shape, BoxShape):
-        return np.array(shape.box) / 2
+        bx, by, bz = (float(v) / 2 for v in shape.box)
+        return (bx, by, bz)
     if isinstance(shape, CylinderShape):
-        r = shape.cylinder.radius
-        return np.array([r, r, shape.cylinder.length / 2])
+        r = float(shape.cylinder.radius)
+        return (r, r, shape.cylinder.length / 2)
     if isinstance(shape, SphereShape):
-        return np.full(3, shape.sphere)
+        return (float(shape.sphere),) * 3  # type: ignore[return-value]
     return None  # a mesh: its extent needs trimesh, so it counts as a point at its origin
 
 
-def world_aabb(obj: WorldObject, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def world_aabb(obj: WorldObject, pose: Pose) -> tuple[Vec, Vec]:
     """Axis-aligned bounds in the world of the object's current shapes."""
-    points = []
+    points: list[Vec] = []
     for shape in shapes_of(obj):
         t = pose @ transform(shape.xyz, shape.rpy)
         half = _half_extents(shape)
         if half is None:
-            points.append(t[:3, 3])
+            points.append(t.pos)
             continue
         for sx in (-1, 1):
             for sy in (-1, 1):
                 for sz in (-1, 1):
-                    points.append((t @ np.array([sx * half[0], sy * half[1], sz * half[2],
-                                                 1.0]))[:3])
+                    points.append(t.apply((sx * half[0], sy * half[1], sz * half[2])))
     if not points:
-        points = [pose[:3, 3]]
-    arr = np.array(points)
-    return arr.min(axis=0), arr.max(axis=0)
+        points = [pose.pos]
+    lo = tuple(min(p[i] for p in points) for i in range(3))
+    hi = tuple(max(p[i] for p in points) for i in range(3))
+    return lo, hi  # type: ignore[return-value]
 
 
-def rests_on(problem: Problem, poses: Mapping[str, np.ndarray], a: str, b: str) -> bool:
+def rests_on(problem: Problem, poses: Mapping[str, Pose], a: str, b: str) -> bool:
     """The ``on`` rule for object ``a`` and support ``b`` (see the module docstring)."""
     obj, sup = problem.objects[a], problem.objects[b]
     if obj.pose.relative_to == b:
@@ -132,12 +172,12 @@ def rests_on(problem: Problem, poses: Mapping[str, np.ndarray], a: str, b: str) 
     if surface is None:
         return False
     lo, hi = world_aabb(obj, poses[a])
-    centre = np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2], 1.0])
-    local = np.linalg.inv(poses[b]) @ centre
+    centre = ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2])
+    local = poses[b].inverse().apply(centre)
     dx, dy = local[0] - surface.xyz[0], local[1] - surface.xyz[1]
     if abs(dx) > surface.size[0] / 2 or abs(dy) > surface.size[1] / 2:
         return False
-    top = (poses[b] @ np.array([*surface.xyz, 1.0]))[2]
+    top = poses[b].apply(surface.xyz)[2]
     return bool(abs(lo[2] - top) <= ON_TOLERANCE)
 
 
@@ -186,7 +226,7 @@ def derive_facts(problem: Problem, specs: Mapping[str, PredicateSpec], wanted: I
                 if room and fits(place, t0) and fits(room, t1):
                     facts.add((pred, place, room))
             for name in sorted(problem.objects):
-                x, y = poses[name][0, 3], poses[name][1, 3]
+                x, y = poses[name].pos[0], poses[name].pos[1]
                 room = room_of(problem, x, y)
                 if room and fits(name, t0) and fits(room, t1):
                     facts.add((pred, name, room))

@@ -70,8 +70,8 @@ def test_place_room_from_the_base_pose(loaded: Callable[[Path], LoadedProblem]) 
 def test_world_pose_through_a_frame(loaded: Callable[[Path], LoadedProblem]) -> None:
     poses = abstraction.world_poses(loaded(SPOT).model)
     # e1 sits 2 cm above the closed chest's drawer frame (-0.25, 0, 0.57) of c1 at x -3.2.
-    assert poses["e1"][:3, 3] == pytest.approx([-3.45, 0.0, 0.59])
-    assert poses["b1"][:3, 0] == pytest.approx([0.0, 1.0, 0.0], abs=1e-4)  # yaw 90 degrees
+    assert poses["e1"].pos == pytest.approx([-3.45, 0.0, 0.59])
+    assert poses["b1"].column(0) == pytest.approx([0.0, 1.0, 0.0], abs=1e-4)  # yaw 90 degrees
 
 
 @pytest.mark.parametrize("fact, message", [

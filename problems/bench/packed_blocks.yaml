@@ -29,17 +29,36 @@ objects:
     pose: {xyz: [0.0, 0.0, 0.73]}
     shape: {box: [0.27, 0.27, 0.01], xyz: [0.0, 0.0, 0.005], color: [0.9, 0.9, 0.95, 1]}
     surface: {size: [0.27, 0.27], xyz: [0.0, 0.0, 0.01], margin: 0.005}
-  b1: &block
+  b1:
     type: block
     movable: true
     mass: 0.2
     shape: {box: [0.07, 0.07, 0.1], xyz: [0.0, 0.0, 0.05], color: [0.8, 0.2, 0.2, 1]}
     pose: {xyz: [-0.22, -0.3, 0.73]}
-  b2: {<<: *block, pose: {xyz: [0.22, -0.15, 0.73]}}
-  b3: {<<: *block, pose: {xyz: [-0.22, 0.0, 0.73]}}
-  b4: {<<: *block, pose: {xyz: [0.22, 0.15, 0.73]}}
-  b5: {<<: *block, pose: {xyz: [-0.22, 0.3, 0.73]}}
-
+  b2:
+    type: block
+    movable: true
+    mass: 0.2
+    shape: {box: [0.07, 0.07, 0.1], xyz: [0.0, 0.0, 0.05], color: [0.8, 0.2, 0.2, 1]}
+    pose: {xyz: [0.22, -0.15, 0.73]}
+  b3:
+    type: block
+    movable: true
+    mass: 0.2
+    shape: {box: [0.07, 0.07, 0.1], xyz: [0.0, 0.0, 0.05], color: [0.8, 0.2, 0.2, 1]}
+    pose: {xyz: [-0.22, 0.0, 0.73]}
+  b4:
+    type: block
+    movable: true
+    mass: 0.2
+    shape: {box: [0.07, 0.07, 0.1], xyz: [0.0, 0.0, 0.05], color: [0.8, 0.2, 0.2, 1]}
+    pose: {xyz: [0.22, 0.15, 0.73]}
+  b5:
+    type: block
+    movable: true
+    mass: 0.2
+    shape: {box: [0.07, 0.07, 0.1], xyz: [0.0, 0.0, 0.05], color: [0.8, 0.2, 0.2, 1]}
+    pose: {xyz: [-0.22, 0.3, 0.73]}
 places:
   p_start: {base: [-1.0, 0.0, 0.0]}
   p_west: {base: [-0.92, 0.0, 0.0], near: [b1, b3, b5, plate]}

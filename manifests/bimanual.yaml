@@ -128,13 +128,15 @@ skills:
           rpy: [0.0, 1.5708, 0.0]
           tol: {xyz: 0.01, rpy: 0.15}
       termination:
-        tip: {group: ?hand, relative_to: initiation, xyz: [-0.1, 0.0, 0.0],    # blade up
-              tol: {xyz: 0.02, rpy: 0.2}}
+        # the blade's x points into the jar: it dips 6 cm, turns 2 cm and lifts 10 cm
+        # clear of the mouth ('via': the planner checks the dip's room too)
+        tip: {group: ?hand, relative_to: initiation, xyz: [-0.1, 0.0, 0.0],
+              via: [[0.06, 0.0, 0.0], [0.04, 0.0, 0.02]], tol: {xyz: 0.02, rpy: 0.2}}
       sweep: [{relative_to: ?jar, box: [0.1, 0.1, 0.2], xyz: [0.0, 0.0, 0.15]}]
     implementation:
       class: trajectory_playback
       sim: tasp_cli.skills.trajectory_playback:follow
-      params: {path: [[0.0, 0.0, 0.0], [0.0, 0.0, 0.06], [0.02, 0.0, 0.04], [0.0, 0.0, -0.1]],
+      params: {path: [[0.0, 0.0, 0.0], [0.06, 0.0, 0.0], [0.04, 0.0, 0.02], [-0.1, 0.0, 0.0]],
                frame: initiation}
 
   Spread:

@@ -358,6 +358,9 @@ def _check_tips(r: Reporter, m: Manifest, path: tuple[Any, ...],
             r.error((*tp, "relative_to"), "bad-value", "'relative_to: initiation' is only "
                     "meaningful in a termination")
         _ref(r, (*tp, "relative_to"), tip.relative_to, params, allow=allow)
+        if tip.via and tip.relative_to != "initiation":
+            r.error((*tp, "via"), "bad-value", "'via' is only meaningful in a termination "
+                    "given 'relative_to: initiation'")
         if tip.frame and tip.relative_to in ("world", "initiation"):
             r.error((*tp, "frame"), "bad-value", f"'frame: {tip.frame}' needs 'relative_to' an "
                     f"object or ?param: '{tip.relative_to}' has no named frames")

@@ -128,6 +128,9 @@ class TipTarget(Strict):
     rpy: Vec3 = Field(default=(0.0, 0.0, 0.0), description="target orientation, rad (URDF "
                       "fixed axes X, Y, Z)")
     tol: Tolerance = Field(default_factory=Tolerance, description="how close is close enough")
+    via: list[Vec3] = Field(default_factory=list, description="in a termination relative to "
+                            "the initiation: positions (in that frame, m) the nominal motion "
+                            "passes through on its way, in order (a dip before a lift)")
 
 
 class Initiation(Strict):

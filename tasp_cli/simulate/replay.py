@@ -1,12 +1,10 @@
-"""The plan's own picture of the world, step by step: what its targets were resolved in.
+"""The plan's own picture of the world, step by step: where the plan has each object.
 
-Why: a bundle stores each envelope target relative to its reference object *and* in
-the world frame. Execution-time adjustment needs, for each target, the transform from
-its reference (an object, or a named frame of one in its current static model) to
-the target as planned. Taking it from the two stored forms would trust the relative
-form; taking it here, from the reference's planned pose when the step was refined,
-is exact for every kind of target (a symmetric grasp alternative, a placement on a
-surface) and equal to the stored relative form where that one is complete.
+Why: execution-time adjustment re-plans a motion only when the world moved from what
+the plan expected (an object displaced, a model in another state), and a navigation
+goal moves with the object its next step works at; both compare the observed world
+with this one. (Targets themselves are re-resolved from the relative form plan.json
+stores with each of them: see ``Runner.goal_of``.)
 
 The replay is a planning world built from the bundle's inputs in which the plan's
 segments and scene events are applied in order, as ``tasp inspect`` does.
@@ -16,10 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from tasp_cli.bundle.format import SceneEvent, Step, Target
+from tasp_cli.bundle.format import SceneEvent, Step
 from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.world.scene import World
-from tasp_cli.world.transforms import PoseT, as_pose, compose, invert
+from tasp_cli.world.transforms import PoseT, as_pose
 
 
 class PlanReplay:
@@ -33,13 +31,6 @@ class PlanReplay:
 
     def reference(self, relative_to: str, frame: str | None) -> PoseT:
         return reference(self.world, relative_to, frame)
-
-    def relative(self, target: Target) -> PoseT:
-        """The target in its reference's frame, as planned (at the current replay step)."""
-        goal = as_pose(target.world_xyz, target.world_quat)
-        if target.relative_to == "world":
-            return goal
-        return compose(invert(self.reference(target.relative_to, target.frame)), goal)
 
     def advance(self, step: Step) -> None:
         """Apply one step of the plan: its segments' end configurations and its events."""

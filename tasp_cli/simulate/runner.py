@@ -29,7 +29,7 @@ from tasp_cli.simulate.replay import PlanReplay, reference
 from tasp_cli.simulate.report import RunReport, StepReport
 from tasp_cli.skills.protocol import Status
 from tasp_cli.world.scene import World
-from tasp_cli.world.transforms import PoseT, as_pose, compose, invert, planar, yaw_quat
+from tasp_cli.world.transforms import PoseT, as_pose, compose, invert, planar, pose_from, yaw_quat
 
 Progress = Callable[[str], None]
 
@@ -94,9 +94,9 @@ class Runner:
                          tool, changes, named)  # type: ignore[arg-type]
 
     def goal_of(self, target: Any, group: str) -> Goal:
-        """A target re-resolved: its planned transform from its reference, composed with
-        the reference as observed now."""
-        rel = self.replay.relative(target)
+        """A target re-resolved: its stored relative form (the target in its reference's
+        frame, as planned) composed with the reference as observed now."""
+        rel = pose_from(target.xyz, target.rpy)
         ref = reference(self.belief, target.relative_to, target.frame)
         pose = compose(ref, rel) if target.relative_to != "world" else rel
         tool = tuple(target.tool) if target.tool else None

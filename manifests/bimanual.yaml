@@ -102,7 +102,9 @@ skills:
               tol: {xyz: 0.02, rpy: 0.2}}
       changes:
         - {model: ?jar, from: closed, to: open}
-        - {release: lid, of: ?jar, to: {relative_to: ?jar, xyz: [0.0, 0.2, -0.08]}}
+        # the lid is set down on the table 30 cm beyond the jar, where no arm goes
+        # (released parts are not in the planning world: see docs/refinement.md)
+        - {release: lid, of: ?jar, to: {relative_to: ?jar, xyz: [0.3, 0.0, 0.015]}}
     tail: {retreat: {direction: [0.0, 0.0, -1.0], distance: 0.08}}
     implementation:
       class: trajectory_playback

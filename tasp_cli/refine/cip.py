@@ -227,6 +227,9 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                            tuple(hit), detail={"groups": _other_groups(ctx, group,
                                                                        final.contacts)})
     q_init = final.q
+    moves = bool(env.tip_targets(skill.envelope.termination.tip if skill.envelope else None))
+    if moves and _at_limit(w, joints, q_init):
+        return StepFailure("the initiation puts a joint at its limit (no room for the skill)")
     segments: list[SegmentOut] = []
     q_pre = q_init
     if goal.approach is not None:
@@ -397,6 +400,15 @@ def _apply_changes(ctx: StepContext, skill: Skill, binding: dict[str, str], grou
             obj = env.ref(ch.of, binding)
             events.append(EventOut(after, "release", obj, state=ch.release))
     return events, tuple(changed)
+
+
+def _at_limit(w: World, joints: list[str], q: Any, margin: float = 0.02) -> bool:
+    """A configuration within ``margin`` (rad or m) of a joint limit: a black box that
+    starts there has no room to adapt (a grasp a few mm off, a jar a little elsewhere),
+    however well the nominal motion fits."""
+    lo, hi = w.joint_limits(joints)
+    q = np.asarray(q, dtype=float)
+    return bool(np.any(q - np.asarray(lo) < margin) or np.any(np.asarray(hi) - q < margin))
 
 
 def _hold_open(ctx: StepContext, group: str) -> None:

@@ -1,12 +1,12 @@
 """Shared fixtures: the shipped scenarios planned once per session (real planner),
-into bundles under a temporary directory, and the bimanual one with its data fixed."""
+into bundles under a temporary directory."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import pytest
-from sim_helpers import PROBLEMS, fixed_bimanual, plan
+from sim_helpers import PROBLEMS, plan
 
 
 @pytest.fixture(scope="session")
@@ -18,9 +18,3 @@ def spot_bundle(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def bimanual_bundle(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return plan(PROBLEMS / "bimanual_peanut_butter.yaml",
                 tmp_path_factory.mktemp("bimanual") / "b")
-
-
-@pytest.fixture(scope="session")
-def bimanual_fixed_bundle(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    inputs = fixed_bimanual(tmp_path_factory.mktemp("bimanual-inputs"))
-    return plan(inputs, tmp_path_factory.mktemp("bimanual-fixed") / "b")

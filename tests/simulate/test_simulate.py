@@ -41,20 +41,12 @@ def test_spot_succeeds_and_the_board_is_clean(capsys: pytest.CaptureFixture[str]
     assert "step" not in err or "Traceback" not in err
 
 
-def test_bimanual_succeeds_and_the_bread_is_buttered(bimanual_fixed_bundle: Path) -> None:
-    report = simulate(SimulateRequest(bimanual_fixed_bundle))
+def test_bimanual_succeeds_and_the_bread_is_buttered(bimanual_bundle: Path) -> None:
+    report = simulate(SimulateRequest(bimanual_bundle))
     assert report.success, report.summary()
     assert report.goal == {"buttered(b0)": True}
     spread = next(s for s in report.steps if s.skill == "Spread")
     assert spread.data["coverage_b0"] >= 0.5
-
-
-@pytest.mark.xfail(strict=True, reason="the shipped bimanual manifest: the Scoop path moves "
-                   "along the blade frame's z, not its x, and ends 14 cm from the Scoop "
-                   "termination envelope (see sim_helpers.SCOOP_SHIPPED)")
-def test_bimanual_shipped_succeeds(bimanual_bundle: Path) -> None:
-    report = simulate(SimulateRequest(bimanual_bundle))
-    assert report.success, report.summary()
 
 
 def test_a_trajectory_tampered_into_a_wall_fails_that_step(
@@ -102,7 +94,7 @@ def test_corrupt_or_incomplete_bundles_exit_2(capsys: pytest.CaptureFixture[str]
 
 
 def test_untrusted_code_needs_trust(capsys: pytest.CaptureFixture[str], monkeypatch:
-                                    pytest.MonkeyPatch, bimanual_fixed_bundle: Path,
+                                    pytest.MonkeyPatch, bimanual_bundle: Path,
                                     tmp_path: Path) -> None:
     (tmp_path / "my_vendor_grasp.py").write_text(textwrap.dedent("""
         from tasp_cli.skills.motion_planned import pick
@@ -114,7 +106,7 @@ def test_untrusted_code_needs_trust(capsys: pytest.CaptureFixture[str], monkeypa
             return pick(ctx)
     """))
     monkeypatch.syspath_prepend(str(tmp_path))
-    bundle = copy_bundle(bimanual_fixed_bundle, tmp_path / "bundle")
+    bundle = copy_bundle(bimanual_bundle, tmp_path / "bundle")
     edit_plan(bundle, lambda p: p["steps"][0]["implementation"].update(
         sim="my_vendor_grasp:grasp"))
     code, _, err = cli(capsys, "simulate", bundle)
@@ -129,8 +121,8 @@ def test_untrusted_code_needs_trust(capsys: pytest.CaptureFixture[str], monkeypa
     assert sys.modules["my_vendor_grasp"].CALLS == [{"obj": "j0", "hand": "right"}]
 
 
-def test_perturbed_runs_replan_and_are_deterministic(bimanual_fixed_bundle: Path) -> None:
-    req = SimulateRequest(bimanual_fixed_bundle, seed=2,
+def test_perturbed_runs_replan_and_are_deterministic(bimanual_bundle: Path) -> None:
+    req = SimulateRequest(bimanual_bundle, seed=2,
                           perturbation=Perturbation.from_sigma(0.02))
     first, again = simulate(req).to_json(), simulate(req).to_json()
     assert first["displaced"] and set(first["displaced"]) >= {"j0", "k0", "b0"}
@@ -143,11 +135,11 @@ def test_perturbed_runs_replan_and_are_deterministic(bimanual_fixed_bundle: Path
 
 
 @pytest.mark.slow
-def test_record_writes_keyframes_and_a_gif(bimanual_fixed_bundle: Path, tmp_path: Path) -> None:
+def test_record_writes_keyframes_and_a_gif(bimanual_bundle: Path, tmp_path: Path) -> None:
     from PIL import Image
 
     out = tmp_path / "pictures"
-    report = simulate(SimulateRequest(bimanual_fixed_bundle, record=out, record_size=(160, 120)))
+    report = simulate(SimulateRequest(bimanual_bundle, record=out, record_size=(160, 120)))
     assert report.success
     pngs = sorted(out.glob("*.png"))
     assert len(pngs) == 2 * len(report.steps)

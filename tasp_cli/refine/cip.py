@@ -229,6 +229,8 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
     q_init = final.q
     moves = bool(env.tip_targets(skill.envelope.termination.tip if skill.envelope else None))
     if moves and _at_limit(w, joints, q_init):
+        q_init = _off_limits(ctx, goal, joints, q_init, key, named, touching)
+    if moves and _at_limit(w, joints, q_init):
         return StepFailure("the initiation puts a joint at its limit (no room for the skill)")
     segments: list[SegmentOut] = []
     q_pre = q_init
@@ -409,6 +411,24 @@ def _at_limit(w: World, joints: list[str], q: Any, margin: float = 0.02) -> bool
     lo, hi = w.joint_limits(joints)
     q = np.asarray(q, dtype=float)
     return bool(np.any(q - np.asarray(lo) < margin) or np.any(np.asarray(hi) - q < margin))
+
+
+def _off_limits(ctx: StepContext, goal: env.TipGoal, joints: list[str], q: Any,
+                key: tuple[Any, ...], named: frozenset[str], touching: list[tuple[str, str]],
+                tries: int = 3, pull: float = 0.3) -> Any:
+    """Another IK solution for the same target, seeded with the joints at a limit pulled
+    ``pull`` rad inside it (the solver clamps at limits, so solutions gather there)."""
+    w = ctx.world
+    lo, hi = (np.asarray(v) for v in w.joint_limits(joints))
+    seed = np.clip(np.asarray(q, dtype=float), lo + pull, hi - pull)
+    for k in range(tries):
+        with allowing(w, touching):
+            r = _ik(ctx, goal, (*key, "off-limits", k), seed_q=seed, ignore=named)
+        if r.ok and not _at_limit(w, joints, r.q):
+            return r.q
+        if r.ok:
+            seed = np.clip(np.asarray(r.q, dtype=float), lo + pull, hi - pull)
+    return q
 
 
 def _hold_open(ctx: StepContext, group: str) -> None:

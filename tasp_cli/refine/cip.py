@@ -23,13 +23,14 @@ from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Skill
 from tasp_cli.motion import envelope as env
 from tasp_cli.motion.planner import PlannerSettings
-from tasp_cli.refine.arm import allowing, cartesian, from_motion, plan_free, segment
+from tasp_cli.refine.arm import allowing, cartesian, from_motion, plan_free
+from tasp_cli.refine.nominal import at_limit, hold_open, nominal, target_json
 from tasp_cli.refine.result import EventOut, SegmentOut, StepFailure, StepRefinement
 from tasp_cli.refine.seeding import sub_seed
 from tasp_cli.refine.settings import RefineSettings
 from tasp_cli.world.kinematics import ik
 from tasp_cli.world.scene import World
-from tasp_cli.world.transforms import compose, invert, quat_to_rpy
+from tasp_cli.world.transforms import compose, invert
 
 
 @dataclass
@@ -57,33 +58,6 @@ class StepContext:
     @property
     def manifest(self) -> Any:
         return self.lp.manifest.model
-
-
-def _target_json(goal: env.TipGoal, world: World | None = None) -> dict[str, Any]:
-    """A target as plan.json stores it: in the world, and relative to its reference
-    (``relative_to`` and its optional ``frame``) such that composing the reference's
-    pose with ``xyz``/``rpy`` gives the world target. Why computed, not copied: a
-    grasp's or a placement's ``xyz``/``rpy`` describe the grasp pose in its (turned)
-    grasp frame or the object on the surface, not the tip relative to the reference,
-    and execution re-resolves the stored form against observed poses. ``world`` is
-    the world the goal was resolved in (needed unless the target is relative to the
-    initiation or the world frame, whose ``xyz``/``rpy`` are already that form)."""
-    xyz, rpy = tuple(goal.xyz), tuple(goal.rpy)
-    if goal.relative_to not in ("initiation", "world"):
-        if world is None:
-            raise ValueError("an object-relative target needs the world it was resolved in")
-        frame = goal.frame if goal.frame in world.frames(goal.relative_to) else None
-        ref = (world.frame_pose(goal.relative_to, frame) if frame
-               else world.object_pose(goal.relative_to))
-        pos, quat = compose(invert(ref), goal.pose)
-        xyz, rpy = tuple(pos.tolist()), tuple(quat_to_rpy(quat))
-    else:
-        frame = goal.frame
-    return {"kind": "tip", "group": goal.group, "relative_to": goal.relative_to,
-            "frame": frame, "tool": list(goal.tool) if goal.tool else None,
-            "xyz": [float(v) for v in xyz], "rpy": [float(v) for v in rpy],
-            "tol_xyz": goal.tol_xyz, "tol_rpy": goal.tol_rpy,
-            "world_xyz": goal.pos.tolist(), "world_quat": goal.quat.tolist()}
 
 
 def _aabb_of(goal: env.TipGoal, r: float = 0.3) -> tuple[tuple[float, ...], tuple[float, ...]]:
@@ -217,7 +191,7 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
     named = frozenset(v for v in binding.values() if v in w.object_names())
     touching = _touching(ctx, skill, binding, group)
     q_start = w.get_positions(joints)
-    init_target = _target_json(goal, w)   # before the head moves what the hands hold
+    init_target = target_json(goal, w)   # before the head moves what the hands hold
     with allowing(w, touching):
         final = _ik(ctx, goal, key, ignore=named)
     if not final.ok:
@@ -228,9 +202,9 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                                                                        final.contacts)})
     q_init = final.q
     moves = bool(env.tip_targets(skill.envelope.termination.tip if skill.envelope else None))
-    if moves and _at_limit(w, joints, q_init):
+    if moves and at_limit(w, joints, q_init):
         q_init = _off_limits(ctx, goal, joints, q_init, key, named, touching)
-    if moves and _at_limit(w, joints, q_init):
+    if moves and at_limit(w, joints, q_init):
         return StepFailure("the initiation puts a joint at its limit (no room for the skill)")
     segments: list[SegmentOut] = []
     q_pre = q_init
@@ -271,14 +245,14 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
     if term_targets:
         tgoal = env.resolve_tip(w, m, term_targets[0], binding,
                                 initiation={group: init_tool})
-        seg, hit = _nominal(ctx, group, q_init, (init_tool, goal.tool), tgoal.pose,
+        seg, hit = nominal(ctx, group, q_init, (init_tool, goal.tool), tgoal.pose,
                             term_targets[0].via, touching, _rng(ctx, key, "skill"))
         if seg is None:
             return StepFailure("the skill's nominal motion cannot follow its envelope"
                                + (f" (hits {', '.join(hit)})" if hit else ""), tuple(hit))
         segments.append(seg)
         q_term = seg.positions[-1]
-        targets.append(_target_json(tgoal))
+        targets.append(target_json(tgoal))
     else:
         segments.append(SegmentOut("skill", tuple(joints), np.array([q_init]), np.zeros(1)))
     blocked = _sweep_blocked(ctx, skill, binding, init_tool)
@@ -294,32 +268,6 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                           initiation=dict(zip(joints, map(float, q_init), strict=True)),
                           termination=dict(zip(joints, map(float, q_term), strict=True)),
                           changed=changed)
-
-
-def _nominal(ctx: StepContext, group: str, q_init: Any, start: tuple[Any, Any], end: Any,
-             via: Sequence[Sequence[float]], touching: list[tuple[str, str]],
-             rng: np.random.Generator) -> tuple[SegmentOut | None, list[str]]:
-    """The skill's nominal motion: straight lines of the tool (the initiation's: the tip
-    or a held object's frame) from ``start`` = (its pose, the tool) through the
-    termination's ``via`` positions (in the initiation frame, at its orientation) to
-    ``end``, IK seeded along the way, as one skill segment."""
-    w = ctx.world
-    init_tool, tool = start
-    poses = [compose(init_tool, (np.asarray(v, dtype=float), np.array([0.0, 0.0, 0.0, 1.0])))
-             for v in via] + [end]
-    q, pose0 = np.asarray(q_init, dtype=float), init_tool
-    rows: list[np.ndarray] = []
-    for pose1 in poses:
-        with allowing(w, touching):
-            seg, hit, q_end = cartesian(w, group, q, pose0, pose1, "skill", tool=tool,
-                                        rng=rng)
-        if seg is None or q_end is None:
-            return None, hit
-        rows += list(seg.positions[1:] if rows else seg.positions)
-        q, pose0 = np.asarray(q_end), pose1
-    if len(poses) == 1:
-        return seg, []
-    return segment(w, w.group_joints(group), np.array(rows), "skill"), []
 
 
 def _other_groups(ctx: StepContext, group: str, contacts: Any) -> list[str]:
@@ -387,7 +335,7 @@ def _apply_changes(ctx: StepContext, skill: Skill, binding: dict[str, str], grou
             obj = env.ref(ch.attach, binding)
             g = env.tip_group(ctx.manifest, ch.group, binding) if ch.group else group
             w.attach(obj, g, goal.grasp)
-            _hold_open(ctx, g)
+            hold_open(ctx, g)
             events.append(EventOut(after, "attach", obj, group=g))
         elif isinstance(ch, DetachChange):
             obj = env.ref(ch.detach, binding)
@@ -404,15 +352,6 @@ def _apply_changes(ctx: StepContext, skill: Skill, binding: dict[str, str], grou
     return events, tuple(changed)
 
 
-def _at_limit(w: World, joints: list[str], q: Any, margin: float = 0.02) -> bool:
-    """A configuration within ``margin`` (rad or m) of a joint limit: a black box that
-    starts there has no room to adapt (a grasp a few mm off, a jar a little elsewhere),
-    however well the nominal motion fits."""
-    lo, hi = w.joint_limits(joints)
-    q = np.asarray(q, dtype=float)
-    return bool(np.any(q - np.asarray(lo) < margin) or np.any(np.asarray(hi) - q < margin))
-
-
 def _off_limits(ctx: StepContext, goal: env.TipGoal, joints: list[str], q: Any,
                 key: tuple[Any, ...], named: frozenset[str], touching: list[tuple[str, str]],
                 tries: int = 3, pull: float = 0.3) -> Any:
@@ -424,26 +363,11 @@ def _off_limits(ctx: StepContext, goal: env.TipGoal, joints: list[str], q: Any,
     for k in range(tries):
         with allowing(w, touching):
             r = _ik(ctx, goal, (*key, "off-limits", k), seed_q=seed, ignore=named)
-        if r.ok and not _at_limit(w, joints, r.q):
+        if r.ok and not at_limit(w, joints, r.q):
             return r.q
         if r.ok:
             seed = np.clip(np.asarray(r.q, dtype=float), lo + pull, hi - pull)
     return q
-
-
-def _hold_open(ctx: StepContext, group: str) -> None:
-    """Fingers that hold something stand around it, not closed through it: the gripper
-    is not planned, and closed fingers inside a held jar fill the mouth a knife dips
-    into. Open is where they are set (the outermost they reach), unless open collides
-    with something other than what they hold; then they stay as they were."""
-    w = ctx.world
-    spec = ctx.manifest.robot.groups[group].gripper
-    if spec is None or not spec.joints:
-        return
-    joints = list(spec.joints)
-    before = w.get_positions(joints)
-    if not w.checker.is_valid(joints, list(spec.open)):
-        w.set_positions(joints, before)
 
 
 def _tail(ctx: StepContext, skill: Skill, group: str, joints: list[str], q_term: Any,

@@ -156,7 +156,7 @@ skills:
           group: ?hand
           relative_to: ?bread
           tool: {object: ?knife, frame: blade}
-          xyz: [0.0, -0.04, 0.01]
+          xyz: [0.04, -0.04, 0.01]         # the blade (9 cm behind its frame) over the bread
           rpy: [0.0, 0.0, 0.0]                 # the blade flat on the bread
           tol: {xyz: 0.01, rpy: 0.3}
       termination:

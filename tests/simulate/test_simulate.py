@@ -46,7 +46,7 @@ def test_bimanual_succeeds_and_the_bread_is_buttered(bimanual_bundle: Path) -> N
     assert report.success, report.summary()
     assert report.goal == {"buttered(b0)": True}
     spread = next(s for s in report.steps if s.skill == "Spread")
-    assert spread.data["coverage_b0"] >= 0.5
+    assert spread.data["coverage_b0"] >= 0.9
 
 
 def test_a_trajectory_tampered_into_a_wall_fails_that_step(

@@ -167,5 +167,5 @@ skills:
     implementation:
       class: trajectory_playback
       sim: tasp_cli.skills.trajectory_playback:follow
-      params: {path: [[0.0, -0.04, 0.01], [0.0, 0.0, 0.005], [0.0, 0.04, 0.01]],
+      params: {path: [[0.0, -0.04, 0.01], [0.0, 0.0, 0.0], [0.0, 0.04, 0.01]],
                frame: initiation}

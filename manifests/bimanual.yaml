@@ -127,7 +127,7 @@ skills:
           relative_to: ?jar
           frame: mouth
           tool: {object: ?knife, frame: blade}
-          rpy: [0.0, 1.5708, 0.0]
+          rpy: [0.0, 1.5708, -1.5708]          # blade down, the hand from the left arm's side
           tol: {xyz: 0.01, rpy: 0.15}
       termination:
         # the blade's x points into the jar: it dips 6 cm, turns 2 cm and lifts 10 cm

@@ -17,7 +17,7 @@ from tasp_cli.motion import envelope as env
 from tasp_cli.refine.arm import allowing, cartesian, segment
 from tasp_cli.refine.result import SegmentOut
 from tasp_cli.world.scene import World
-from tasp_cli.world.transforms import compose, invert, quat_to_rpy
+from tasp_cli.world.transforms import angle_between, compose, invert, pose_from, quat_to_rpy
 
 
 def target_json(goal: env.TipGoal, world: World | None = None) -> dict[str, Any]:
@@ -36,8 +36,12 @@ def target_json(goal: env.TipGoal, world: World | None = None) -> dict[str, Any]
         frame = goal.frame if goal.frame in world.frames(goal.relative_to) else None
         ref = (world.frame_pose(goal.relative_to, frame) if frame
                else world.object_pose(goal.relative_to))
-        pos, quat = compose(invert(ref), goal.pose)
-        xyz, rpy = tuple(pos.tolist()), tuple(quat_to_rpy(quat))
+        declared = compose(ref, pose_from(goal.xyz, goal.rpy))
+        if not (frame == goal.frame and float(np.linalg.norm(declared[0] - goal.pos)) < 1e-9
+                and angle_between(declared[1], goal.quat) < 1e-9):
+            # not already that form (a grasp, a placement): computed from the world
+            pos, quat = compose(invert(ref), goal.pose)
+            xyz, rpy = tuple(pos.tolist()), tuple(quat_to_rpy(quat))
     else:
         frame = goal.frame
     return {"kind": "tip", "group": goal.group, "relative_to": goal.relative_to,

@@ -205,7 +205,10 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
     if moves and at_limit(w, joints, q_init):
         q_init = _off_limits(ctx, goal, joints, q_init, key, named, touching)
     if moves and at_limit(w, joints, q_init):
-        return StepFailure("the initiation puts a joint at its limit (no room for the skill)")
+        # how a held tool is held decides that: the step that last moved this arm (the
+        # grasp) is where a back-jump can help
+        return StepFailure("the initiation puts a joint at its limit (no room for the skill)",
+                           detail={"groups": [group]} if goal.tool else {})
     segments: list[SegmentOut] = []
     q_pre = q_init
     if goal.approach is not None:

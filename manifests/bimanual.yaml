@@ -102,9 +102,10 @@ skills:
               tol: {xyz: 0.02, rpy: 0.2}}
       changes:
         - {model: ?jar, from: closed, to: open}
-        # the lid is set down on the table 30 cm beyond the jar, where no arm goes
-        # (released parts are not in the planning world: see docs/refinement.md)
-        - {release: lid, of: ?jar, to: {relative_to: ?jar, xyz: [0.3, 0.0, 0.015]}}
+        # the lid is set down at the far edge of the table, where no arm goes (released
+        # parts are not in the planning world: see docs/refinement.md; relative to the
+        # jar it would land wherever the holding hand has turned the jar)
+        - {release: lid, of: ?jar, to: {relative_to: world, xyz: [0.98, 0.0, 0.765]}}
     tail: {retreat: {direction: [0.0, 0.0, -1.0], distance: 0.08}}
     implementation:
       class: trajectory_playback

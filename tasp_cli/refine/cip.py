@@ -252,7 +252,8 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                             term_targets[0].via, touching, _rng(ctx, key, "skill"))
         if seg is None:
             return StepFailure("the skill's nominal motion cannot follow its envelope"
-                               + (f" (hits {', '.join(hit)})" if hit else ""), tuple(hit))
+                               + (f" (hits {', '.join(hit)})" if hit else ""), tuple(hit),
+                               detail={"groups": [group]} if goal.tool else {})
         segments.append(seg)
         q_term = seg.positions[-1]
         targets.append(target_json(tgoal))

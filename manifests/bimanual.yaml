@@ -102,7 +102,10 @@ skills:
               tol: {xyz: 0.02, rpy: 0.2}}
       changes:
         - {model: ?jar, from: closed, to: open}
-        - {release: lid, of: ?jar, to: {relative_to: ?jar, xyz: [0.0, 0.2, -0.08]}}
+        # the lid is set down at the far edge of the table, where no arm goes (released
+        # parts are not in the planning world: see docs/refinement.md; relative to the
+        # jar it would land wherever the holding hand has turned the jar)
+        - {release: lid, of: ?jar, to: {relative_to: world, xyz: [0.98, 0.0, 0.765]}}
     tail: {retreat: {direction: [0.0, 0.0, -1.0], distance: 0.08}}
     implementation:
       class: trajectory_playback
@@ -125,16 +128,18 @@ skills:
           relative_to: ?jar
           frame: mouth
           tool: {object: ?knife, frame: blade}
-          rpy: [0.0, 1.5708, 0.0]
+          rpy: [0.0, 1.5708, -1.5708]          # blade down, the hand from the left arm's side
           tol: {xyz: 0.01, rpy: 0.15}
       termination:
-        tip: {group: ?hand, relative_to: initiation, xyz: [-0.1, 0.0, 0.0],    # blade up
-              tol: {xyz: 0.02, rpy: 0.2}}
+        # the blade's x points into the jar: it dips 6 cm, turns 2 cm and lifts 10 cm
+        # clear of the mouth ('via': the planner checks the dip's room too)
+        tip: {group: ?hand, relative_to: initiation, xyz: [-0.1, 0.0, 0.0],
+              via: [[0.06, 0.0, 0.0], [0.04, 0.0, 0.02]], tol: {xyz: 0.02, rpy: 0.2}}
       sweep: [{relative_to: ?jar, box: [0.1, 0.1, 0.2], xyz: [0.0, 0.0, 0.15]}]
     implementation:
       class: trajectory_playback
       sim: tasp_cli.skills.trajectory_playback:follow
-      params: {path: [[0.0, 0.0, 0.0], [0.0, 0.0, 0.06], [0.02, 0.0, 0.04], [0.0, 0.0, -0.1]],
+      params: {path: [[0.0, 0.0, 0.0], [0.06, 0.0, 0.0], [0.04, 0.0, 0.02], [-0.1, 0.0, 0.0]],
                frame: initiation}
 
   Spread:
@@ -152,7 +157,7 @@ skills:
           group: ?hand
           relative_to: ?bread
           tool: {object: ?knife, frame: blade}
-          xyz: [0.0, -0.04, 0.01]
+          xyz: [0.04, -0.04, 0.01]         # the blade (9 cm behind its frame) over the bread
           rpy: [0.0, 0.0, 0.0]                 # the blade flat on the bread
           tol: {xyz: 0.01, rpy: 0.3}
       termination:
@@ -163,5 +168,5 @@ skills:
     implementation:
       class: trajectory_playback
       sim: tasp_cli.skills.trajectory_playback:follow
-      params: {path: [[0.0, -0.04, 0.01], [0.0, 0.0, 0.005], [0.0, 0.04, 0.01]],
+      params: {path: [[0.0, -0.04, 0.01], [0.0, 0.0, 0.0], [0.0, 0.04, 0.01]],
                frame: initiation}

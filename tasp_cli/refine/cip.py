@@ -24,6 +24,7 @@ from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Ski
 from tasp_cli.motion import envelope as env
 from tasp_cli.motion.planner import PlannerSettings
 from tasp_cli.refine.arm import allowing, cartesian, from_motion, plan_free
+from tasp_cli.refine.nominal import at_limit, hold_open, nominal, target_json
 from tasp_cli.refine.result import EventOut, SegmentOut, StepFailure, StepRefinement
 from tasp_cli.refine.seeding import sub_seed
 from tasp_cli.refine.settings import RefineSettings
@@ -59,14 +60,6 @@ class StepContext:
         return self.lp.manifest.model
 
 
-def _target_json(goal: env.TipGoal) -> dict[str, Any]:
-    return {"kind": "tip", "group": goal.group, "relative_to": goal.relative_to,
-            "frame": goal.frame, "tool": list(goal.tool) if goal.tool else None,
-            "xyz": list(goal.xyz), "rpy": list(goal.rpy), "tol_xyz": goal.tol_xyz,
-            "tol_rpy": goal.tol_rpy, "world_xyz": goal.pos.tolist(),
-            "world_quat": goal.quat.tolist()}
-
-
 def _aabb_of(goal: env.TipGoal, r: float = 0.3) -> tuple[tuple[float, ...], tuple[float, ...]]:
     return tuple((goal.pos - r).tolist()), tuple((goal.pos + r).tolist())
 
@@ -80,8 +73,8 @@ def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
         order = rng.permutation(len(goals))
         return [goals[i] for i in order]
     targets = env.tip_targets(skill.envelope.initiation.tip if skill.envelope else None)
-    if targets:
-        return [env.resolve_tip(w, m, t, binding) for t in targets[:1]]
+    if targets:   # one target: each sample is another IK solution for it (keyed apart)
+        return [env.resolve_tip(w, m, targets[0], binding)] * ctx.settings.samples_per_step
     detach = _change(skill, DetachChange)
     if detach is not None and detach.onto is not None:
         obj, surface = env.ref(detach.detach, binding), env.ref(detach.onto, binding)
@@ -255,6 +248,7 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
     named = frozenset(v for v in binding.values() if v in w.object_names())
     touching = _touching(ctx, skill, binding, group)
     q_start = w.get_positions(joints)
+    init_target = target_json(goal, w)   # before the head moves what the hands hold
     with allowing(w, touching):
         final = _ik(ctx, goal, key, ignore=named)
     if not final.ok:
@@ -264,6 +258,14 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                            tuple(hit), detail={"groups": _other_groups(ctx, group,
                                                                        final.contacts)})
     q_init = final.q
+    moves = bool(env.tip_targets(skill.envelope.termination.tip if skill.envelope else None))
+    if moves and at_limit(w, joints, q_init):
+        q_init = _off_limits(ctx, goal, joints, q_init, key, named, touching)
+    if moves and at_limit(w, joints, q_init):
+        # how a held tool is held decides that: the step that last moved this arm (the
+        # grasp) is where a back-jump can help
+        return StepFailure("the initiation puts a joint at its limit (no room for the skill)",
+                           detail={"groups": [group]} if goal.tool else {})
     segments: list[SegmentOut] = []
     q_pre = q_init
     if goal.approach is not None:
@@ -296,22 +298,22 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         q_init = q_end
     w.set_positions(joints, q_init)
     init_tool = _tool_pose(w, goal)
-    targets = [_target_json(goal)]
+    targets = [init_target]
     # the skill's nominal motion: initiation -> termination
     q_term = q_init
     term_targets = env.tip_targets(skill.envelope.termination.tip if skill.envelope else None)
     if term_targets:
         tgoal = env.resolve_tip(w, m, term_targets[0], binding,
                                 initiation={group: init_tool})
-        with allowing(w, touching):
-            seg, hit, q_end = cartesian(w, group, q_init, init_tool, tgoal.pose, "skill",
-                                        tool=goal.tool, rng=_rng(ctx, key, "skill"))
+        seg, hit = nominal(ctx, group, q_init, (init_tool, goal.tool), tgoal.pose,
+                            term_targets[0].via, touching, _rng(ctx, key, "skill"))
         if seg is None:
             return StepFailure("the skill's nominal motion cannot follow its envelope"
-                               + (f" (hits {', '.join(hit)})" if hit else ""), tuple(hit))
+                               + (f" (hits {', '.join(hit)})" if hit else ""), tuple(hit),
+                               detail={"groups": [group]} if goal.tool else {})
         segments.append(seg)
-        q_term = q_end
-        targets.append(_target_json(tgoal))
+        q_term = seg.positions[-1]
+        targets.append(target_json(tgoal))
     else:
         segments.append(SegmentOut("skill", tuple(joints), np.array([q_init]), np.zeros(1)))
     blocked = _sweep_blocked(ctx, skill, binding, init_tool)
@@ -394,6 +396,7 @@ def _apply_changes(ctx: StepContext, skill: Skill, binding: dict[str, str], grou
             obj = env.ref(ch.attach, binding)
             g = env.tip_group(ctx.manifest, ch.group, binding) if ch.group else group
             w.attach(obj, g, goal.grasp)
+            hold_open(ctx, g)
             events.append(EventOut(after, "attach", obj, group=g))
         elif isinstance(ch, DetachChange):
             obj = env.ref(ch.detach, binding)
@@ -408,6 +411,24 @@ def _apply_changes(ctx: StepContext, skill: Skill, binding: dict[str, str], grou
             obj = env.ref(ch.of, binding)
             events.append(EventOut(after, "release", obj, state=ch.release))
     return events, tuple(changed)
+
+
+def _off_limits(ctx: StepContext, goal: env.TipGoal, joints: list[str], q: Any,
+                key: tuple[Any, ...], named: frozenset[str], touching: list[tuple[str, str]],
+                tries: int = 3, pull: float = 0.3) -> Any:
+    """Another IK solution for the same target, seeded with the joints at a limit pulled
+    ``pull`` rad inside it (the solver clamps at limits, so solutions gather there)."""
+    w = ctx.world
+    lo, hi = (np.asarray(v) for v in w.joint_limits(joints))
+    seed = np.clip(np.asarray(q, dtype=float), lo + pull, hi - pull)
+    for k in range(tries):
+        with allowing(w, touching):
+            r = _ik(ctx, goal, (*key, "off-limits", k), seed_q=seed, ignore=named)
+        if r.ok and not at_limit(w, joints, r.q):
+            return r.q
+        if r.ok:
+            seed = np.clip(np.asarray(r.q, dtype=float), lo + pull, hi - pull)
+    return q
 
 
 def _tail(ctx: StepContext, skill: Skill, group: str, joints: list[str], q_term: Any,

@@ -91,7 +91,7 @@ def cartesian(world: World, group: str, q0: np.ndarray, pose0: Any, pose1: Any, 
               step: float = 0.01, tol_xyz: float = 0.003, tol_rpy: float = 0.03
               ) -> tuple[SegmentOut | None, list[str], np.ndarray | None]:
     """Follow the straight line (and slerp) from pose0 to pose1 with the tip or tool,
-    IK seeded from the previous waypoints (so the arm does not swing between solutions).
+    IK seeded from the previous waypoint (so the arm does not swing between solutions).
     Returns (segment, [], final q) or (None, objects hit or [], None)."""
     from tasp_cli.world.kinematics import ik
     from tasp_cli.world.transforms import slerp
@@ -103,16 +103,16 @@ def cartesian(world: World, group: str, q0: np.ndarray, pose0: Any, pose1: Any, 
     q = np.asarray(q0, dtype=float)
     path = [q]
     robot_side = {world.robot_name, *world.attached()}
-    lo, hi = world.joint_limits(joints)
     for k in range(1, n + 1):
         t = k / n
         pos = (1 - t) * np.asarray(pose0[0]) + t * np.asarray(pose1[0])
         quat = slerp(np.asarray(pose0[1]), np.asarray(pose1[1]), t)
-        # seeded one waypoint ahead along the joint motion so far: on a straight line the
-        # seed is usually within tolerance already, and IK only checks it
-        guess = np.clip(2 * q - path[-2], lo, hi) if len(path) > 1 else q
+        # Seeded from the previous waypoint. (Seeding one waypoint ahead, 2q - q_prev,
+        # saved IK iterations, but with it packed_blocks seed 2 failed: every round's
+        # Pick retreat then hit the table, likely because a seed already within the
+        # tolerance is accepted as it is. Reverted.)
         res = ik(world, group, pos, quat, tol_xyz, tol_rpy, rng, tool=tool, max_restarts=1,
-                 seed=guess)
+                 seed=q)
         if not res.ok:
             names = sorted({x for c in res.contacts for x in (c.body_a, c.body_b)} - robot_side)
             return None, names, None

@@ -150,6 +150,10 @@ def _touching(ctx: StepContext, skill: Skill, binding: dict[str, str], group: st
     pairs = [(o, link) for o in [*named, *supports] for link in hand]
     for held in w.attached():
         pairs += [(held, o) for o in named if o != held]
+    # the object being grasped leaves what it rests on: lifted by the retreat (once
+    # attached, inside the padded support for the first centimetre), it may touch it
+    pairs += [(o, s) for o in grasped if o not in w.attached()
+              for s in [*named, *supports] if s != o]
     return pairs
 
 

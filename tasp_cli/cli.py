@@ -9,6 +9,7 @@ Heavy libraries are imported inside the commands that need them.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import sys
@@ -428,7 +429,19 @@ def _run(argv: list[str] | None = None) -> int:
 
 
 def main() -> None:
-    sys.exit(_run())
+    """The console entry point: run, flush, and leave without the interpreter's teardown.
+
+    Why os._exit: tearing down numpy, PyBullet and OMPL's modules costs ~50 ms at every
+    exit of `tasp plan` (measured), a twentieth of a small problem's whole run, and
+    nothing is left to do by then: files are written and closed atomically, worlds and
+    temporary folders are closed by their context managers, and tasp registers no
+    atexit handlers. Library callers use `_run` (or the app) and keep a normal exit.
+    """
+    code = _run()
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(OSError, ValueError):  # a closed pipe: nothing to say
+            stream.flush()
+    os._exit(code)
 
 
 if __name__ == "__main__":

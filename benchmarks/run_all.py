@@ -206,6 +206,20 @@ def run_family(mod: ModuleType, sizes: tuple[int, ...], seeds: range,
             "members": members}
 
 
+def precompile() -> bool:
+    """Byte-compile tasp_cli, as `pip install` does for an installed package.
+
+    Why: an editable checkout gets its `.pyc` files on first import, unless
+    PYTHONDONTWRITEBYTECODE is set (it is on this sandbox's machines), and then every
+    run compiles ~70 modules from source again (~0.1 s) — a cost no installed tasp
+    pays. `compileall` writes the cache regardless of that variable; the runs only
+    read it. `--no-bytecode` skips this, to measure the uncached case.
+    """
+    import compileall
+
+    return bool(compileall.compile_dir(str(ROOT / "tasp_cli"), quiet=1))
+
+
 def startup_figures(reps: int) -> dict[str, Any]:
     """Median wall time of `tasp --version` and `tasp validate` on the Spot problem."""
     py = sys.executable
@@ -264,6 +278,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, help="write every figure as JSON to this file")
     ap.add_argument("--startup-reps", type=int, help="runs of each start-up probe "
                     "(default 7, quick 3)")
+    ap.add_argument("--no-bytecode", action="store_true",
+                    help="do not byte-compile tasp_cli first (see precompile())")
     ap.add_argument("--only", nargs="+", metavar="NAME",
                     help=f"problems and families to run: {', '.join([*PROBLEMS, *FAMILIES])}")
     args = ap.parse_args(argv)
@@ -276,8 +292,10 @@ def main(argv: list[str] | None = None) -> int:
     seeds = range(n_seeds)
     family_seeds = range(1 if args.quick else min(n_seeds, 3))
     timeout_s = RUN_TIMEOUT_S["quick" if args.quick else "full"]
+    bytecode = False if args.no_bytecode else precompile()
     t0 = time.perf_counter()
     report: dict[str, Any] = {"benchmark": "run_all", "quick": args.quick, "seeds": n_seeds,
+                              "bytecode": bytecode,
                               "machine": {"cpus": os.cpu_count(), "python": sys.version.split()[0]},
                               "problems": [], "families": []}
     with tempfile.TemporaryDirectory(prefix="tasp-bench-") as tmp_s:
@@ -297,7 +315,8 @@ def main(argv: list[str] | None = None) -> int:
     report["startup"] = startup_figures(max(1, reps))
     report["harness_wall_s"] = round(time.perf_counter() - t0, 1)
     print_table(report)
-    print(f"harness wall time {report['harness_wall_s']} s")
+    print(f"harness wall time {report['harness_wall_s']} s; tasp_cli byte-compiled first: "
+          f"{report['bytecode']}")
     if args.out:
         tmp_out = args.out.with_name(args.out.name + ".tmp")
         tmp_out.write_text(json.dumps(report, indent=1) + "\n")

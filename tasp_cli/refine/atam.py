@@ -76,6 +76,7 @@ class _Clock:
         self.t0 = time.perf_counter()
         self.limit = limit
         self.phases: dict[str, float] = {}
+        self._open = 0
 
     def check(self) -> None:
         if self.limit is not None and time.perf_counter() - self.t0 > self.limit:
@@ -88,6 +89,17 @@ class _Clock:
 
     def add(self, phase: str, dt: float) -> None:
         self.phases[phase] = self.phases.get(phase, 0.0) + dt
+
+    def enter(self) -> float:
+        """Start a phase; phases nest (blame re-refines steps), and only the outermost
+        one open is charged, so the phases add up to the time spent, not more."""
+        self._open += 1
+        return time.perf_counter()
+
+    def leave(self, phase: str, t0: float) -> None:
+        self._open -= 1
+        if self._open == 0:
+            self.add(phase, time.perf_counter() - t0)
 
 
 class Refiner:
@@ -122,7 +134,7 @@ class Refiner:
         skills = self.lp.manifest.model.skills
         step = plan[i]
         skill = skills[step.skill]
-        t0 = time.perf_counter()
+        t0 = self.clock.enter()
         try:
             if skill.navigate is not None:
                 names = list(skill.params)
@@ -132,7 +144,7 @@ class Refiner:
                                          nxt.args if nxt else None, key)
             return refine_manipulation(self.ctx, skill, step.args, key)
         finally:
-            self.clock.add("motion", time.perf_counter() - t0)
+            self.clock.leave("motion", t0)
 
     # ----------------------------------------------------------------- one plan
     def refine_plan(self, plan: Sequence[Any], round_: int
@@ -255,7 +267,7 @@ class Refiner:
 
         w = self.world
         root = w.snapshot()
-        t0 = time.perf_counter()
+        t0 = self.clock.enter()
         try:
             ok = self._replay(plan, i, round_)
             if not ok:
@@ -278,7 +290,7 @@ class Refiner:
             return skill_step, found, fixed
         finally:
             w.restore(root)
-            self.clock.add("blame", time.perf_counter() - t0)
+            self.clock.leave("blame", t0)
 
     def _free_goal(self, plan: Sequence[Any], i: int, key: tuple[Any, ...]) -> bool:
         from tasp_cli.refine.navstep import any_free_goal

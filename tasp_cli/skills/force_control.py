@@ -348,7 +348,10 @@ class _Wiper:
             for pt, s in zip(st.points, st.seeds, strict=True):
                 if why := self.wipe_at(pt, s):
                     return self._fail(why)
-            here = st.points[-1]
+            # where the tool is, not where the stroke meant to end: points the arm could
+            # not follow are skipped (missed), and a lift from a stale point asks IK for a
+            # pose far from the arm's (seen 28 cm away under perturbation)
+            here = self.plane(self.ctx.tool_pose(self.group, self.tool))
             if loop.covered >= self.goal:
                 break
         if why := self.finish(here):

@@ -88,6 +88,23 @@ class _Composer:
     def col(self, pos: int) -> int:
         return pos - self.starts[bisect_right(self.starts, pos) - 1]
 
+    def dash(self, pos: int) -> bool:
+        """A block sequence entry starts at `pos`: '-' followed by a blank."""
+        return self.text[pos] == "-" and (pos + 1 >= self.n or self.text[pos + 1] in " \n")
+
+    def sibling(self, end: int, col: int, entry_is_dash: bool, why: str) -> tuple[int, bool]:
+        """After a collection's entry ending at `end`: (where the next entry starts, True)
+        if one follows at `col`, else (where this collection ends, False)."""
+        nxt = self.next_content(end)
+        if nxt >= self.n:
+            return nxt, False
+        c = self.col(nxt)
+        if c > col:
+            raise Unsupported(why)
+        if c < col or self.dash(nxt) != entry_is_dash:
+            return end, False
+        return nxt, True
+
     def next_content(self, pos: int) -> int:
         """The position of the next character that is not blank, comment or newline."""
         text, n = self.text, self.n
@@ -129,21 +146,23 @@ class _Composer:
         """A block node starting at `pos` (its first character), deeper than `parent`."""
         if depth > _MAX_NEST:
             raise Unsupported("deep nesting")
-        text = self.text
-        c = text[pos]
-        if c == "-" and (pos + 1 >= self.n or text[pos + 1] in " \n"):
+        if self.dash(pos):
             return self.block_seq(pos, depth)
-        if c in "[{" or c in "'\"":
-            node, end = self.flow_or_quoted(pos, parent, depth)
-            return node, self.end_of_line(end)
+        if self.key_at(pos) is not None:
+            return self.block_map(pos, depth)
+        return self.inline_value(pos, parent, depth)
+
+    def key_at(self, pos: int) -> tuple[str, int] | None:
+        """(key, position of its ':') when a plain mapping key followed by ': ' starts at
+        `pos`."""
+        text, n = self.text, self.n
         key = _KEY.match(text, pos)
-        if key:
-            after = _SPACES.match(text, key.end()).end()  # type: ignore[union-attr]
-            if after < self.n and text[after] == ":" and (after + 1 >= self.n
-                                                         or text[after + 1] in " \n"):
-                return self.block_map(pos, depth)
-        node, end = self.plain(pos, False, parent)
-        return node, self.end_of_line(end)
+        if not key:
+            return None
+        colon = _SPACES.match(text, key.end()).end()  # type: ignore[union-attr]
+        if colon < n and text[colon] == ":" and (colon + 1 >= n or text[colon + 1] in " \n"):
+            return key.group(), colon
+        return None
 
     def block_seq(self, pos: int, depth: int) -> tuple[Any, int]:
         col = self.col(pos)
@@ -158,21 +177,13 @@ class _Composer:
                     raise Unsupported("empty sequence item")
                 item, end = self.block(nxt, col, depth + 1)
             else:
-                if text[item_pos] == "-" and (item_pos + 1 >= n or text[item_pos + 1] in " \n"):
+                if self.dash(item_pos):
                     raise Unsupported("nested compact sequence")
                 item, end = self.block(item_pos, col, depth + 1)
             items.append(item)
-            nxt = self.next_content(end)
-            if nxt >= n:
-                pos = nxt
+            pos, more = self.sibling(end, col, True, "sequence item continues")
+            if not more:
                 break
-            c = self.col(nxt)
-            if c > col:
-                raise Unsupported("sequence item continues")
-            if c < col or not (text[nxt] == "-" and (nxt + 1 >= n or text[nxt + 1] in " \n")):
-                pos = end
-                break
-            pos = nxt
         return self.Seq(self.seq_tag, items, start, None, flow_style=False), pos
 
     def block_map(self, pos: int, depth: int) -> tuple[Any, int]:
@@ -181,45 +192,34 @@ class _Composer:
         start = self.mark(pos)
         text, n = self.text, self.n
         while True:
-            key = _KEY.match(text, pos)
-            if not key:
-                raise Unsupported("mapping key")
-            colon = _SPACES.match(text, key.end()).end()  # type: ignore[union-attr]
-            if colon >= n or text[colon] != ":" or not (colon + 1 >= n
-                                                        or text[colon + 1] in " \n"):
+            found = self.key_at(pos)
+            if found is None:
                 raise Unsupported("mapping key without ': '")
-            key_node = self.scalar(key.group(), pos, None)
+            key, colon = found
+            key_node = self.scalar(key, pos, None)
             vpos = _SPACES.match(text, colon + 1).end()  # type: ignore[union-attr]
             if vpos >= n or text[vpos] in "\n#":
                 nxt = self.next_content(vpos)
                 if nxt >= n:
                     raise Unsupported("empty value")
                 c = self.col(nxt)
-                is_dash = text[nxt] == "-" and (nxt + 1 >= n or text[nxt + 1] in " \n")
-                if c > col or (c == col and is_dash):
+                if c > col or (c == col and self.dash(nxt)):
                     value, end = self.block(nxt, col, depth + 1)
                 else:
                     raise Unsupported("empty value")
             else:
-                if text[vpos] == "-" and (vpos + 1 >= n or text[vpos + 1] in " \n"):
+                if self.dash(vpos):
                     raise Unsupported("sequence after a key on its line")
                 value, end = self.inline_value(vpos, col, depth + 1)
             pairs.append((key_node, value))
-            nxt = self.next_content(end)
-            if nxt >= n:
-                pos = nxt
+            pos, more = self.sibling(end, col, False, "value continues on the next line")
+            if not more:
                 break
-            c = self.col(nxt)
-            if c > col:
-                raise Unsupported("value continues on the next line")
-            if c < col or (text[nxt] == "-" and (nxt + 1 >= n or text[nxt + 1] in " \n")):
-                pos = end
-                break
-            pos = nxt
         return self.Map(self.map_tag, pairs, start, None, flow_style=False), pos
 
     def inline_value(self, pos: int, col: int, depth: int) -> tuple[Any, int]:
-        """The value after `key: ` on the key's line: a scalar or a flow collection."""
+        """A value on one line (after `key: `, after `- `, or a whole document): a scalar
+        or a flow collection, deeper than `col`."""
         c = self.text[pos]
         if c in "[{'\"":
             node, end = self.flow_or_quoted(pos, col, depth)

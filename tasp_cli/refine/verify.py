@@ -121,25 +121,11 @@ def check_trajectories(b: Bundle, *, step: float = 0.01) -> list[str]:
 
 def _check_segment(w: Any, seg: Any, allowed: frozenset[str], step: float
                    ) -> tuple[int, list[str]] | None:
-    joints = list(seg.joint_names)
-    pts = [np.asarray(p.positions, dtype=float) for p in seg.points]
-    robot_side = {w.robot_name, *w.attached()}
-    for i in range(len(pts)):
-        seq = [pts[i]]
-        if i + 1 < len(pts):
-            n = max(1, int(np.ceil(np.max(np.abs(pts[i + 1] - pts[i])) / step)))
-            seq = [pts[i] + (pts[i + 1] - pts[i]) * t for t in np.arange(n) / n]
-        for q in seq:
-            w.set_positions(joints, q)
-            hits = [c for c in w.checker.contacts()
-                    if not ({c.body_a, c.body_b} & allowed and
-                            {c.body_a, c.body_b} <= robot_side | allowed)]
-            if hits:
-                others = sorted({n for c in hits for n in (c.body_a, c.body_b)} - robot_side)
-                return i, others or ["itself"]
-    if pts:
-        w.set_positions(joints, pts[-1])
-    return None
+    """A bundle segment re-checked densely in the fresh world (world/pathcheck.py)."""
+    from tasp_cli.world.pathcheck import check_path
+
+    pts = np.array([p.positions for p in seg.points], dtype=float)
+    return check_path(w, list(seg.joint_names), pts, allowed, step=step)
 
 
 def _apply(w: Any, ev: Any) -> None:

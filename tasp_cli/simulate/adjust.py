@@ -30,8 +30,8 @@ from tasp_cli.motion import envelope as env
 from tasp_cli.motion.bind import bind, navigate_base
 from tasp_cli.motion.planner import PlannerSettings, plan_motion
 from tasp_cli.motion.seeding import derive_seed
-from tasp_cli.simulate.mirror import check_path
 from tasp_cli.world.kinematics import ik, tool_pose
+from tasp_cli.world.pathcheck import check_path
 from tasp_cli.world.scene import World
 from tasp_cli.world.transforms import PoseT, angle_between, slerp
 

@@ -21,11 +21,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from tasp_cli.simulate.coverage import Coverage
-from tasp_cli.simulate.mirror import check_path, supports
+from tasp_cli.simulate.mirror import supports
 from tasp_cli.simulate.observation import Observation
 from tasp_cli.simulate.physics import DT, HZ, PhysicsWorld
 from tasp_cli.skills.protocol import Motion, Pose
 from tasp_cli.world.kinematics import ik
+from tasp_cli.world.pathcheck import check_path
 from tasp_cli.world.scene import World
 from tasp_cli.world.transforms import as_pose, compose, pose_from
 

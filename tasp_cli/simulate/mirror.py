@@ -18,7 +18,6 @@ models are exactly what the plan was checked against.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -26,9 +25,6 @@ from tasp_cli.manifest.load import LoadedManifest, LoadedProblem
 from tasp_cli.simulate.observation import Observation
 from tasp_cli.world.scene import World
 from tasp_cli.world.transforms import PoseT
-
-#: Joint-space resolution of the checks (max-norm, rad or m), as tasp inspect uses.
-CHECK_STEP = 0.01
 
 
 def unpadded(lp: LoadedProblem) -> LoadedProblem:
@@ -64,46 +60,6 @@ def sync(world: World, obs: Observation) -> None:
     for obj, (group, local) in obs.held.items():
         if obj in names and obj not in world.attached():
             world.attach(obj, group, local)
-
-
-Hit = tuple[int, list[str]]
-
-
-def check_path(world: World, joints: Sequence[str], path: np.ndarray,
-               allowed: frozenset[str], ignore: frozenset[str] = frozenset(),
-               extra: Callable[[np.ndarray], list[str]] | None = None,
-               step: float = CHECK_STEP, grazable: frozenset[str] = frozenset()
-               ) -> Hit | None:
-    """Walk a joint path densely; the first waypoint index whose following piece
-    collides and the names hit, or None. Contacts between the robot side (robot, held
-    objects) and ``allowed`` objects are fine; ``ignore`` objects are not checked here
-    (``extra`` checks them, given each configuration). A held object may also graze
-    the ``grazable`` objects (what the step's objects are mounted on: the wall behind
-    the board, the table under the bread); the robot itself may not."""
-    robot_side = {world.robot_name, *world.attached()}
-    held = set(world.attached())
-    pts = np.asarray(path, dtype=float)
-    for i in range(len(pts)):
-        seq = [pts[i]]
-        if i + 1 < len(pts):
-            n = max(1, int(np.ceil(np.max(np.abs(pts[i + 1] - pts[i])) / step)))
-            seq = [pts[i] + (pts[i + 1] - pts[i]) * t for t in np.arange(n) / n]
-        for q in seq:
-            world.set_positions(list(joints), q)
-            hits = [c for c in world.checker.contacts(ignore)
-                    if not ({c.body_a, c.body_b} & allowed
-                            and {c.body_a, c.body_b} <= robot_side | allowed)
-                    and not (c.body_a in held and c.body_b in grazable)]
-            names = sorted({n for c in hits for n in (c.body_a, c.body_b)} - robot_side)
-            if hits and not names:
-                names = ["itself"]
-            if extra is not None:
-                names += [n for n in extra(q) if n not in names]
-            if names:
-                return i, names
-    if len(pts):
-        world.set_positions(list(joints), pts[-1])
-    return None
 
 
 def supports(world: World, names: frozenset[str], gap: float = 0.005) -> frozenset[str]:

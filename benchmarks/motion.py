@@ -80,7 +80,7 @@ def _spot_arm_erase(world: Any, seed: int) -> Any:
 
     m = world.problem.manifest.model
     goal = env.resolve_tip(world, m, m.skills["Erase"].envelope.initiation.tip,
-                           {"?board": "b1", "?eraser": "e1", "?at": "p_b1"})
+                           {"$board": "b1", "$eraser": "e1", "$at": "p_b1"})
     with world.checker.allowed([("e1", "b1")]):
         goals, _ = ik_goals(world, "arm", goal.pos, goal.quat, seed=seed,
                             tol_xyz=goal.tol_xyz, tol_rpy=goal.tol_rpy, tool=goal.tool)
@@ -99,7 +99,7 @@ def _bimanual_knife(world: Any, seed: int) -> Any:
     with world.checker.allowed(allowed):
         goals = []
         for tg in env.grasp_goals(world, m, m.skills["Grasp"].grasps,
-                                  {"?obj": "k0", "?hand": "left"}):
+                                  {"$obj": "k0", "$hand": "left"}):
             sols, _ = ik_goals(world, "left", *tg.pose, seed=seed, tol_xyz=tg.tol_xyz,
                                tol_rpy=tg.tol_rpy, count=1, tries=2)
             goals += sols
@@ -135,7 +135,7 @@ def _jar_in_right_hand(w: Any) -> None:
     from tasp_cli.world.kinematics import ik
 
     m = w.problem.manifest.model
-    for jt in env.grasp_goals(w, m, m.skills["Grasp"].grasps, {"?obj": "j0", "?hand": "right"}):
+    for jt in env.grasp_goals(w, m, m.skills["Grasp"].grasps, {"$obj": "j0", "$hand": "right"}):
         with w.checker.grasping("j0", "right"):
             r = ik(w, "right", *jt.pose, 0.005, 0.05, np.random.default_rng(0))
         if r.ok:

@@ -59,13 +59,13 @@ skills:
     description: Grasp an object from the table with a free hand, motion planned.
     params: {obj: object, hand: hand}
     pre:
-      - free(?hand)
+      - free($hand)
     effects:
-      - in_hand(?obj, ?hand)
-      - not free(?hand)
+      - in_hand($obj, $hand)
+      - not free($hand)
     grasps:
-      object: ?obj
-      group: ?hand
+      object: $obj
+      group: $hand
       frame: grasp                  # each object's grasp frame: where and from where it is held
       poses:
         - {xyz: [0.0, 0.0, 0.0], rpy: [3.1416, 0.0, 0.0]}     # tip +z along the frame's -z
@@ -73,7 +73,7 @@ skills:
       approach: {direction: [0.0, 0.0, 1.0], distance: 0.1}
       tol: {xyz: 0.005, rpy: 0.05}
     envelope:
-      changes: [{attach: ?obj, group: ?hand}]
+      changes: [{attach: $obj, group: $hand}]
     tail: {retreat: {direction: [0.0, 0.0, -1.0], distance: 0.1}}
     implementation:
       class: motion_planned
@@ -84,28 +84,28 @@ skills:
       (trajectory playback under impedance control).
     params: {jar: jar, holder: hand, opener: hand}
     pre:
-      - in_hand(?jar, ?holder)
-      - free(?opener)
-      - lid_on(?jar)
+      - in_hand($jar, $holder)
+      - free($opener)
+      - lid_on($jar)
     effects:
-      - not lid_on(?jar)
+      - not lid_on($jar)
     envelope:
       initiation:
         tip:
-          group: ?opener
-          relative_to: ?jar
+          group: $opener
+          relative_to: $jar
           frame: lid
           rpy: [3.1416, 0.0, 0.0]
           tol: {xyz: 0.01, rpy: 0.1}
       termination:
-        tip: {group: ?opener, relative_to: initiation, xyz: [0.0, 0.0, -0.08],
+        tip: {group: $opener, relative_to: initiation, xyz: [0.0, 0.0, -0.08],
               tol: {xyz: 0.02, rpy: 0.2}}
       changes:
-        - {model: ?jar, from: closed, to: open}
+        - {model: $jar, from: closed, to: open}
         # the lid is set down at the far edge of the table, where no arm goes (released
         # parts are not in the planning world: see docs/refinement.md; relative to the
         # jar it would land wherever the holding hand has turned the jar)
-        - {release: lid, of: ?jar, to: {relative_to: world, xyz: [0.98, 0.0, 0.765]}}
+        - {release: lid, of: $jar, to: {relative_to: world, xyz: [0.98, 0.0, 0.765]}}
     tail: {retreat: {direction: [0.0, 0.0, -1.0], distance: 0.08}}
     implementation:
       class: trajectory_playback
@@ -117,25 +117,25 @@ skills:
     description: Scoop peanut butter from the open jar with the knife.
     params: {knife: knife, jar: jar, hand: hand}
     pre:
-      - in_hand(?knife, ?hand)
-      - not lid_on(?jar)
+      - in_hand($knife, $hand)
+      - not lid_on($jar)
     effects:
-      - has_butter(?knife)
+      - has_butter($knife)
     envelope:
       initiation:
         tip:
-          group: ?hand
-          relative_to: ?jar
+          group: $hand
+          relative_to: $jar
           frame: mouth
-          tool: {object: ?knife, frame: blade}
+          tool: {object: $knife, frame: blade}
           rpy: [0.0, 1.5708, -1.5708]          # blade down, the hand from the left arm's side
           tol: {xyz: 0.01, rpy: 0.15}
       termination:
         # the blade's x points into the jar: it dips 6 cm, turns 2 cm and lifts 10 cm
         # clear of the mouth ('via': the planner checks the dip's room too)
-        tip: {group: ?hand, relative_to: initiation, xyz: [-0.1, 0.0, 0.0],
+        tip: {group: $hand, relative_to: initiation, xyz: [-0.1, 0.0, 0.0],
               via: [[0.06, 0.0, 0.0], [0.04, 0.0, 0.02]], tol: {xyz: 0.02, rpy: 0.2}}
-      sweep: [{relative_to: ?jar, box: [0.1, 0.1, 0.2], xyz: [0.0, 0.0, 0.15]}]
+      sweep: [{relative_to: $jar, box: [0.1, 0.1, 0.2], xyz: [0.0, 0.0, 0.15]}]
     implementation:
       class: trajectory_playback
       sim: tasp_cli.skills.trajectory_playback:follow
@@ -146,24 +146,24 @@ skills:
     description: Spread the butter on the bread with the knife.
     params: {knife: knife, bread: food, hand: hand}
     pre:
-      - in_hand(?knife, ?hand)
-      - has_butter(?knife)
+      - in_hand($knife, $hand)
+      - has_butter($knife)
     effects:
-      - buttered(?bread)
-      - not has_butter(?knife)
+      - buttered($bread)
+      - not has_butter($knife)
     envelope:
       initiation:
         tip:
-          group: ?hand
-          relative_to: ?bread
-          tool: {object: ?knife, frame: blade}
+          group: $hand
+          relative_to: $bread
+          tool: {object: $knife, frame: blade}
           xyz: [0.04, -0.04, 0.01]         # the blade (9 cm behind its frame) over the bread
           rpy: [0.0, 0.0, 0.0]                 # the blade flat on the bread
           tol: {xyz: 0.01, rpy: 0.3}
       termination:
-        tip: {group: ?hand, relative_to: initiation, xyz: [0.0, 0.08, 0.0],
+        tip: {group: $hand, relative_to: initiation, xyz: [0.0, 0.08, 0.0],
               tol: {xyz: 0.02, rpy: 0.2}}
-      sweep: [{relative_to: ?bread, box: [0.12, 0.12, 0.05], xyz: [0.0, 0.0, 0.03]}]
+      sweep: [{relative_to: $bread, box: [0.12, 0.12, 0.05], xyz: [0.0, 0.0, 0.03]}]
     tail: {retreat: {direction: [0.0, 0.0, -1.0], distance: 0.05}}
     implementation:
       class: trajectory_playback

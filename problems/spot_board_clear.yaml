@@ -115,7 +115,7 @@ init:
   - near(p_d1_b, d1)
   - near(p_f1, f1)
   - near(p_b1, b1)
-derive: [on]
+derive: ['on']
 
 goal:
   - not dirty(b1)

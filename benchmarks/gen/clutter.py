@@ -62,10 +62,10 @@ types:
 predicates:
   hand_empty: []
   holding: [movable]
-  on:
+  'on':
     args: [movable, support]
     kind: derived
-    relation: on
+    relation: 'on'
     description: the object rests on the support (derived from the poses)
 
 skills:
@@ -74,20 +74,20 @@ skills:
     params: {{obj: movable, src: support}}
     pre:
       - hand_empty()
-      - on(?obj, ?src)
+      - on($obj, $src)
     effects:
-      - holding(?obj)
+      - holding($obj)
       - not hand_empty()
-      - not on(?obj, ?src)
+      - not on($obj, $src)
     grasps:
-      object: ?obj
+      object: $obj
       poses:
         - {{xyz: [0.0, 0.0, 0.05], rpy: [0.0, 1.5708, 1.5708]}}    # top, 1 cm below it
         - {{xyz: [0.0, 0.0, 0.01], rpy: [-1.5708, 0.0, 0.0]}}      # front, jaws level
       approach: {{direction: [1.0, 0.0, 0.0], distance: 0.2}}
       tol: {{xyz: 0.005, rpy: 0.05}}
     envelope:
-      changes: [{{attach: ?obj, group: arm}}]
+      changes: [{{attach: $obj, group: arm}}]
     tail: {{retreat: {{direction: [-1.0, 0.0, 0.0], distance: 0.15}}, then: stow}}
     implementation:
       class: motion_planned
@@ -96,13 +96,13 @@ skills:
   Place:
     description: Put the held block down at a placement sampled on a table.
     params: {{obj: movable, dst: table}}
-    pre: [holding(?obj)]
+    pre: [holding($obj)]
     effects:
-      - not holding(?obj)
+      - not holding($obj)
       - hand_empty()
-      - on(?obj, ?dst)
+      - on($obj, $dst)
     envelope:
-      changes: [{{detach: ?obj, onto: ?dst}}]
+      changes: [{{detach: $obj, onto: $dst}}]
     head: {{approach: {{direction: [1.0, 0.0, 0.0], distance: 0.08}}}}
     tail: {{retreat: {{direction: [-1.0, 0.0, 0.0], distance: 0.15}}, then: stow}}
     implementation:
@@ -176,7 +176,7 @@ def text(k: int) -> str:
         "",
         "init:",
         "  - hand_empty()",
-        "derive: [on]",
+        "derive: ['on']",
         "",
         "goal:",
         "  - holding(t)",

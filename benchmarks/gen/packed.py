@@ -110,7 +110,7 @@ def render(size: int) -> str:
         "init:",
         "  - robot_at(p_start)",
         "  - hand_empty()",
-        "derive: [on, near]",
+        "derive: ['on', near]",
         "",
         "goal:",
         *[f"  - on({n}, plate)" for n in names],

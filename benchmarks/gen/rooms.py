@@ -175,7 +175,7 @@ def text(n: int) -> str:
     out += [
         "  - near(p_f1, f1)",
         "  - near(p_b1, b1)",
-        "derive: [on]",
+        "derive: ['on']",
         "",
         "goal:",
         "  - not dirty(b1)",

@@ -36,10 +36,10 @@ predicates:
     description: the place reaches the object (its near list)
   hand_empty: []
   holding: [block]
-  on:
+  'on':
     args: [block, support]
     kind: derived
-    relation: on
+    relation: 'on'
     description: the block rests on the support (derived from the poses)
 
 skills:
@@ -49,7 +49,7 @@ skills:
     # walk with an empty hand: a block carried round the table would crowd the half of
     # the plate the other place reaches (each place reaches only its half)
     pre: [hand_empty()]
-    navigate: {to: ?to, at: robot_at}
+    navigate: {to: $to, at: robot_at}
     implementation:
       class: motion_planned
       sim: tasp_cli.skills.motion_planned:navigate
@@ -59,15 +59,15 @@ skills:
     params: {obj: block, src: support, at: location}
     pre:
       - hand_empty()
-      - robot_at(?at)
-      - near(?at, ?obj)
-      - on(?obj, ?src)
+      - robot_at($at)
+      - near($at, $obj)
+      - on($obj, $src)
     effects:
-      - holding(?obj)
+      - holding($obj)
       - not hand_empty()
-      - not on(?obj, ?src)
+      - not on($obj, $src)
     grasps:
-      object: ?obj
+      object: $obj
       poses:
         # from the top: tip +x down, 2 cm below the top face (the block frame is at its
         # bottom); the jaws reach 2 cm past the tip and the hand stays
@@ -77,7 +77,7 @@ skills:
       approach: {direction: [1.0, 0.0, 0.0], distance: 0.05}
       tol: {xyz: 0.005, rpy: 0.05}
     envelope:
-      changes: [{attach: ?obj, group: arm}]
+      changes: [{attach: $obj, group: arm}]
     tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.05}, then: stow}
     implementation:
       class: motion_planned
@@ -87,15 +87,15 @@ skills:
     description: Put the held block down at a placement sampled on a support.
     params: {obj: block, dst: support, at: location}
     pre:
-      - holding(?obj)
-      - robot_at(?at)
-      - near(?at, ?dst)
+      - holding($obj)
+      - robot_at($at)
+      - near($at, $dst)
     effects:
-      - not holding(?obj)
+      - not holding($obj)
       - hand_empty()
-      - on(?obj, ?dst)
+      - on($obj, $dst)
     envelope:
-      changes: [{detach: ?obj, onto: ?dst}]
+      changes: [{detach: $obj, onto: $dst}]
     head: {approach: {direction: [1.0, 0.0, 0.0], distance: 0.05}}
     tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.05}, then: stow}
     implementation:

@@ -32,10 +32,10 @@ types:
 predicates:
   hand_empty: []
   holding: [food]
-  on:
+  'on':
     args: [food, region]
     kind: derived
-    relation: on
+    relation: 'on'
     description: the food rests on the region (derived from the poses)
   cleaned:
     args: [food]
@@ -54,13 +54,13 @@ skills:
     params: {obj: food, src: region}
     pre:
       - hand_empty()
-      - on(?obj, ?src)
+      - on($obj, $src)
     effects:
-      - holding(?obj)
+      - holding($obj)
       - not hand_empty()
-      - not on(?obj, ?src)
+      - not on($obj, $src)
     grasps:
-      object: ?obj
+      object: $obj
       poses:
         # from the top: tip +z down, the fingers closing across the object's x (6 cm),
         # the tip 3 cm below the top face
@@ -69,7 +69,7 @@ skills:
       approach: {direction: [0.0, 0.0, 1.0], distance: 0.1}
       tol: {xyz: 0.005, rpy: 0.05}
     envelope:
-      changes: [{attach: ?obj, group: arm}]
+      changes: [{attach: $obj, group: arm}]
     tail: {retreat: {direction: [0.0, 0.0, -1.0], distance: 0.1}}
     implementation:
       class: motion_planned
@@ -79,13 +79,13 @@ skills:
     description: Put the held food down at a placement sampled on a region.
     params: {obj: food, dst: region}
     pre:
-      - holding(?obj)
+      - holding($obj)
     effects:
-      - not holding(?obj)
+      - not holding($obj)
       - hand_empty()
-      - on(?obj, ?dst)
+      - on($obj, $dst)
     envelope:
-      changes: [{detach: ?obj, onto: ?dst}]
+      changes: [{detach: $obj, onto: $dst}]
     head: {approach: {direction: [0.0, 0.0, 1.0], distance: 0.1}}
     tail: {retreat: {direction: [0.0, 0.0, -1.0], distance: 0.1}}
     implementation:
@@ -97,9 +97,9 @@ skills:
       does not move).
     params: {obj: food, sink: basin}
     pre:
-      - on(?obj, ?sink)
+      - on($obj, $sink)
     effects:
-      - cleaned(?obj)
+      - cleaned($obj)
     implementation:
       class: builtin
       sim: tasp_cli.skills.builtin:treat
@@ -110,10 +110,10 @@ skills:
       the arm does not move).
     params: {obj: food, stove: hob}
     pre:
-      - on(?obj, ?stove)
-      - cleaned(?obj)
+      - on($obj, $stove)
+      - cleaned($obj)
     effects:
-      - cooked(?obj)
+      - cooked($obj)
     implementation:
       class: builtin
       sim: tasp_cli.skills.builtin:treat

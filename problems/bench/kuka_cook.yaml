@@ -43,7 +43,7 @@ allowed_contacts:
 
 init:
   - hand_empty()
-derive: [on]
+derive: ['on']
 
 goal:
   - cooked(celery)

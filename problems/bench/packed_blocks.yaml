@@ -75,7 +75,7 @@ allowed_contacts:
 init:
   - robot_at(p_start)
   - hand_empty()
-derive: [on, near]
+derive: ['on', near]
 
 goal:
   - on(b1, plate)

@@ -12,6 +12,7 @@ import math
 from typing import Any
 
 from tasp_cli.errors import Diagnostic
+from tasp_cli.manifest.common import is_param, param_name, param_ref
 from tasp_cli.manifest.files import is_file
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.load import LoadedManifest
@@ -206,11 +207,11 @@ def _check_lits(r: Reporter, m: Manifest, types: dict[str, str | None], path: tu
             continue
         for k, (arg, want) in enumerate(zip(lit.args, spec.args, strict=True)):
             off = literal_offset(r.doc, lp, lit, k)
-            if not arg.startswith("?"):
+            if not is_param(arg):
                 r.error(lp, "constant-in-skill", f"'{arg}' is not a parameter: skill literals "
-                        "use ?params (object names belong in problems)", offset=off)
+                        "use $params (object names belong in problems)", offset=off)
                 continue
-            name = arg[1:]
+            name = param_name(arg)
             if name not in params:
                 r.error(lp, "undeclared-param", undeclared(arg, params), offset=off)
                 continue
@@ -230,14 +231,14 @@ def arity_message(lit: Lit, args: list[str]) -> str:
 
 def undeclared(ref: str, params: dict[str, str]) -> str:
     return (f"parameter '{ref}' is used but not declared in 'params'"
-            f"{did_you_mean(ref, ['?' + p for p in params])}")
+            f"{did_you_mean(ref, [param_ref(p) for p in params])}")
 
 
 def _ref(r: Reporter, path: tuple[Any, ...], ref: str | None, params: dict[str, str],
          *, allow: tuple[str, ...] = ("world",)) -> None:
-    if ref is None or ref in allow or not ref.startswith("?"):
+    if ref is None or ref in allow or not is_param(ref):
         return  # object names are checked against the problem
-    if ref[1:] not in params:
+    if param_name(ref) not in params:
         r.error(path, "undeclared-param", undeclared(ref, params))
 
 
@@ -245,7 +246,7 @@ def _group(r: Reporter, m: Manifest, path: tuple[Any, ...], ref: str | None,
            params: dict[str, str]) -> None:
     if ref is None:
         return
-    if ref.startswith("?"):
+    if is_param(ref):
         _ref(r, path, ref, params)
         return
     if ref not in m.robot.groups:
@@ -263,8 +264,8 @@ def _check_skill(r: Reporter, m: Manifest, types: dict[str, str | None],
     if skill.navigate:
         nav = skill.navigate
         _ref(r, (*sp, "navigate", "to"), nav.to, params)
-        if not nav.to.startswith("?"):
-            r.error((*sp, "navigate", "to"), "bad-value", "'to' must be a parameter (?place)")
+        if not is_param(nav.to):
+            r.error((*sp, "navigate", "to"), "bad-value", "'to' must be a parameter ($place)")
         spec = m.predicate(nav.at)
         if spec is None:
             r.unknown((*sp, "navigate", "at"), "predicate", nav.at, m.predicates)
@@ -363,7 +364,7 @@ def _check_tips(r: Reporter, m: Manifest, path: tuple[Any, ...],
                     "given 'relative_to: initiation'")
         if tip.frame and tip.relative_to in ("world", "initiation"):
             r.error((*tp, "frame"), "bad-value", f"'frame: {tip.frame}' needs 'relative_to' an "
-                    f"object or ?param: '{tip.relative_to}' has no named frames")
+                    f"object or $param: '{tip.relative_to}' has no named frames")
         _group(r, m, (*tp, "group"), tip.group, params)
         if tip.group is None and len(tipped) != 1:
             r.error(tp, "ambiguous-group", "this robot has "

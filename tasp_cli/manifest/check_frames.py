@@ -1,6 +1,6 @@
 """What skills need of the problem's objects: named frames, releasable parts, static models.
 
-A manifest says ``relative_to: ?door, frame: handle``; only the problem says which
+A manifest says ``relative_to: $door, frame: handle``; only the problem says which
 doors exist. Every object a parameter may be bound to (an object whose type is the
 parameter's type or a subtype) must offer what the skill uses, or the planner
 would ground the skill on it and fail far from the cause. Errors point at the
@@ -8,7 +8,7 @@ object and name the skill.
 
 Frame resolution follows the world: a static model's ``frames`` override the
 object's own while that model is current. A tip frame on an object the same skill
-switches (``changes: [{model: ?door, from: closed, to: open}]``) must exist in the
+switches (``changes: [{model: $door, from: closed, to: open}]``) must exist in the
 ``from`` model, where the skill starts; otherwise in the object's frames or in at
 least one model. A pose ``frame`` (an eraser in a drawer) must resolve in every
 static model, since the object moves with it when the model changes.
@@ -19,6 +19,7 @@ from __future__ import annotations
 from typing import Any
 
 from tasp_cli.manifest.check import known_types
+from tasp_cli.manifest.common import is_param, param_name
 from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.manifest.messages import did_you_mean
 from tasp_cli.manifest.model import ModelChange, ReleaseChange, Skill, TipTarget
@@ -83,11 +84,11 @@ def check_pose_frames(r: Reporter, lp: LoadedProblem) -> None:
 
 
 def _bound(lp: LoadedProblem, skill: Skill, ref: str) -> list[tuple[str, WorldObject]]:
-    """The world objects ``ref`` (a ?param or an object name) may stand for."""
+    """The world objects ``ref`` (a $param or an object name) may stand for."""
     objects = lp.model.objects
-    if not ref.startswith("?"):
+    if not is_param(ref):
         return [(ref, objects[ref])] if ref in objects else []
-    ptype = skill.params.get(ref[1:])
+    ptype = skill.params.get(param_name(ref))
     types = known_types(lp.manifest.model)
     if ptype is None or ptype not in types:
         return []

@@ -16,7 +16,7 @@ from tasp_cli.errors import Diagnostic
 from tasp_cli.manifest.check import arity_message, known_types, robot_urdf
 from tasp_cli.manifest.check_frames import check_pose_frames, check_skill_needs
 from tasp_cli.manifest.check_world import check_geometry
-from tasp_cli.manifest.common import MeshShape
+from tasp_cli.manifest.common import MeshShape, is_param, param_name
 from tasp_cli.manifest.files import is_file
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.load import LoadedProblem
@@ -41,8 +41,8 @@ def task_objects(lp: LoadedProblem) -> dict[str, str]:
 def place_type_of(lp: LoadedProblem) -> str | None:
     """Places take the type of the navigation skill's destination parameter."""
     for skill in lp.manifest.model.skills.values():
-        if skill.navigate and skill.navigate.to.startswith("?"):
-            return skill.params.get(skill.navigate.to[1:])
+        if skill.navigate and is_param(skill.navigate.to):
+            return skill.params.get(param_name(skill.navigate.to))
     return None
 
 
@@ -319,7 +319,7 @@ def _facts(r: Reporter, lp: LoadedProblem, types: dict[str, str | None], objs: d
                     "is false (closed world)")
         for k, (arg, want) in enumerate(zip(lit.args, spec.args, strict=True)):
             off = literal_offset(r.doc, path, lit, k)
-            if arg.startswith("?"):
+            if is_param(arg):
                 r.error(path, "variable-in-problem", f"'{arg}' is a parameter; problems name "
                         "objects", offset=off)
                 continue
@@ -336,7 +336,7 @@ def _facts(r: Reporter, lp: LoadedProblem, types: dict[str, str | None], objs: d
 
 
 def _manifest_refs(r: Reporter, lp: LoadedProblem) -> None:
-    """Object names (not ?params) used in the manifest's envelopes must exist here."""
+    """Object names (not $params) used in the manifest's envelopes must exist here."""
     objects = lp.model.objects
     reported: set[str] = set()
     for sname, skill in lp.manifest.model.skills.items():
@@ -359,7 +359,7 @@ def _manifest_refs(r: Reporter, lp: LoadedProblem) -> None:
 
         collect(env.model_dump())
         for ref in refs:
-            if ref.startswith("?") or ref in ("world", "initiation") or ref in objects:
+            if is_param(ref) or ref in ("world", "initiation") or ref in objects:
                 continue
             if ref in reported:
                 continue

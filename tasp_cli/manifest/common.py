@@ -45,8 +45,14 @@ def rule(message: str, at: str | None = None) -> PydanticCustomError:
 IDENT_PATTERN = r"^[a-z][a-z0-9_-]*$"
 #: Skill names may be CamelCase in YAML; their lowercase form lives in the PDDL namespace.
 SKILL_NAME_PATTERN = r"^[A-Za-z][A-Za-z0-9_-]*$"
-#: A reference to a skill parameter (?name) or to a named object/frame.
-REF_PATTERN = r"^\??[a-z][a-z0-9_-]*$"
+#: The sigil of a skill-parameter reference in the manifest language: ``$name``.
+#: Why '$' and not PDDL's '?': a plain scalar may not start with '?' in a YAML flow
+#: mapping (``{to: ?to}`` is a complex-key indicator to every stock parser), while
+#: ``$name`` is plain YAML 1.2 in block and flow style alike. The PDDL printer turns
+#: ``$name`` into ``?name``; nothing else in tasp sees PDDL's notation.
+PARAM_SIGIL = "$"
+#: A reference to a skill parameter ($name) or to a named object/frame.
+REF_PATTERN = r"^\$?[a-z][a-z0-9_-]*$"
 #: module.path:callable
 ENTRY_POINT_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*:[A-Za-z_][A-Za-z0-9_.]*$"
 
@@ -56,6 +62,30 @@ Ref = Annotated[str, StringConstraints(pattern=REF_PATTERN, max_length=65)]
 EntryPoint = Annotated[str, StringConstraints(pattern=ENTRY_POINT_PATTERN, max_length=200)]
 #: A path relative to the file that names it; existence is checked by check.py.
 RelPath = Annotated[str, StringConstraints(min_length=1, max_length=1024)]
+
+
+
+def is_param(ref: str) -> bool:
+    """Whether ``ref`` names a skill parameter (``$name``) rather than an object."""
+    return ref.startswith(PARAM_SIGIL)
+
+
+def param_name(ref: str) -> str:
+    """``$name`` -> ``name``."""
+    return ref[len(PARAM_SIGIL):]
+
+
+def param_ref(name: str) -> str:
+    """``name`` -> ``$name``."""
+    return PARAM_SIGIL + name
+
+
+def old_param_message(ref: str) -> str:
+    """The fix for a parameter written in PDDL's ``?name`` notation."""
+    fixed = PARAM_SIGIL + ref[1:]
+    return (f"write '{fixed}' instead of '{ref}': tasp parameters are $name (PDDL's ?name "
+            "is not plain YAML inside a flow mapping)")
+
 
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]

@@ -241,7 +241,7 @@ def _locate(err: dict[str, Any], w: Walk, doc: Document,
 def _flow_splits(doc: Document) -> dict[tuple[Any, ...], tuple[tuple[Any, ...], str]]:
     """Literals that a [flow, list] split at their commas: each piece -> (first piece, joined).
 
-    Why from the data, not the error: the first piece ('on(?o') and the next ('?s)')
+    Why from the data, not the error: the first piece ('on($o') and the next ('$s)')
     fail with different syntax errors; only the unquoted neighbours that balance the
     parentheses together show that one literal was cut in two.
     """

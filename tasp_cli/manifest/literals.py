@@ -1,8 +1,9 @@
 """The literal grammar of preconditions, effects, initial facts and goals.
 
 A literal is ``[not] predicate(arg, ...)``; ``predicate`` and ``predicate()`` both
-mean a nullary predicate. Arguments are ``?param`` (skill parameters) or object
-names. The grammar is parsed once, here, and a syntax error carries the offset of
+mean a nullary predicate. Arguments are ``$param`` (skill parameters) or object
+names; PDDL's ``?param`` is refused with the fix (see common.PARAM_SIGIL).
+The grammar is parsed once, here, and a syntax error carries the offset of
 the offending character so the message can point inside the YAML string.
 """
 
@@ -14,9 +15,12 @@ from typing import Annotated, Any
 from pydantic import BaseModel, BeforeValidator, ConfigDict, PlainSerializer, WithJsonSchema
 from pydantic_core import PydanticCustomError
 
+from tasp_cli.manifest.common import old_param_message
+
 NAME = r"[A-Za-z][A-Za-z0-9_-]*"
-_TOKEN = re.compile(rf"\s*(?:(?P<var>\?{NAME})|(?P<name>{NAME})|(?P<punct>[(),])|(?P<bad>\S))")
-LITERAL_PATTERN = rf"^\s*(not\s+)?{NAME}\s*(\(\s*(\??{NAME}\s*(,\s*\??{NAME}\s*)*)?\))?\s*$"
+_TOKEN = re.compile(rf"\s*(?:(?P<var>\${NAME})|(?P<old>\?{NAME})|(?P<name>{NAME})"
+                    rf"|(?P<punct>[(),])|(?P<bad>\S))")
+LITERAL_PATTERN = rf"^\s*(not\s+)?{NAME}\s*(\(\s*(\$?{NAME}\s*(,\s*\$?{NAME}\s*)*)?\))?\s*$"
 
 
 class Lit(BaseModel):
@@ -58,6 +62,8 @@ def parse_literal(text: str) -> Lit:
     for kind, value, start in tokens:
         if kind == "bad":
             raise _syntax(f"unexpected character {value!r} in literal", start)
+        if kind == "old":
+            raise _syntax(old_param_message(value), start)
     i = 0
     negated = False
     if tokens[0][:2] == ("name", "not") and len(tokens) > 1 and tokens[1][0] == "name":
@@ -106,7 +112,7 @@ def _coerce(value: Any) -> Any:
         kind = ("a mapping" if isinstance(value, dict) else "a list" if isinstance(value, list)
                 else "nothing (null)" if value is None else repr(value))
         raise PydanticCustomError("literal_type", "{msg}",
-                                  {"msg": f"a literal must be a string such as 'holding(?o)', "
+                                  {"msg": f"a literal must be a string such as 'holding($o)', "
                                           f"not {kind}"})
     return parse_literal(value)
 
@@ -116,6 +122,6 @@ LiteralExpr = Annotated[
     BeforeValidator(_coerce),
     PlainSerializer(str, return_type=str),
     WithJsonSchema({"type": "string", "pattern": LITERAL_PATTERN,
-                    "description": "A literal: [not] predicate(arg, ...); args are ?params "
+                    "description": "A literal: [not] predicate(arg, ...); args are $params "
                                    "or object names"}),
 ]

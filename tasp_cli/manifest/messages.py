@@ -12,7 +12,12 @@ from collections.abc import Callable, Iterable
 from typing import Any
 
 from tasp_cli.errors import did_you_mean as _base_did_you_mean
-from tasp_cli.manifest.common import ENTRY_POINT_PATTERN, IDENT_PATTERN, REF_PATTERN
+from tasp_cli.manifest.common import (
+    ENTRY_POINT_PATTERN,
+    IDENT_PATTERN,
+    REF_PATTERN,
+    old_param_message,
+)
 from tasp_cli.manifest.common import SKILL_NAME_PATTERN as SKILL_PATTERN
 from tasp_cli.manifest.yamlio import Document
 
@@ -21,7 +26,7 @@ _PATTERN_TEXT = {
                    "starting with a letter",
     SKILL_PATTERN: "is not a valid skill name: use letters, digits, '_' and '-', starting "
                    "with a letter",
-    REF_PATTERN: "is not a valid reference: use ?param or an object name (lower case "
+    REF_PATTERN: "is not a valid reference: use $param or an object name (lower case "
                  "letters, digits, '_' and '-')",
     ENTRY_POINT_PATTERN: "is not an entry point of the form 'package.module:callable'",
 }
@@ -117,6 +122,9 @@ def message_for(err: dict[str, Any], w: Any, doc: Document,
             return "bad-length", f"expected {w.arity} values, got {n}", None
         return "missing-key", f"missing required key '{last}'", None
     if kind == "string_pattern_mismatch":
+        if ctx.get("pattern") == REF_PATTERN and isinstance(value, str) \
+                and value.startswith("?"):
+            return "old-param-syntax", old_param_message(value), None
         text = _PATTERN_TEXT.get(ctx.get("pattern", ""), f"does not match {ctx.get('pattern')}")
         return "bad-name", f"{describe(value)} {text}", None
     if kind == "string_too_long":

@@ -74,13 +74,13 @@ class PredicateSpec(Strict):
 
 # ------------------------------------------------------------------------ envelope
 
-_REL = "an object name, ?param or 'world'"
+_REL = "an object name, $param or 'world'"
 
 
 class FaceYaw(Strict):
     """The base yaw that points the robot's +x axis at ``face``, within ``tol`` radians."""
 
-    face: Ref = Field(description="the object (or ?param) the robot's +x axis points at")
+    face: Ref = Field(description="the object (or $param) the robot's +x axis points at")
     tol: NonNegative = Field(default=0.3, description="allowed yaw error, rad")
 
 
@@ -106,18 +106,18 @@ class ToolFrame(Strict):
     """A frame on a held object (the eraser's face, the knife's blade) that is
     positioned instead of the tip."""
 
-    object: Ref = Field(description="the held object (usually a ?param)")
+    object: Ref = Field(description="the held object (usually a $param)")
     frame: Ident = Field(description="a frame of that object (its 'frames'), +x out of the "
                          "tool surface")
 
 
 class TipTarget(Strict):
     """Where the tip (or a tool frame on a held object) must be: a pose in the frame of
-    ``relative_to`` (an object, a held object, ``?param``, or a named ``frame`` on it).
+    ``relative_to`` (an object, a held object, ``$param``, or a named ``frame`` on it).
     In a termination, ``relative_to: initiation`` states the pose *given* the initiation:
     where the tip ends relative to where it started."""
 
-    group: Ref | None = Field(default=None, description="group name or ?hand parameter; "
+    group: Ref | None = Field(default=None, description="group name or $hand parameter; "
                               "default: the robot's only group with a tip")
     relative_to: Ref = Field(description=f"{_REL}; in a termination also 'initiation'")
     frame: Ident | None = Field(default=None, description="a named frame of the relative_to "
@@ -179,7 +179,7 @@ class PoseSpec(Strict):
 class ModelChange(Strict):
     """An articulated object switches static model (a door's closed slab becomes open)."""
 
-    model: Ref = Field(description="the articulated object (usually a ?param)")
+    model: Ref = Field(description="the articulated object (usually a $param)")
     from_: Ident = Field(alias="from", description="its static model before the skill")
     to: Ident = Field(description="its static model after the skill")
 
@@ -188,7 +188,7 @@ class AttachChange(Strict):
     """The object becomes rigidly attached to the group's tip (a grasp)."""
 
     attach: Ref = Field(description="the object grasped")
-    group: Ref | None = Field(default=None, description="group name or ?hand; default: the "
+    group: Ref | None = Field(default=None, description="group name or $hand; default: the "
                               "only group with a tip")
 
 
@@ -269,8 +269,8 @@ class GraspSet(Strict):
     relative to that named frame of the object when it has one (a jar's body, a knife's
     handle), so one skill grasps objects of different shapes; else the object frame."""
 
-    object: Ref = Field(description="the object grasped (usually a ?param)")
-    group: Ref | None = Field(default=None, description="group name or ?hand")
+    object: Ref = Field(description="the object grasped (usually a $param)")
+    group: Ref | None = Field(default=None, description="group name or $hand")
     frame: Ident | None = Field(default=None, description="grasp relative to this frame of the "
                                 "object when it has one, else the object frame")
     poses: list[GraspPose] = Field(min_length=1, description="tip poses in that frame")
@@ -321,7 +321,7 @@ class Navigate(Strict):
     """Marks a navigation skill: the base moves to place ``to``; ``at`` is the predicate
     that tracks the robot's place. Room connectivity becomes preconditions."""
 
-    to: Ref = Field(description="the destination parameter (?place)")
+    to: Ref = Field(description="the destination parameter ($place)")
     at: Ident = Field(description="the one-argument predicate that holds at the robot's place")
 
 
@@ -331,7 +331,7 @@ class Skill(Strict):
     description: str | None = Field(default=None, description="free text for people")
     params: dict[Ident, Ident] = Field(default_factory=dict, description="name -> type")
     pre: list[LiteralExpr] = Field(default_factory=list, description="preconditions "
-                                   "(literals over ?params)")
+                                   "(literals over $params)")
     effects: list[LiteralExpr] = Field(default_factory=list, description="effects (literals; "
                                        "'not' deletes)")
     navigate: Navigate | None = Field(default=None, description="makes this the navigation "

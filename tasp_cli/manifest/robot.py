@@ -71,7 +71,7 @@ class Group(Strict):
     """A joint group (an arm): its joints, the tip link that skills position, a gripper.
 
     ``type`` makes the group a task-level object of that type, so a skill can take
-    a hand as a parameter (``Grasp(?obj, ?hand)`` on a bimanual robot)."""
+    a hand as a parameter (``Grasp($obj, $hand)`` on a bimanual robot)."""
 
     joints: list[str] = Field(min_length=1, description="movable URDF joints, in the order "
                               "configurations list their values; a joint is in one group only")

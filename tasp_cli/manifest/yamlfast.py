@@ -41,8 +41,8 @@ _KEY = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-/]*")
 _BLOCK_PLAIN = re.compile(r"[^\n]*?(?=[ ]+#|[ ]*$|:[ ]|:$)", re.M)
 # A flow plain scalar also stops at a flow indicator, and at a ':' that ends a key;
 # a ':' followed by anything but a name character is left to ruamel.
-_FLOW_PLAIN = re.compile(r"(?:[^\n,\[\]{}:]|:(?=[A-Za-z0-9_./?]))*?"
-                         r"(?=[ ]+#|[ ]*[\n,\[\]{}]|[ ]*:(?![A-Za-z0-9_./?])|[ ]*$)", re.M)
+_FLOW_PLAIN = re.compile(r"(?:[^\n,\[\]{}:]|:(?=[A-Za-z0-9_./?$]))*?"
+                         r"(?=[ ]+#|[ ]*[\n,\[\]{}]|[ ]*:(?![A-Za-z0-9_./?$])|[ ]*$)", re.M)
 # A continuation line of a multi-line plain scalar: text only, no comment, no ': '.
 _CONTINUATION = re.compile(r"[ ]*([^\s#\-?:,\[\]{}&*!|>'\"%@`][^\n]*?)[ ]*$", re.M)
 _SINGLE = re.compile(r"'((?:[^'\n]|'')*)'")
@@ -152,16 +152,25 @@ class _Composer:
             return self.block_map(pos, depth)
         return self.inline_value(pos, parent, depth)
 
-    def key_at(self, pos: int) -> tuple[str, int] | None:
-        """(key, position of its ':') when a plain mapping key followed by ': ' starts at
-        `pos`."""
+    def key_at(self, pos: int) -> tuple[str, int, str | None] | None:
+        """(key, position of its ':', quote style) when a plain or simply quoted mapping
+        key followed by ': ' starts at `pos` (a quoted key: ``'on':``, which YAML 1.1
+        parsers would otherwise read as a boolean)."""
         text, n = self.text, self.n
-        key = _KEY.match(text, pos)
+        style: str | None = None
+        if pos < n and text[pos] in "'\"":
+            style = text[pos]
+            key = (_SINGLE if style == "'" else _DOUBLE).match(text, pos)
+            value = key.group(1).replace("''", "'") if key and style == "'" else \
+                key.group(1) if key else ""
+        else:
+            key = _KEY.match(text, pos)
+            value = key.group() if key else ""
         if not key:
             return None
         colon = _SPACES.match(text, key.end()).end()  # type: ignore[union-attr]
         if colon < n and text[colon] == ":" and (colon + 1 >= n or text[colon + 1] in " \n"):
-            return key.group(), colon
+            return value, colon, style
         return None
 
     def block_seq(self, pos: int, depth: int) -> tuple[Any, int]:
@@ -195,8 +204,8 @@ class _Composer:
             found = self.key_at(pos)
             if found is None:
                 raise Unsupported("mapping key without ': '")
-            key, colon = found
-            key_node = self.scalar(key, pos, None)
+            key, colon, style = found
+            key_node = self.scalar(key, pos, style)
             vpos = _SPACES.match(text, colon + 1).end()  # type: ignore[union-attr]
             if vpos >= n or text[vpos] in "\n#":
                 nxt = self.next_content(vpos)
@@ -240,10 +249,10 @@ class _Composer:
         c = text[pos]
         if c in _PLAIN_START_BAD or c == ":":
             raise Unsupported("indicator at the start of a scalar")
-        if c in "-?":
-            nxt = text[pos + 1] if pos + 1 < n else "\n"
-            if nxt in " \n" or (c == "?" and not (nxt.isalnum() or nxt == "_")):
-                raise Unsupported("indicator")
+        if c == "?":
+            raise Unsupported("'?' (an explicit key, or PDDL's ?name: ruamel reports it)")
+        if c == "-" and (text[pos + 1] if pos + 1 < n else "\n") in " \n":
+            raise Unsupported("indicator")
         m = (_FLOW_PLAIN if flow else _BLOCK_PLAIN).match(text, pos)
         if not m or m.end() == pos:
             raise Unsupported("scalar")

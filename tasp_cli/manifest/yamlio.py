@@ -11,12 +11,14 @@ garbage, oversized files, directories) is in ``files.py``.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from tasp_cli.errors import Diagnostic, InputError, Location
+from tasp_cli.manifest.common import old_param_message
 from tasp_cli.manifest.files import display_path, read_text
 from tasp_cli.manifest.files import file_error as _fail
 
@@ -97,31 +99,17 @@ class _TooDeep(Exception):
 
 
 def _scanner_class() -> Any:
-    """ruamel's scanner, reading ``?name`` as a plain scalar in flow context and
-    refusing deep nesting while it scans.
-
-    Why '?': YAML 1.2 allows a plain scalar to start with '?' when a non-space
-    follows, in flow context too (``{relative_to: ?board}``, as editors read it);
-    ruamel and PyYAML treat every '?' in flow context as a complex-key indicator.
+    """ruamel's scanner, refusing deep nesting while it scans.
 
     Why here: the depth must be bounded before anything recursive runs (ruamel's
     composer recurses per level), and before the scanner's simple-key bookkeeping,
-    which is quadratic in the flow depth (10k ``[`` take seconds otherwise).
+    which is quadratic in the flow depth (10k ``[`` take seconds otherwise). The
+    scanner is otherwise ruamel's own: tasp files are plain YAML 1.2, read the same
+    way by every stock parser.
     """
     from ruamel.yaml.scanner import Scanner
 
-    class ParamScanner(Scanner):  # type: ignore[misc]
-        def check_key(self) -> Any:
-            if self.flow_level and self.reader.peek() == "?":
-                return self.reader.peek(1) in "\0 \t\r\n\x85\u2028\u2029"
-            return super().check_key()
-
-        def check_plain(self) -> Any:
-            srp = self.reader.peek
-            if self.flow_level and srp() == "?" and (srp(1).isalnum() or srp(1) == "_"):
-                return True
-            return super().check_plain()
-
+    class BoundedScanner(Scanner):  # type: ignore[misc]
         def fetch_flow_collection_start(self, token_class: Any, to_push: str) -> None:
             if self.flow_level + len(self.indents) >= MAX_DEPTH:
                 raise _TooDeep(self.reader.get_mark())
@@ -132,11 +120,32 @@ def _scanner_class() -> Any:
                 raise _TooDeep(self.reader.get_mark())
             return bool(super().add_indent(column))
 
-    return ParamScanner
+    return BoundedScanner
 
 
-def _yaml_problem(exc: Any) -> str:
+_OLD_PARAM = re.compile(r"\?([A-Za-z_][A-Za-z0-9_-]*)")
+
+
+def _old_param_at(text: str, line: int, col: int) -> str | None:
+    """PDDL's ``?name`` at or just before a syntax error's mark (1-based), if any.
+
+    Why look: ``{to: ?to}`` is the one syntax error an author of PDDL makes by habit;
+    stock parsers report it as "expected the node content, but found '?'".
+    """
+    lines = text.split("\n")
+    if not 1 <= line <= len(lines):
+        return None
+    for m in _OLD_PARAM.finditer(lines[line - 1]):
+        if m.start() <= col - 1 <= m.end():
+            return m.group()
+    return None
+
+
+def _yaml_problem(exc: Any, text: str = "", line: int = 0, col: int = 0) -> str:
     """A short, friendly text for a ruamel syntax error."""
+    old = _old_param_at(text, line, col)
+    if old is not None:
+        return old_param_message(old)
     problem = str(exc.problem or "")
     if "character '\\t'" in problem:
         return "a tab character cannot indent YAML: use spaces"
@@ -166,7 +175,8 @@ def loads(text: str, path: Path) -> Document:
     except MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
-        raise _fail(path, "yaml-syntax", _yaml_problem(exc), line, col) from None
+        raise _fail(path, "yaml-syntax", _yaml_problem(exc, text, line, col), line,
+                    col) from None
     except ReaderError as exc:  # a control character: ruamel gives an offset, not a mark
         pos = max(0, min(int(exc.position), len(text)))
         line = text.count("\n", 0, pos) + 1

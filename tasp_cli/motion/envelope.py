@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tasp_cli.manifest.common import is_param, param_ref
 from tasp_cli.manifest.model import (
     BaseRegion,
     GraspSet,
@@ -52,13 +53,13 @@ class EnvelopeError(ValueError):
 
 
 def bind(skill: Skill, args: Sequence[str]) -> dict[str, str]:
-    """``?param`` -> object name, in the order of the skill's declared parameters."""
+    """``$param`` -> object name, in the order of the skill's declared parameters."""
     names = list(skill.params)
-    return {f"?{n}": a for n, a in zip(names, args, strict=False)}
+    return {param_ref(n): a for n, a in zip(names, args, strict=False)}
 
 
 def ref(name: str, binding: Binding) -> str:
-    if name.startswith("?"):
+    if is_param(name):
         if name not in binding:
             raise EnvelopeError(f"parameter '{name}' is not bound")
         return binding[name]

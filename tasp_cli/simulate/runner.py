@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from tasp_cli.bundle.format import Step
+from tasp_cli.manifest.common import param_ref
 from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Skill
 from tasp_cli.motion import envelope as env
 from tasp_cli.simulate import checks
@@ -143,7 +144,7 @@ class Runner:
                     self.belief.group_joints(goal.group)))):
                 why = (f"the tool is {err[0] * 100:.1f} cm / {err[1]:.2f} rad from the "
                        "initiation target")
-        binding = {f"?{k}": v for k, v in call.args.items()}
+        binding = {param_ref(k): v for k, v in call.args.items()}
         pre, pre_why = checks.check_classifiers(self.ex, self.m, skill.pre, binding)
         rep.checks["pre"] = pre
         if why or pre_why:

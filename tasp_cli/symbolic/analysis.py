@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from tasp_cli.manifest.common import param_ref
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.symbolic.ir import (
     Action,
@@ -67,7 +68,7 @@ def shorten(task: Task, plan: Sequence[GroundStep]) -> list[GroundStep]:
 def _may_produce(task: Task, action: Action, eff: Lit, goal: Lit) -> bool:
     if eff.predicate != goal.predicate or eff.negated != goal.negated:
         return False
-    types = {f"?{p.name}": p.type for p in action.params}
+    types = {param_ref(p.name): p.type for p in action.params}
     for e, g in zip(eff.args, goal.args, strict=True):
         if e in types:
             if g not in task.objects or not task.is_a(g, types[e]):

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from tasp_cli.errors import UserError
 from tasp_cli.manifest.check import known_types
 from tasp_cli.manifest.check_problem import task_objects
+from tasp_cli.manifest.common import is_param, param_name, param_ref
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Skill
@@ -168,8 +169,8 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
 
 
 def _ref_type(skill: Skill, ref: str, objects: Mapping[str, str]) -> str:
-    if ref.startswith("?"):
-        return skill.params.get(ref[1:], ROOT)
+    if is_param(ref):
+        return skill.params.get(param_name(ref), ROOT)
     return objects.get(ref, ROOT)
 
 
@@ -203,7 +204,7 @@ class _Builder:
                 name, i = f"{base}{i}", i + 1
             taken_params.add(name)
             params.append(Param(name, t))
-            return f"?{name}"
+            return param_ref(name)
 
         for ch in (skill.envelope.changes if skill.envelope else []):
             if isinstance(ch, ModelChange):

@@ -18,6 +18,7 @@ import itertools
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 
+from tasp_cli.manifest.common import param_ref
 from tasp_cli.manifest.literals import Lit
 
 Atom = tuple[str, ...]
@@ -46,7 +47,7 @@ class Action:
     eff: tuple[Lit, ...]
 
     def binding(self, args: Sequence[str]) -> dict[str, str]:
-        return {f"?{p.name}": a for p, a in zip(self.params, args, strict=True)}
+        return {param_ref(p.name): a for p, a in zip(self.params, args, strict=True)}
 
 
 @dataclass(frozen=True)

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
 from tasp_cli.errors import UserError, did_you_mean
+from tasp_cli.manifest.common import param_ref
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.symbolic.compile import Namer, Vocabulary
 from tasp_cli.symbolic.ir import Action, Atom, Task
@@ -164,7 +165,7 @@ def apply_facts(task: Task, vocab: Vocabulary, facts: Iterable[ObstructionFact])
             actions.append(action)
             continue
         types = tuple(p.type for p in action.params)
-        pargs = tuple(f"?{p.name}" for p in action.params)
+        pargs = tuple(param_ref(p.name) for p in action.params)
         guarded = namer.fresh(f"guarded_{action.name}")
         predicates[guarded] = types
         guards.add(guarded)

@@ -20,6 +20,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from tasp_cli.manifest.common import is_param, param_name, param_ref
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.symbolic.ir import ROOT, Action, Task
 
@@ -76,14 +77,14 @@ def to_up(task: Task) -> UPTask:
     problem.add_objects(list(objects.values()))
 
     def expr(lit: Lit, params: dict[str, Any]) -> Any:
-        args = [params[a] if a.startswith("?") else objects[a] for a in lit.args]
+        args = [params[a] if is_param(a) else objects[a] for a in lit.args]
         atom = fluents[lit.predicate](*args)
         return em.Not(atom) if lit.negated else atom
 
     for action in task.actions:
         ua = InstantaneousAction(action.name, _parameters=OrderedDict(
             (p.name, utype(p.type)) for p in action.params), _env=env)
-        params = {f"?{p.name}": ua.parameter(p.name) for p in action.params}
+        params = {param_ref(p.name): ua.parameter(p.name) for p in action.params}
         for lit in action.pre:
             ua.add_precondition(expr(lit, params))
         for lit in action.eff:
@@ -101,7 +102,8 @@ def to_up(task: Task) -> UPTask:
 
 
 def _lit(lit: Lit) -> str:
-    atom = f"({' '.join([lit.predicate, *lit.args])})"
+    args = [f"?{param_name(a)}" if is_param(a) else a for a in lit.args]
+    atom = f"({' '.join([lit.predicate, *args])})"
     return f"(not {atom})" if lit.negated else atom
 
 
@@ -112,7 +114,7 @@ def _typed(names: Sequence[str], types: Sequence[str]) -> str:
 def constants(task: Task) -> list[str]:
     """Objects named inside action schemas: PDDL wants them declared in the domain."""
     used = {a for act in task.actions for lit in (*act.pre, *act.eff) for a in lit.args
-            if not a.startswith("?")}
+            if not is_param(a)}
     return sorted(used)
 
 

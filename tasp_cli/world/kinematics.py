@@ -23,6 +23,7 @@ from enum import StrEnum
 import numpy as np
 from numpy.typing import ArrayLike
 
+from tasp_cli.manifest.common import is_param
 from tasp_cli.manifest.model import BaseRegion, FaceYaw
 from tasp_cli.world._pb import p
 from tasp_cli.world.collision import Contact
@@ -264,7 +265,7 @@ def _rigid_with_tip(world: World, group: str) -> Callable[[Contact], bool]:
 
 
 def _ref(name: str, resolve: Resolver) -> str:
-    if not name.startswith("?"):
+    if not is_param(name):
         return name
     if resolve is None:
         raise ValueError(f"'{name}' is a skill parameter: pass resolve to bind it")
@@ -297,7 +298,7 @@ def _yaw(world: World, region: BaseRegion, resolve: Resolver, frame: tuple[float
 
 def sample_base(world: World, region: BaseRegion, rng: np.random.Generator,
                 resolve: Resolver = None) -> Array:
-    """A base pose (x, y, yaw) drawn uniformly from the region (``?param`` names bound
+    """A base pose (x, y, yaw) drawn uniformly from the region (``$param`` names bound
     by ``resolve``, a mapping or a callable)."""
     frame = region_frame(world, region, resolve)
     u = rng.uniform(size=3)

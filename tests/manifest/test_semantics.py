@@ -48,16 +48,17 @@ def test_yes_reads_as_true_for_the_default_mass() -> None:
     assert cup.movable and cup.mass == DEFAULT_MOVABLE_MASS
 
 
-def test_question_mark_params_read_as_plain_scalars_in_flow_context() -> None:
-    doc = loads("a: {relative_to: ?board, list: [?x, ? y]}\n", Path("x.yaml"))
-    assert doc.data["a"]["relative_to"] == "?board"
-    assert doc.data["a"]["list"][0] == "?x"
+def test_dollar_params_read_as_plain_scalars_in_flow_context() -> None:
+    doc = loads("a: {relative_to: $board, list: [$x, ? y]}\n", Path("x.yaml"))
+    assert doc.data["a"]["relative_to"] == "$board"
+    assert doc.data["a"]["list"][0] == "$x"
+    assert doc.data["a"]["list"][1] == {"y": None}  # "? y" stays an explicit key
 
 
 def test_quoted_literal_in_a_flow_list_is_one_literal() -> None:
     lm = _manifest(MINI)
     pre = [str(lit) for lit in lm.model.skills["Pick"].pre]
-    assert pre == ["hand_empty()", "on(?obj, ?src)"]
+    assert pre == ["hand_empty()", "on($obj, $src)"]
 
 
 def test_diagnostics_come_in_file_order() -> None:
@@ -72,9 +73,9 @@ def test_termination_frame_is_checked_in_the_target_model(tmp_path: Path) -> Non
     """A termination relative to a frame of the object the skill switches: the 'to' model."""
     shutil.copy(FIXTURES / "mini.urdf", tmp_path / "mini.urdf")
     (tmp_path / "mini.yaml").write_text(MINI.replace(
-        "      changes: [{model: ?door, from: closed, to: open}]",
-        "      termination:\n        tip: {relative_to: ?door, frame: stop}\n"
-        "      changes: [{model: ?door, from: closed, to: open}]"))
+        "      changes: [{model: $door, from: closed, to: open}]",
+        "      termination:\n        tip: {relative_to: $door, frame: stop}\n"
+        "      changes: [{model: $door, from: closed, to: open}]"))
     with pytest.raises(InputError) as info:
         load_problem(loads(MINI_PROBLEM, tmp_path / "problem.yaml"))
     [diag] = info.value.diagnostics

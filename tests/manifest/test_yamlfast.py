@@ -86,7 +86,7 @@ def test_shipped_files_take_the_fast_path(path: Path) -> None:
 
 CASES = [
     "a: 1\nb: [1, 2.5, -3e2, true, null, ~, x]\n",
-    "a:\n  - {x: 1, y: ?obj}\n  - [a, 'b''c', \"d\"]\n",
+    "a:\n  - {x: 1, y: $obj}\n  - [a, 'b''c', \"d\"]\n",
     "a:\n- 1\n- 2\nb: 3\n",
     "seq:\n  - name: x\n    v: [1,\n        2]\n  - name: y\n",
     "d: this is\n  folded over\n  three lines\ne: 1\n",
@@ -125,7 +125,7 @@ def test_refused_text_still_loads_or_fails_as_before(tmp_path: Path) -> None:
 
 
 _word = st.text(alphabet="abcxyz_019", min_size=1, max_size=6)
-_scalar = st.one_of(_word, st.sampled_from(["1", "-2.5", "true", "null", "?obj", "m.a:call",
+_scalar = st.one_of(_word, st.sampled_from(["1", "-2.5", "true", "null", "$obj", "m.a:call",
                                             "'q t'", "\"dq\"", "a b", "1e3", "x#y"]))
 _flow = st.recursive(_scalar, lambda inner: st.one_of(
     st.lists(inner, max_size=3).map(lambda xs: "[" + ", ".join(xs) + "]"),

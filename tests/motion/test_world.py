@@ -67,7 +67,7 @@ def _hold_eraser_at_board(spot, spot_lp):
     spot.attach("e1", "arm", invert(pose_from(g.xyz, g.rpy)))
     m = spot_lp.manifest.model
     return env.resolve_tip(spot, m, m.skills["Erase"].envelope.initiation.tip,
-                           {"?board": "b1", "?eraser": "e1", "?at": "p_b1"})
+                           {"$board": "b1", "$eraser": "e1", "$at": "p_b1"})
 
 
 def test_spot_arm_reaches_the_erase_envelope(spot, spot_lp, densely_free) -> None:
@@ -95,7 +95,7 @@ def _hold_jar(bimanual, lp) -> None:
 
     m = lp.manifest.model
     for jt in env.grasp_goals(bimanual, m, m.skills["Grasp"].grasps,
-                              {"?obj": "j0", "?hand": "right"}):
+                              {"$obj": "j0", "$hand": "right"}):
         with bimanual.checker.grasping("j0", "right"):
             r = ik(bimanual, "right", *jt.pose, 0.005, 0.05, np.random.default_rng(0))
         if r.ok and _knife_goals(bimanual, lp, r.q, jt):
@@ -110,7 +110,7 @@ def _knife_goals(bimanual, lp, q_right, jar_grasp) -> list[np.ndarray]:
     bimanual.attach("j0", "right", jar_grasp.grasp)
     goals = []
     for tg in env.grasp_goals(bimanual, m, m.skills["Grasp"].grasps,
-                              {"?obj": "k0", "?hand": "left"}):
+                              {"$obj": "k0", "$hand": "left"}):
         with _grasping_knife(bimanual):
             sols, _ = ik_goals(bimanual, "left", *tg.pose, seed=1, tol_xyz=tg.tol_xyz,
                                tol_rpy=tg.tol_rpy, count=1, tries=2)
@@ -148,7 +148,7 @@ def _knife_goals_now(bimanual, lp) -> list[np.ndarray]:
     m = lp.manifest.model
     goals = []
     for tg in env.grasp_goals(bimanual, m, m.skills["Grasp"].grasps,
-                              {"?obj": "k0", "?hand": "left"}):
+                              {"$obj": "k0", "$hand": "left"}):
         sols, _ = ik_goals(bimanual, "left", *tg.pose, seed=1, tol_xyz=tg.tol_xyz,
                            tol_rpy=tg.tol_rpy, count=1, tries=2)
         goals += sols

@@ -146,7 +146,7 @@ def test_second_grasp_head_avoids_the_holding_arm(bimanual: PlanReport) -> None:
         assert _check_segment(w, head, frozenset({"k0", *w.attached()}), 0.01) is None
         m = lp.manifest.model
         hits = []
-        for g in env.grasp_goals(w, m, m.skills["Grasp"].grasps, {"?obj": "k0", "?hand": free}):
+        for g in env.grasp_goals(w, m, m.skills["Grasp"].grasps, {"$obj": "k0", "$hand": free}):
             with w.checker.grasping("k0", free):
                 r = ik(w, free, g.pos, g.quat, g.tol_xyz, g.tol_rpy, np.random.default_rng(0),
                        max_restarts=20, ignore=frozenset({"k0", "table"}))

@@ -27,8 +27,8 @@ def test_types_objects_and_state_predicates(spot: TaskProblem) -> None:
     assert "floor" not in task.objects  # untyped bodies are geometry only
     assert {("state_closed", "d1"), ("state_closed", "c1")} <= task.init
     open_door = task.action("opendoor")
-    assert [str(x) for x in open_door.pre][-1] == "state_closed(?door)"
-    assert {str(x) for x in open_door.eff} == {"not state_closed(?door)", "state_open(?door)"}
+    assert [str(x) for x in open_door.pre][-1] == "state_closed($door)"
+    assert {str(x) for x in open_door.eff} == {"not state_closed($door)", "state_open($door)"}
 
 
 def test_goto_across_rooms_needs_the_door_open(spot: TaskProblem) -> None:

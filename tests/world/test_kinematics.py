@@ -149,7 +149,7 @@ def test_ik_is_deterministic_across_processes(bimanual_lp: LoadedProblem) -> Non
 
 def test_sample_base_stays_in_the_region(spot: World, spot_lp: LoadedProblem) -> None:
     region = spot_lp.manifest.model.skills["Erase"].envelope.initiation.base
-    resolve = {"?board": "b1"}
+    resolve = {"$board": "b1"}
     x0, y0, yaw0 = region_frame(spot, region, resolve)
     board = spot.object_pose("b1")[0]
     draws = [sample_base(spot, region, np.random.default_rng(s), resolve) for s in range(40)]

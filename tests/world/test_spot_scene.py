@@ -16,7 +16,7 @@ from tasp_cli.world.kinematics import base_and_arm_ik, base_grid, ik, tool_pose
 from tasp_cli.world.scene import World
 from tasp_cli.world.transforms import angle_between, compose, invert, pose_from
 
-BIND = {"?board": "b1", "?eraser": "e1"}  # Erase(b1, e1)
+BIND = {"$board": "b1", "$eraser": "e1"}  # Erase(b1, e1)
 
 
 def _erase(lp: LoadedProblem) -> Initiation:

@@ -1,4 +1,4 @@
-# Defect: an object name where a skill literal needs a ?param
+# Defect: an object name where a skill literal needs a $param
 tasp: 1
 robot:
   name: mini

@@ -12,7 +12,7 @@ predicates:
 skills:
   Pick:
     params: {obj: movable}
-    effects: [holding(?obj)]
+    effects: [holding($obj)]
     implementation: {class: motion_planned}
   Pick:
     implementation: {class: builtin}

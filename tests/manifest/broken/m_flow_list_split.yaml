@@ -13,6 +13,6 @@ predicates:
 skills:
   Pick:
     params: {obj: movable}
-    pre: [on(?obj, ?obj)]
-    effects: [holding(?obj)]
+    pre: [on($obj, $obj)]
+    effects: [holding($obj)]
     implementation: {class: motion_planned}

@@ -12,7 +12,7 @@ predicates:
 skills:
   Pick:
     params: {obj: movable}
-    effects: [holding(?obj)]
+    effects: [holding($obj)]
     envelope:
       initiation:
         tip: {relative_to: initiation}

@@ -12,5 +12,5 @@ predicates:
 skills:
   Pick:
     params: {obj: movable}
-    effects: [{holding: ?obj}]
+    effects: [{holding: $obj}]
     implementation: {class: motion_planned}

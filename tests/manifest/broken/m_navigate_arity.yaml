@@ -13,9 +13,9 @@ predicates:
 skills:
   Pick:
     params: {obj: movable}
-    effects: [holding(?obj)]
+    effects: [holding($obj)]
     implementation: {class: motion_planned}
   GoTo:
     params: {to: location}
-    navigate: {to: ?to, at: robot_at}
+    navigate: {to: $to, at: robot_at}
     implementation: {class: motion_planned}

@@ -12,8 +12,8 @@ predicates:
 skills:
   Pick:
     params: {obj: movable}
-    effects: [holding(?obj)]
+    effects: [holding($obj)]
     envelope:
       initiation:
-        base: {relative_to: ?obj, x: [-0.6, -0.9], y: [-0.2, 0.2]}
+        base: {relative_to: $obj, x: [-0.6, -0.9], y: [-0.2, 0.2]}
     implementation: {class: motion_planned}

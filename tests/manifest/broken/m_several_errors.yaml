@@ -12,5 +12,5 @@ predicates:
 skills:
   Pick:
     params: {obj: moveable}
-    effects: [holdin(?obj)]
+    effects: [holdin($obj)]
     implementation: {class: motion_planned}

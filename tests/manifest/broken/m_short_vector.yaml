@@ -12,8 +12,8 @@ predicates:
 skills:
   Pick:
     params: {obj: movable}
-    effects: [holding(?obj)]
+    effects: [holding($obj)]
     envelope:
       initiation:
-        tip: {relative_to: ?obj, xyz: [0.1, 0.2]}
+        tip: {relative_to: $obj, xyz: [0.1, 0.2]}
     implementation: {class: motion_planned}

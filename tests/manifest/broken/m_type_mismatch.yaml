@@ -12,5 +12,5 @@ predicates:
 skills:
   Pick:
     params: {obj: board}
-    effects: [holding(?obj)]
+    effects: [holding($obj)]
     implementation: {class: motion_planned}

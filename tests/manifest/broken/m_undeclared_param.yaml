@@ -12,5 +12,5 @@ predicates:
 skills:
   Pick:
     params: {obj: movable}
-    effects: [holding(?ob)]
+    effects: [holding($ob)]
     implementation: {class: motion_planned}

@@ -12,7 +12,7 @@ predicates:
 skills:
   Pick:
     params: {obj: movable}
-    effects: [holding(?obj)]
+    effects: [holding($obj)]
     envelope:
-      changes: [{attatch: ?obj}]
+      changes: [{attatch: $obj}]
     implementation: {class: motion_planned}

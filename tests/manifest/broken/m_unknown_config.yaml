@@ -14,6 +14,6 @@ predicates:
 skills:
   Pick:
     params: {obj: movable}
-    effects: [holding(?obj)]
+    effects: [holding($obj)]
     tail: {then: stowed}
     implementation: {class: motion_planned}

@@ -12,7 +12,7 @@ predicates:
 skills:
   Pick:
     params: {obj: movable}
-    effects: [holding(?obj)]
+    effects: [holding($obj)]
     envelope:
-      changes: [{attach: ?obj, group: armm}]
+      changes: [{attach: $obj, group: armm}]
     implementation: {class: motion_planned}

@@ -12,5 +12,5 @@ predicates:
 skills:
   Pick:
     params: {obj: movable}
-    effects: [holding(?obj)]
+    effects: [holding($obj)]
     implementaton: {class: motion_planned}

@@ -12,8 +12,8 @@ predicates:
 skills:
   Pick:
     params: {obj: movable}
-    effects: [holding(?obj)]
+    effects: [holding($obj)]
     envelope:
       termination:
-        tip: {relative_to: ?obj, via: [[0.0, 0.0, 0.05]]}
+        tip: {relative_to: $obj, via: [[0.0, 0.0, 0.05]]}
     implementation: {class: motion_planned}

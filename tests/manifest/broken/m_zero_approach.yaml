@@ -12,9 +12,9 @@ predicates:
 skills:
   Pick:
     params: {obj: movable}
-    effects: [holding(?obj)]
+    effects: [holding($obj)]
     grasps:
-      object: ?obj
+      object: $obj
       poses: [{}]
       approach: {direction: [0.0, 0.0, 0.0]}
     implementation: {class: motion_planned}

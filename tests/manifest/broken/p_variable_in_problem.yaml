@@ -1,4 +1,4 @@
-# Defect: a ?param in a problem fact
+# Defect: a $param in a problem fact
 tasp: 1
 name: broken
 manifest: ../fixtures/mini.yaml
@@ -13,5 +13,5 @@ objects:
     frames: {face: {xyz: [0.0, 0.0, -0.04]}}
   b1: {type: board, shape: {box: [0.02, 0.8, 0.6]}, pose: {xyz: [2.0, -1.0, 1.0]}}
 robot: {base: [0.0, 0.0, 0.0]}
-init: [hand_empty(), dirty(?b)]
+init: [hand_empty(), dirty($b)]
 goal: [not dirty(b1)]

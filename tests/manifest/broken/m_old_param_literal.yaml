@@ -1,0 +1,17 @@
+# Defect: PDDL's ?name in a block-list literal
+tasp: 1
+robot:
+  name: mini
+  urdf: ../fixtures/mini.urdf
+  base: {kind: fixed}
+  groups:
+    arm: {joints: [shoulder, elbow], tip: tip}
+types: {movable: object}
+predicates:
+  holding: [movable]
+skills:
+  Pick:
+    params: {obj: movable}
+    effects:
+      - holding(?obj)
+    implementation: {class: motion_planned}

@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=../docs/tasp.schema.json
-# Spot with arm: the mobile manipulator of the TASP paper (DESIGN.md section 2).
+# Spot with arm: the mobile manipulator of the TASP paper (its first scenario).
 # Seven black-box skills of five implementation classes. Envelope frames:
 #   board b1: origin on the writing surface, +x out of the board into the room;
 #   door: origin at the hinge, frames per static model; chest: origin at its front.

@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=../docs/tasp.schema.json
-# Spread peanut butter on bread with two arms (TASP paper, DESIGN.md section 2).
+# Spread peanut butter on bread with two arms (the TASP paper's second scenario).
 # The jar stands in the middle of the table, the knife on the far right, the bread on
 # the left. The right arm holds the jar (the task planner's choice), so the free left
 # arm must reach across it for the knife: its straight joint-space path to the knife

@@ -14,7 +14,7 @@ from typing import Any
 
 
 class ExitCode(IntEnum):
-    """Stable process exit codes (DESIGN.md section 7)."""
+    """Stable process exit codes (docs/cli.md)."""
 
     OK = 0
     INTERNAL = 1

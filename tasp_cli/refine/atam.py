@@ -1,6 +1,6 @@
 """Hierarchical refinement, ATAM-style, with obstruction discovery.
 
-The loop (DESIGN.md sections 1 and 3):
+The loop (docs/refinement.md):
 1. solve the task level (with the obstruction facts learned so far);
 2. refine the task plan step by step as CIPs, backtracking over samples: a step gets
    a few sample rounds; when they are exhausted, jump back to the latest earlier step

@@ -5,7 +5,7 @@ object switched to each of its other static models, one at a time; the movable
 candidates taken out of the world together, then each put back alone (several movable
 objects often block one step together). A candidate whose change makes the step
 refinable is an obstructer; the learned fact is conditional on the state it is in now
-(DESIGN.md section 1). Candidates are only objects some skill can change, pre-filtered
+(docs/refinement.md). Candidates are only objects some skill can change, pre-filtered
 by what the failed queries touched and by bounding-box overlap; fixed geometry is never
 blamed (the step is simply infeasible there).
 """

@@ -1,7 +1,7 @@
 """Execution-time adjustment: re-resolve a step's envelope targets against observed
 poses and re-plan its head and tail motions, never the task.
 
-The CIP structure is what makes this possible (DESIGN.md section 1): a step's head
+The CIP structure is what makes this possible (docs/execution.md): a step's head
 ends anywhere inside the initiation envelope and its tail starts wherever the skill
 ended, so both are ordinary motion queries that can be asked again. The rule, per
 motion:

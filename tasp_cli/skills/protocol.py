@@ -1,7 +1,7 @@
 """What a simulated skill implementation is given, and what it returns.
 
 Why a protocol here and its implementation in ``tasp_cli.simulate``: skills sit below
-the executor (DESIGN.md section 4), and a user's plugin should depend on a small,
+the executor (docs/architecture.md), and a user's plugin should depend on a small,
 documented surface, not on the executor's internals. A skill is a black box to the
 planner; this is the robot it sees: joints, IK, a gripper, physics steps, contact
 forces, and what it perceives of objects. Implementations are plain callables::

@@ -2,7 +2,7 @@
 
 Why here and in plain Python: the task level needs a handful of facts that follow from
 where things are (which room a place is in, what rests on or in what), and computing them
-from the YAML poses keeps ``symbolic`` free of PyBullet (DESIGN.md section 4). Poses follow
+from the YAML poses keeps ``symbolic`` free of PyBullet (docs/architecture.md). Poses follow
 the manifest conventions: metres, URDF ``rpy`` (fixed axes X, Y, Z, so R = Rz Ry Rx), frames
 named by object, per static model where the object is articulated.
 

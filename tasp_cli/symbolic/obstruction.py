@@ -1,6 +1,6 @@
 """Obstruction facts: "while object o is in discrete state s, grounded skill g is blocked".
 
-Semantics (DESIGN.md section 1): a fact is conditional and never deleted. When ``o`` leaves
+Semantics (docs/refinement.md): a fact is conditional and never deleted. When ``o`` leaves
 ``s`` the condition is false and ``g`` is free again; when ``o`` returns to ``s``, ``g`` is
 blocked again. Deleting facts on a state change would make the planner forget and loop.
 

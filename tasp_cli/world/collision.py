@@ -12,7 +12,7 @@ Why this shape:
   within its breaking threshold) and penetrations under ``TOL`` are not collisions.
 - :meth:`blame` says which movable or articulated objects are in the way and whether
   removing one, or switching it to another static model, frees the query; fixed
-  objects in contact are listed apart (they are no obstruction, DESIGN.md section 1).
+  objects in contact are listed apart (they are no obstruction, docs/refinement.md).
 """
 
 from __future__ import annotations

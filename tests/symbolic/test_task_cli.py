@@ -1,4 +1,4 @@
-"""``tasp compile`` and ``tasp plan --task-only``: files, stdout, exit codes (DESIGN.md s. 7).
+"""``tasp compile`` and ``tasp plan --task-only``: files, stdout, exit codes (docs/cli.md).
 
 In-process through ``cli._run`` (fast), plus one real subprocess to check that nothing but
 the plan reaches stdout (no credits banner, no Fast Downward output).

@@ -36,7 +36,9 @@ def test_closed_door_no_path_blames_d1(spot, spot_lp) -> None:
     assert r.status is PlanStatus.NO_PATH
     assert r.blame == ("d1",) and "d1" in r.bounding
     assert len(r.cells) and np.all(np.abs(r.cells[:, 0]) < 1.0)    # at the doorway
-    assert r.stats.plan_time < 2.0
+    # definite from the lattice's connectivity after the optimistic A* budget alone: no
+    # search to exhaustion (a count, not a time)
+    assert r.stats.iterations <= NavSettings().optimistic_expansions
 
 
 def test_open_door_path_goes_through_the_doorway(spot, spot_lp, densely_free) -> None:

@@ -6,6 +6,8 @@ from __future__ import annotations
 import importlib.util
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -17,8 +19,9 @@ def test_benchmark_measures_both_loops_on_the_same_configurations() -> None:
     spec.loader.exec_module(bench)
     r = bench.measure_robot("spot", n=300, seed=1, rounds=1)
     assert r["checker_checks_per_s"] > 0 and r["raw_checks_per_s"] > 0
-    assert r["checker_to_raw_ratio"] == round(r["checker_checks_per_s"]
-                                              / r["raw_checks_per_s"], 3)
+    # the ratio is of the unrounded rates; the rates are reported rounded
+    assert r["checker_to_raw_ratio"] == pytest.approx(
+        r["checker_checks_per_s"] / r["raw_checks_per_s"], abs=2e-3)
     assert r["agreement"] == 1.0          # same verdicts on every configuration
     assert 0.05 < r["valid_fraction"] < 0.95
     assert r["held"] == "e1" and r["dof"] == 9

@@ -35,7 +35,7 @@ def run_once(problem: Path, seed: int, out: Path) -> dict[str, Any]:
     wall = time.perf_counter() - t0
     rec: dict[str, Any] = {"seed": seed, "exit": proc.returncode, "wall_s": round(wall, 3)}
     if proc.returncode == 0:
-        summary = json.loads(proc.stdout)
+        summary = json.loads(proc.stdout)["data"]
         st = summary["statistics"]
         rec.update(steps=summary["length"], task_plans=st["task_plans"], facts=st["facts"],
                    phases_s=st["phases_s"], in_process_s=st["wall_s"],

@@ -106,7 +106,7 @@ def run_plan(job: Job, timeout_s: float) -> dict[str, Any]:
         if wall >= timeout_s:
             rec["error"] = f"killed after the harness's {timeout_s:g} s limit"
         return rec
-    summary = json.loads(out)
+    summary = json.loads(out)["data"]
     st = summary["statistics"]
     phases = {k: float(v) for k, v in st.get("phases_s", {}).items()}
     rec.update(steps=summary["length"], task_plans=st["task_plans"], facts=st["facts"],

@@ -50,14 +50,15 @@ def run_once(bundle: Path, seed: int, sigma: float) -> dict[str, Any]:
     except json.JSONDecodeError:
         rec["error"] = proc.stderr.strip().splitlines()[-1:] if proc.stderr else []
         return rec
-    rec["status"] = report["status"]
     rec["message"] = report["message"]
-    failed = report["failed_step"]
-    if failed is not None:
-        st = report["steps"][failed]
-        rec["failed"] = {"step": failed + 1, "skill": st["skill"], "status": st["status"],
+    report = report["data"] or {}
+    rec["status"] = report.get("status")
+    failed = report.get("failed_step")
+    if failed is not None:                  # 1-based, as in the message
+        st = report["steps"][failed - 1]
+        rec["failed"] = {"step": failed, "skill": st["skill"], "status": st["status"],
                          "reason": st["reason"]}
-    rec["replanned"] = sum(len(s["replanned"]) for s in report["steps"])
+    rec["replanned"] = sum(len(s["replanned"]) for s in report.get("steps", []))
     return rec
 
 

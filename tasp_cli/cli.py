@@ -53,9 +53,13 @@ def _stderr() -> Any:
     return stderr_console()
 
 
-def _emit_json(data: Any) -> None:
-    sys.stdout.write(json.dumps(data, indent=2, sort_keys=False) + "\n")
-    sys.stdout.flush()
+def _reply(command: str, fmt: Format) -> Any:
+    """Start this invocation's result (written by ``_run`` on every outcome)."""
+    from tasp_cli.result import Reply
+
+    reply = Reply(command=command, json=fmt is Format.json)
+    _state["reply"] = reply
+    return reply
 
 
 def _version_callback(value: bool) -> None:
@@ -84,14 +88,16 @@ def validate(
     """Check manifests and problems; a problem validates its manifest too.
 
     Every error is printed as path:line:col: error: message. Exit 0 when all files are
-    valid, 2 otherwise. With --format json, stdout holds a list of
-    {file, line, column, code, severity, message}.
+    valid, 2 otherwise. With --format json, stdout holds one result document whose
+    diagnostics list every {file, line, column, code, severity, message}.
 
     Example: tasp validate manifests/*.yaml problems/*.yaml
     """
     from tasp_cli.manifest.load import LoadedProblem, load_any
 
+    reply = _reply("validate", fmt)
     diags: list[Any] = []
+    checked: list[dict[str, Any]] = []
     console = _stderr()
     for path in files:
         try:
@@ -99,45 +105,69 @@ def validate(
         except InputError as exc:
             fresh = [d for d in exc.diagnostics if d not in diags]  # a shared manifest once
             diags.extend(fresh)
+            checked.append({"file": str(path), "kind": None, "ok": False,
+                            "summary": f"{len(fresh)} error(s)"})
             if fmt is Format.text:
                 for d in fresh:
                     console.print(d.format(), markup=False)
             continue
+        if isinstance(loaded, LoadedProblem):
+            kind, what = "problem", (f"problem '{loaded.model.name}' "
+                                     f"({len(loaded.model.objects)} objects, "
+                                     f"manifest {loaded.manifest.path.name})")
+        else:
+            kind, what = "manifest", (f"manifest for robot '{loaded.model.robot.name}' "
+                                      f"({len(loaded.model.skills)} skills)")
+        checked.append({"file": str(path), "kind": kind, "ok": True, "summary": what})
         if fmt is Format.text:
-            if isinstance(loaded, LoadedProblem):
-                what = (f"problem '{loaded.model.name}' ({len(loaded.model.objects)} objects, "
-                        f"manifest {loaded.manifest.path.name})")
-            else:
-                what = (f"manifest for robot '{loaded.model.robot.name}' "
-                        f"({len(loaded.model.skills)} skills)")
             console.print(f"ok: {path}: {what}", markup=False)
-    if fmt is Format.json:
-        _emit_json([d.to_json() for d in diags])
+    n = len(diags)
+    reply.diagnostics = diags
+    reply.data = {"files": checked, "errors": n, "warnings": 0}
+    reply.message = f"{len(files)} file(s) valid"
     if diags:
         if fmt is Format.text:
-            n = len(diags)
             console.print(f"{n} error{'s' if n != 1 else ''} found", markup=False)
-        raise typer.Exit(int(ExitCode.INVALID_INPUT))
+        raise InputError([])
+
+
+class SchemaKind(StrEnum):
+    manifest = "manifest"
+    result = "result"
 
 
 @app.command()
 def schema(
     out: Annotated[Path | None, typer.Option("-o", "--out", help="Write to this file instead "
                                              "of stdout.")] = None,
+    kind: Annotated[SchemaKind, typer.Option("--kind", help="manifest (manifests and "
+                                             "problems) or result (--format json output).")]
+    = SchemaKind.manifest,
+    fmt: Annotated[Format, typer.Option("--format", help="text (the schema itself) or json "
+                                        "(a result document holding it).")] = Format.text,
 ) -> None:
-    """Print the JSON Schema of manifests and problems (both document kinds).
+    """Print a JSON Schema: of manifests and problems, or of --format json results.
+
+    stderr names the copy inside the installed package, for a modeline such as
+    '# yaml-language-server: $schema=PATH' in your own files.
 
     Example: tasp schema -o docs/tasp.schema.json
     """
     from tasp_cli.atomic import write_text_atomic
-    from tasp_cli.manifest.schema import json_schema_text
+    from tasp_cli.data import schema_file, schema_text
 
-    text = json_schema_text()
-    if out is None:
-        sys.stdout.write(text)
-    else:
+    reply = _reply("schema", fmt)
+    text = schema_text(kind.value)
+    packaged = schema_file(kind.value)
+    reply.data = {"kind": kind.value, "packaged_file": str(packaged),
+                  "out": str(out) if out else None, "schema": json.loads(text)}
+    reply.message = f"{kind.value} schema; packaged copy: {packaged}"
+    if out is not None:
         write_text_atomic(out, text)
         _stderr().print(f"wrote {out}", markup=False)
+    elif fmt is Format.text:
+        sys.stdout.write(text)
+    _stderr().print(f"the packaged copy (for a $schema= modeline): {packaged}", markup=False)
 
 
 @app.command("compile")
@@ -158,16 +188,16 @@ def compile_(
     """
     from tasp_cli.symbolic.task import TaskProblem
 
+    reply = _reply("compile", fmt)
     tp = TaskProblem.from_file(problem)
     domain, prob = tp.write_pddl(out)
     n_obj, n_act = len(tp.task.objects), len(tp.task.actions)
-    if fmt is Format.json:
-        _emit_json({"domain": str(domain), "problem": str(prob), "objects": n_obj,
-                    "actions": n_act})
-    else:
+    reply.data = {"domain": str(domain), "problem": str(prob), "objects": n_obj,
+                  "actions": n_act}
+    reply.message = f"compiled '{problem}': {n_obj} objects, {n_act} action schemas"
+    if fmt is Format.text:
         sys.stdout.write(f"{domain}\n{prob}\n")
-        _stderr().print(f"compiled '{problem}': {n_obj} objects, {n_act} action schemas",
-                        markup=False)
+        _stderr().print(reply.message, markup=False)
 
 
 @app.command()
@@ -222,8 +252,9 @@ def plan(
     from tasp_cli.symbolic.task import TaskProblem
 
     start = time.perf_counter()
+    reply = _reply("plan", fmt)
     if not task_only:
-        _refine(problem, out, seed, time_limit, anytime, no_learning, fmt, storyboard)
+        _refine(reply, problem, out, seed, time_limit, anytime, no_learning, fmt, storyboard)
         return
     tp = TaskProblem.from_file(problem)
     left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.0)
@@ -235,16 +266,16 @@ def plan(
         raise TimeLimitError(f"time limit{limit} reached ({result.reason})")
     if result.status is not SolveStatus.SOLVED:
         raise InternalError(f"planner '{planner}' failed: {result.reason}")
-    if fmt is Format.json:
-        _emit_json(result.to_json())
-    else:
+    reply.data = {"task_only": True, **result.to_json()}
+    if fmt is Format.text:
         sys.stdout.write("".join(f"{step}\n" for step in result.plan))
     s = result.stats
     quality = "optimal" if s.optimal else (
         f"shortened from {s.shortened_from}" if s.shortened_from else "satisficing")
-    _stderr().print(f"task plan: {len(result.plan)} steps ({quality}; planner {s.planner}, "
-                    f"{s.calls} call{'s' if s.calls != 1 else ''}, "
-                    f"{s.compile_s + s.solve_s:.2f} s)", markup=False)
+    reply.message = (f"task plan: {len(result.plan)} steps ({quality}; planner {s.planner}, "
+                     f"{s.calls} call{'s' if s.calls != 1 else ''}, "
+                     f"{s.compile_s + s.solve_s:.2f} s)")
+    _stderr().print(reply.message, markup=False)
 
 
 @app.command()
@@ -266,18 +297,19 @@ def inspect(
     from tasp_cli.refine.verify import inspect as run_inspect
     from tasp_cli.refine.verify import raise_if_bad
 
+    reply = _reply("inspect", fmt)
     report = run_inspect(bundle, geometry=not no_geometry)
     s = report.summary
-    if fmt is Format.json:
-        _emit_json({**s, "problems": report.problems})
-    else:
+    reply.data = {**s, "problems": report.problems}
+    reply.message = f"bundle {bundle}: {len(s['steps'])} steps, {len(report.problems)} problem(s)"
+    if fmt is Format.text:
         console = _stderr()
         console.print(f"bundle {bundle}: problem '{s['problem']}', {len(s['steps'])} steps, "
                       f"seed {s['seed']}, tasp {s['tasp_version']}", markup=False)
         for st in s["steps"]:
             refined = (f"; refined in {st['refine_s']:.2f} s, {st['attempts']} attempt(s)"
                        if st.get("refine_s") is not None else "")
-            console.print(f"  {st['index'] + 1:>2}. {st['skill']}({', '.join(st['args'])})"
+            console.print(f"  {st['step']:>2}. {st['skill']}({', '.join(st['args'])})"
                           f"  [{st['class']}; {' | '.join(st['segments'])}; "
                           f"{st['duration_s']:.1f} s{refined}]", markup=False)
         for f in s["facts"]:
@@ -332,6 +364,7 @@ def simulate_(
     from tasp_cli.simulate.settings import Perturbation, SimulateRequest
 
     console = _stderr()
+    reply = _reply("simulate", fmt)
     req = SimulateRequest(bundle=bundle, seed=seed, trust=trust, record=record,
                           perturbation=Perturbation.from_sigma(perturb, obs_noise))
     with console.status("simulating...") as status:
@@ -341,9 +374,9 @@ def simulate_(
                 console.print(msg, markup=False)
 
         report = simulate(req, progress)
-    if fmt is Format.json:
-        _emit_json(report.to_json())
-    else:
+    reply.data = report.to_json()
+    reply.message = report.summary()
+    if fmt is Format.text:
         for st in report.steps:
             mark = "ok" if st.ok else st.status
             extra = f" [re-planned: {', '.join(st.replanned)}]" if st.replanned else ""
@@ -361,7 +394,7 @@ def simulate_(
         raise ExecutionFailed(report)
 
 
-def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None,
+def _refine(reply: Any, problem: Path, out: Path | None, seed: int, time_limit: float | None,
             anytime: bool, no_learning: bool, fmt: Format, storyboard: bool) -> None:
     """The full TASP pipeline: one request, one library call, the bundle path out."""
     from tasp_cli.refine.run import PlanRequest, run
@@ -379,53 +412,81 @@ def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None
 
         report = run(req, progress)
     st = report.summary["statistics"]
-    console.print(f"plan: {report.summary['length']} steps, {st['task_plans']} task plan(s), "
-                  f"{st['facts']} fact(s) learned, {st['wall_s']:.2f} s", markup=False)
-    if fmt is Format.json:
-        _emit_json(report.summary)
-    else:
+    reply.data = report.summary
+    reply.message = (f"plan: {report.summary['length']} steps, {st['task_plans']} task "
+                     f"plan(s), {st['facts']} fact(s) learned, {st['wall_s']:.2f} s")
+    console.print(reply.message, markup=False)
+    if fmt is Format.text:
         sys.stdout.write(f"{report.bundle}\n")
 
 
 def _run(argv: list[str] | None = None) -> int:
-    """Run the app; map every outcome to an exit code."""
+    """Run the app; map every outcome to an exit code and, with --format json, to the
+    one result document (``result.py``), written here whatever happened."""
+    from tasp_cli.result import reply_from_argv
+
+    args = list(sys.argv[1:] if argv is None else argv)
+    _state.update(reply=None, error=None)
+    code = int(ExitCode.INTERNAL)
+    try:
+        code = _dispatch(args)
+    finally:  # a --debug traceback still propagates, after its document is written
+        reply = _state["reply"] or reply_from_argv(args, _COMMANDS)
+        reply.finish(code, _state["error"] or sys.exc_info()[1])
+    return code
+
+
+_COMMANDS = ("validate", "schema", "compile", "plan", "inspect", "simulate", "init")
+
+
+def _dispatch(args: list[str]) -> int:
+    """Run the app once; user errors become a message on stderr and an exit code."""
     from typer.exceptions import TyperException
 
     try:
-        code = app(args=argv, standalone_mode=False, prog_name="tasp")
+        code = app(args=args, standalone_mode=False, prog_name="tasp")
     except typer.Exit as exc:
         return int(exc.exit_code)
-    except typer.Abort:
+    except (typer.Abort, KeyboardInterrupt):
         _stderr().print("interrupted", markup=False)
         return 130
     except TyperException as exc:  # usage errors: bad option, missing argument
+        fmt_msg = getattr(exc, "format_message", None)
+        _state["error"] = UsageError(fmt_msg() if fmt_msg else str(exc))
         show = getattr(exc, "show", None)
         if show is not None:
             show(file=sys.stderr)
         else:
             sys.stderr.write(f"error: {exc}\n")
         return int(ExitCode.INVALID_INPUT)
-    except KeyboardInterrupt:
-        _stderr().print("interrupted", markup=False)
-        return 130
     except InputError as exc:
+        _state["error"] = exc
         console = _stderr()
         for d in exc.diagnostics:
             console.print(d.format(), markup=False)
         return int(exc.exit_code)
     except TaspError as exc:
+        _state["error"] = exc
         _stderr().print(f"error: {exc}", markup=False)
         return int(exc.exit_code)
-    except Exception:
-        if _state["debug"] or "--debug" in (argv or sys.argv):
+    except Exception as exc:
+        if _state["debug"] or "--debug" in args:
             raise
         import traceback
 
+        _state["error"] = exc
         _stderr().print("internal error (a bug in tasp; rerun with --debug for the "
                         "traceback):", markup=False)
         _stderr().print(traceback.format_exc().splitlines()[-1], markup=False)
         return int(ExitCode.INTERNAL)
     return int(code) if isinstance(code, int) else 0
+
+
+class UsageError(TaspError):
+    """A bad option or a missing argument (exit 2), as click reported it."""
+
+    exit_code = ExitCode.INVALID_INPUT
+    kind = "usage"
 
 
 def main() -> None:

@@ -68,9 +68,16 @@ class Diagnostic:
 
 
 class TaspError(Exception):
-    """Root of every error tasp raises on purpose."""
+    """Root of every error tasp raises on purpose.
+
+    ``details`` is the diagnosis for scripts (the failed step, the unreachable goals...),
+    written as the ``failure.details`` of ``--format json``; ``kind`` refines the status
+    there when one exit code covers several causes. Both are set by the raiser.
+    """
 
     exit_code: ExitCode = ExitCode.INTERNAL
+    kind: str = ""
+    details: dict[str, Any] = {}  # noqa: RUF012 - replaced per instance, never mutated
 
 
 class UserError(TaspError):

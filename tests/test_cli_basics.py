@@ -68,14 +68,14 @@ def test_validate_shipped_files(capsys: pytest.CaptureFixture[str]) -> None:
 def test_validate_shipped_files_json(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "validate", "--format", "json", *SHIPPED)
     assert code == 0
-    assert json.loads(out) == []
+    assert json.loads(out)["diagnostics"] == []
 
 
 def test_validate_broken_exit_code_and_json_shape(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "validate", "--format", "json", BROKEN / "m_several_errors.yaml",
                        *SHIPPED)
     assert code == 2
-    diags = json.loads(out)
+    diags = json.loads(out)["diagnostics"]
     assert isinstance(diags, list) and len(diags) == 3
     for d in diags:
         assert set(d) == JSON_KEYS
@@ -99,7 +99,8 @@ def test_validate_reports_every_file(capsys: pytest.CaptureFixture[str]) -> None
     files = [BROKEN / "m_unknown_type.yaml", BROKEN / "p_no_goal.yaml"]
     code, out, _ = run(capsys, "validate", "--format", "json", *files)
     assert code == 2
-    assert [Path(d["file"]).name for d in json.loads(out)] == [f.name for f in files]
+    assert [Path(d["file"]).name for d in json.loads(out)["diagnostics"]] == [f.name
+                                                                              for f in files]
 
 
 def test_validate_usage_errors(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:

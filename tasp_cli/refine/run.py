@@ -51,11 +51,18 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
     if outcome.status != "solved":
         f = outcome.failure
         facts = "; ".join(str(x) for x in outcome.facts)
-        raise RefinementError(
+        err = RefinementError(
             "no task plan could be refined geometrically within the limits"
             + (f": {f.describe()}" if f else "")
             + (f" (learned: {facts})" if facts else "")
             + ("" if req.settings.learning else " [learning disabled: --no-learning]"))
+        err.details = {"step": f.step + 1 if f else None, "skill": f.skill if f else None,
+                       "args": list(f.args) if f else [], "reason": f.reason if f else "",
+                       "blamed": list(f.blamed) if f else [],
+                       "fixed": list(f.fixed) if f else [],
+                       "facts": [_fact_json(x) for x in outcome.facts],
+                       "learning": req.settings.learning}
+        raise err
     extra: dict[str, bytes] = {}
     if req.storyboard:
         from tasp_cli.refine.output import build_plan
@@ -72,12 +79,23 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
     except FileExistsError as exc:
         raise UserError(f"refusing to write the bundle: {exc}") from None
     summary = {
-        "status": "solved", "bundle": str(bundle), "problem": lp.model.name,
+        "task_only": False, "bundle": str(bundle), "problem": lp.model.name,
         "seed": req.settings.seed,
-        "plan": [{"skill": s.skill, "args": list(s.args)} for s in outcome.plan],
+        "plan": [{"step": i, "skill": s.skill, "args": list(s.args)}
+                 for i, s in enumerate(outcome.plan, 1)],
         "length": len(outcome.plan),
-        "facts": [f.to_json() for f in outcome.facts],
+        "facts": [_fact_json(f) for f in outcome.facts],
         "statistics": {**outcome.stats, "wall_s": round(time.perf_counter() - t0, 3)},
         "cost_curve": outcome.cost_curve,
     }
     return PlanReport(bundle, summary)
+
+
+def _fact_json(fact: Any) -> dict[str, Any]:
+    """A learned fact as people read it: the step it was found at counts from 1."""
+    out = fact.to_json()
+    prov = dict(out.pop("provenance", {}))
+    step = prov.pop("step", None)
+    out["found_at_step"] = step + 1 if isinstance(step, int) else None
+    out["why"] = prov.pop("reason", None)
+    return {**out, "provenance": prov}

@@ -43,7 +43,7 @@ def summarize(b: Bundle) -> dict[str, Any]:
     timing = {p.get("step"): p for p in st.get("per_step", [])}
     for s in b.plan.steps:
         dur = sum(seg.points[-1].time_from_start for seg in s.segments if seg.points)
-        steps.append({"index": s.index, "skill": s.skill, "args": s.args,
+        steps.append({"step": s.index + 1, "skill": s.skill, "args": s.args,
                       "class": s.implementation.class_,
                       "segments": [seg.kind for seg in s.segments],
                       "duration_s": round(dur, 3),

@@ -38,7 +38,7 @@ class StepReport:
         return f"step {self.index + 1} {self.skill}({', '.join(self.args)})"
 
     def to_json(self) -> dict[str, Any]:
-        return {"index": self.index, "skill": self.skill, "args": self.args,
+        return {"step": self.index + 1, "skill": self.skill, "args": self.args,
                 "status": str(self.status), "reason": self.reason,
                 "replanned": self.replanned, "checks": self.checks, "data": self.data,
                 "sim_time_s": round(self.sim_time_s, 3), "wall_s": round(self.wall_s, 3)}
@@ -89,7 +89,7 @@ class RunReport:
         f = self.failed
         return {"status": self.status, "problem": self.problem, "bundle": self.bundle,
                 "seed": self.seed, "perturb": self.perturb, "message": self.summary(),
-                "failed_step": f.index if f is not None else None,
+                "failed_step": f.index + 1 if f is not None else None,
                 "goal": self.goal, "steps": [s.to_json() for s in self.steps],
                 "untrusted_code_run": self.untrusted, "displaced": self.displaced,
                 "records": self.records,
@@ -105,3 +105,8 @@ class ExecutionFailed(UserError):
     def __init__(self, report: RunReport) -> None:
         super().__init__(report.summary())
         self.report = report
+        f = report.failed
+        self.kind = str(f.status) if f is not None else "goal_not_reached"
+        self.details = ({"step": f.index + 1, "skill": f.skill, "args": f.args,
+                         "status": str(f.status), "reason": f.reason} if f is not None else
+                        {"goal_not_holding": [k for k, v in report.goal.items() if not v]})

@@ -82,7 +82,8 @@ class SolveResult:
 
     def to_json(self) -> dict[str, Any]:
         out: dict[str, Any] = {"status": self.status.value,
-                               "plan": [s.to_json() for s in self.plan],
+                               "plan": [{"step": i, **s.to_json()}
+                                        for i, s in enumerate(self.plan, 1)],
                                "length": len(self.plan), "stats": self.stats.to_json()}
         if self.reason:
             out["reason"] = self.reason

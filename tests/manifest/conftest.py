@@ -21,10 +21,11 @@ class Outcome:
 
     @property
     def diagnostics(self) -> list[dict[str, Any]]:
-        """The JSON list printed by ``--format json``."""
+        """The diagnostics of the result document printed by ``--format json``."""
         data = json.loads(self.out)
-        assert isinstance(data, list)
-        return data
+        assert isinstance(data, dict) and data["command"] == "validate"
+        assert data["exit_code"] == self.code
+        return data["diagnostics"]
 
 
 @pytest.fixture

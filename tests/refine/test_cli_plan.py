@@ -24,7 +24,7 @@ def test_plan_prints_only_the_bundle_path(tmp_path: Path, capsys: pytest.Capture
     assert captured.out == f"{out}\n"
     assert "plan: 5 steps" in captured.err
     assert _run(["inspect", str(out), "--format", "json"]) == 0
-    report = json.loads(capsys.readouterr().out)
+    report = json.loads(capsys.readouterr().out)["data"]
     assert report["checks"] == {"hashes": "ok", "task_plan": "ok", "trajectories": "ok"}
     assert [s["skill"] for s in report["steps"]] == ["Grasp", "Open", "Grasp", "Scoop",
                                                      "Spread"]
@@ -129,7 +129,7 @@ def test_anytime_reports_a_cost_curve_and_keeps_the_cheapest(
     out = tmp_path / "any"
     assert _run(["plan", str(PROBLEMS / "bimanual_peanut_butter.yaml"), "-o", str(out),
                  "--anytime", "--format", "json"]) == 0
-    summary = json.loads(capsys.readouterr().out)
+    summary = json.loads(capsys.readouterr().out)["data"]
     curve = summary["cost_curve"]
     assert len(curve) >= 2
     best = min((c["steps"], c["motion_length"]) for c in curve)

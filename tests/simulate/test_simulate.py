@@ -28,8 +28,9 @@ def cli(capsys: pytest.CaptureFixture[str], *args: str | Path) -> tuple[int, str
 def test_spot_succeeds_and_the_board_is_clean(capsys: pytest.CaptureFixture[str],
                                               spot_bundle: Path) -> None:
     code, out, err = cli(capsys, "simulate", spot_bundle, "--format", "json")
-    report = json.loads(out)
-    assert code == 0, report["message"]
+    doc = json.loads(out)
+    assert code == 0, doc["message"]
+    report = doc["data"]
     assert report["status"] == "success"
     assert report["goal"] == {"not dirty(b1)": True}
     assert all(s["status"] == "success" for s in report["steps"])
@@ -63,9 +64,12 @@ def test_a_trajectory_tampered_into_a_wall_fails_that_step(
 
     edit_plan(bundle, into_the_wall)
     code, out, err = cli(capsys, "simulate", bundle, "--format", "json")
-    report = json.loads(out)
-    assert code == 4
-    assert report["failed_step"] == 0
+    doc = json.loads(out)
+    report = doc["data"]
+    assert code == 4 and doc["exit_code"] == 4 and doc["status"] == "refinement_failed"
+    assert report["failed_step"] == 1 and "step 1 " in report["message"]
+    assert doc["failure"]["kind"] == "execution_failure"
+    assert doc["failure"]["details"]["step"] == 1
     assert report["status"] == "execution_failure"
     assert "navigate segment of step 1 (GoTo) collides with wall_mid_north" in report["message"]
     assert "wall_mid_north" in err
@@ -114,7 +118,7 @@ def test_untrusted_code_needs_trust(capsys: pytest.CaptureFixture[str], monkeypa
     assert "my_vendor_grasp:grasp" in err and "--trust" in err
     assert "my_vendor_grasp" not in sys.modules          # refused before any import
     code, out, err = cli(capsys, "simulate", bundle, "--trust", "--format", "json")
-    report = json.loads(out)
+    report = json.loads(out)["data"]
     assert code == 0, report["message"]
     assert report["untrusted_code_run"] == ["my_vendor_grasp:grasp"]
     assert "untrusted" in err

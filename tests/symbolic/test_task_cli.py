@@ -29,7 +29,7 @@ def test_compile_writes_domain_and_problem(tmp_path: Path,
 
 def test_compile_json(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert _run(["compile", str(BIMANUAL), "-o", str(tmp_path), "--format", "json"]) == 0
-    data = json.loads(capsys.readouterr().out)
+    data = json.loads(capsys.readouterr().out)["data"]
     assert data["actions"] == 4 and Path(data["domain"]).is_file()
 
 
@@ -42,17 +42,17 @@ def test_plan_text_is_one_step_a_line(capsys: pytest.CaptureFixture[str]) -> Non
 
 def test_plan_json(capsys: pytest.CaptureFixture[str]) -> None:
     assert _run(["plan", "--task-only", str(BIMANUAL), "--format", "json"]) == 0
-    data = json.loads(capsys.readouterr().out)
+    data = json.loads(capsys.readouterr().out)["data"]
     assert data["status"] == "solved" and data["length"] == 5
-    assert data["plan"][0] == {"skill": "Grasp", "args": ["j0", "right"],
+    assert data["plan"][0] == {"step": 1, "skill": "Grasp", "args": ["j0", "right"],
                                "pddl": "grasp j0 right"}
     assert data["stats"]["planner"] == "auto" and data["stats"]["calls"] == 1
 
 
 def test_plan_json_keeps_hidden_symbols_apart(capsys: pytest.CaptureFixture[str]) -> None:
     assert _run(["plan", "--task-only", str(SPOT), "--format", "json"]) == 0
-    first = json.loads(capsys.readouterr().out)["plan"][0]
-    assert first == {"skill": "GoTo", "args": ["p_d1_a"], "symbols": {"from": "p_start"},
+    first = json.loads(capsys.readouterr().out)["data"]["plan"][0]
+    assert first == {"step": 1, "skill": "GoTo", "args": ["p_d1_a"], "symbols": {"from": "p_start"},
                      "pddl": "goto p_d1_a p_start"}
 
 

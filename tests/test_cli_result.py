@@ -1,0 +1,172 @@
+"""``--format json``: one result document on stdout for every command and every outcome.
+
+Each case runs a real command (real Fast Downward, OMPL, PyBullet) to one exit code and
+validates its stdout against the published result schema (``tasp schema --kind
+result``): the document parses, is alone on stdout, names the command, and its
+``status`` and ``exit_code`` agree with the process's exit code.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from tasp_cli.bundle.writer import canonical_json, sha256
+from tasp_cli.cli import _run
+from tasp_cli.data import schema_file, schema_text
+
+REPO = Path(__file__).resolve().parents[1]
+MOVE = REPO / "tests" / "data" / "move_block.yaml"
+SPOT = REPO / "problems" / "spot_erase_board.yaml"
+UNREACHABLE = REPO / "tests" / "symbolic" / "data" / "spot_unreachable.yaml"
+BROKEN = REPO / "tests" / "manifest" / "broken" / "m_several_errors.yaml"
+STATUS = {0: "ok", 1: "internal_error", 2: "invalid_input", 3: "no_task_plan",
+          4: "refinement_failed", 5: "time_limit"}
+
+jsonschema = pytest.importorskip("jsonschema")
+VALIDATOR = jsonschema.Draft202012Validator(json.loads(schema_text("result")))
+
+
+def result(capsys: pytest.CaptureFixture[str], *args: object) -> tuple[int, dict[str, Any]]:
+    """Run tasp in-process; check the one document against the schema and the exit code."""
+    capsys.readouterr()
+    code = _run([str(a) for a in args])
+    out = capsys.readouterr().out
+    doc = json.loads(out)                      # exactly one document: trailing text fails
+    errors = [f"{list(e.absolute_path)}: {e.message}" for e in VALIDATOR.iter_errors(doc)]
+    assert errors == [], errors
+    assert doc["exit_code"] == code and doc["status"] == STATUS[code]
+    assert (doc["failure"] is None) == (code == 0)
+    return code, doc
+
+
+@pytest.fixture(scope="module")
+def bundle(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("result") / "move"
+    assert _run(["plan", str(MOVE), "-o", str(out)]) == 0
+    return out
+
+
+@pytest.mark.parametrize("kind", ["manifest", "result"])
+def test_schema_copies_are_current(kind: str) -> None:
+    """The packaged copy (for modelines after pip install) and the docs/ copy."""
+    text = schema_text(kind)
+    jsonschema.Draft202012Validator.check_schema(json.loads(text))
+    docs = REPO / "docs" / schema_file(kind).name
+    for copy in (schema_file(kind), docs):
+        assert copy.read_text() == text, f"stale: run 'tasp schema --kind {kind} -o {copy}'"
+
+
+def test_validate(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    code, doc = result(capsys, "validate", "--format", "json", SPOT)
+    assert code == 0 and doc["diagnostics"] == []
+    assert doc["data"]["files"][0]["kind"] == "problem"
+    code, doc = result(capsys, "validate", "--format", "json", BROKEN, SPOT)
+    assert code == 2 and len(doc["diagnostics"]) == 3
+    assert [f["ok"] for f in doc["data"]["files"]] == [False, True]
+    assert doc["failure"]["message"] == "3 errors found"
+    code, doc = result(capsys, "validate", "--format", "json", tmp_path / "missing.yaml")
+    assert code == 2 and "no such file" in doc["diagnostics"][0]["message"]
+
+
+def test_compile(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    code, doc = result(capsys, "compile", MOVE, "-o", tmp_path, "--format", "json")
+    assert code == 0 and Path(doc["data"]["domain"]).is_file()
+    code, doc = result(capsys, "compile", BROKEN, "-o", tmp_path / "x", "--format", "json")
+    assert code == 2 and doc["diagnostics"] and doc["data"] is None
+
+
+def test_plan_task_only(capsys: pytest.CaptureFixture[str]) -> None:
+    code, doc = result(capsys, "plan", "--task-only", "--format", "json", MOVE)
+    assert code == 0 and [s["step"] for s in doc["data"]["plan"]] == [1, 2]
+    code, doc = result(capsys, "plan", "--task-only", "--format", "json", UNREACHABLE)
+    assert code == 3 and "near(p_f1, c1)" in doc["failure"]["message"]
+    code, doc = result(capsys, "plan", "--task-only", "--format", "json",
+                       "--time-limit", "0.001", SPOT)
+    assert code == 5
+    code, doc = result(capsys, "plan", "--task-only", "--format", "json",
+                       "--planner", "bogus", MOVE)
+    assert code == 2 and "unknown planner 'bogus'" in doc["message"]
+
+
+def test_plan_full_pipeline(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    code, doc = result(capsys, "plan", MOVE, "-o", tmp_path / "b", "--format", "json")
+    assert code == 0 and doc["data"]["bundle"] == str(tmp_path / "b")
+    code, doc = result(capsys, "plan", UNREACHABLE, "-o", tmp_path / "u", "--format", "json")
+    assert code == 3 and not (tmp_path / "u").exists()
+    code, doc = result(capsys, "plan", BROKEN, "--format", "json")
+    assert code == 2 and doc["diagnostics"]
+    code, doc = result(capsys, "plan", MOVE, "-o", tmp_path / "t", "--time-limit", "0.001",
+                       "--format", "json")
+    assert code == 5 and not (tmp_path / "t").exists()
+
+
+@pytest.mark.slow
+def test_plan_refinement_failure(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """A block beyond the fixed arm's reach: exit 4 with the step (1-based) in details."""
+    text = MOVE.read_text().replace("box: [2.0, 2.0, 0.1]", "box: [4.0, 4.0, 0.1]")
+    text = text.replace("size: [2.0, 2.0]", "size: [4.0, 4.0]")
+    text = text.replace("pose: {xyz: [0.0, 0.5, 0.1]}", "pose: {xyz: [1.6, 0.0, 0.1]}")
+    far = tmp_path / "far.yaml"
+    far.write_text(text.replace("../../manifests", str(REPO / "manifests")))
+    code, doc = result(capsys, "plan", far, "-o", tmp_path / "far", "--format", "json")
+    assert code == 4
+    assert doc["failure"]["details"]["step"] == 1
+    assert doc["failure"]["details"]["skill"] == "Pick"
+
+
+def test_inspect(capsys: pytest.CaptureFixture[str], bundle: Path, tmp_path: Path) -> None:
+    code, doc = result(capsys, "inspect", bundle, "--format", "json")
+    assert code == 0 and [s["step"] for s in doc["data"]["steps"]] == [1, 2]
+    bad = shutil.copytree(bundle, tmp_path / "bad")
+    (bad / "plan.pddl").write_text("(pick block floor)\n")
+    code, doc = result(capsys, "inspect", bad, "--format", "json", "--no-geometry")
+    assert code == 2 and doc["diagnostics"][0]["file"].endswith("plan.pddl")
+
+
+def test_simulate(capsys: pytest.CaptureFixture[str], bundle: Path, tmp_path: Path) -> None:
+    code, doc = result(capsys, "simulate", bundle, "--format", "json")
+    assert code == 0 and doc["data"]["failed_step"] is None
+    bad = shutil.copytree(bundle, tmp_path / "into_floor")
+    plan = json.loads((bad / "plan.json").read_text())
+    head = plan["steps"][1]["segments"][0]["points"]     # step 2's approach
+    mid = dict(head[-1], positions=[0.0, 2.6, 0.0, 0.0, 0.0, 0.0, 0.0])  # arm into the floor
+    head.insert(len(head) - 1, mid)
+    raw = canonical_json(plan)
+    (bad / "plan.json").write_bytes(raw)
+    info = json.loads((bad / "bundle.json").read_text())
+    info["files"]["plan.json"] = sha256(raw)
+    (bad / "bundle.json").write_bytes(canonical_json(info))
+    code, doc = result(capsys, "simulate", bad, "--format", "json")
+    assert code == 4
+    assert doc["data"]["failed_step"] == doc["failure"]["details"]["step"] == 2
+    assert "step 2 " in doc["message"]
+    code, doc = result(capsys, "simulate", tmp_path / "nothing", "--format", "json")
+    assert code == 2
+
+
+def test_schema_and_usage_errors(capsys: pytest.CaptureFixture[str]) -> None:
+    code, doc = result(capsys, "schema", "--kind", "result", "--format", "json")
+    assert code == 0 and doc["data"]["schema"]["$id"].endswith("tasp-result-1.json")
+    assert Path(doc["data"]["packaged_file"]).is_file()
+    code, doc = result(capsys, "schema", "--kind", "bogus", "--format", "json")
+    assert code == 2 and doc["command"] == "schema" and doc["failure"]["kind"] == "usage"
+    code, doc = result(capsys, "plan", MOVE, "--seed", "abc", "--format=json")
+    assert code == 2 and "--seed" in doc["message"]
+
+
+def test_internal_error_still_writes_the_document(capsys: pytest.CaptureFixture[str],
+                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    """A bug (exit 1) is a result too; the stand-in bug is the only fake here."""
+    import tasp_cli.manifest.load as load
+
+    def bug(*_: object) -> None:
+        raise ZeroDivisionError("a bug")
+
+    monkeypatch.setattr(load, "load_any", bug)
+    code, doc = result(capsys, "validate", "--format", "json", SPOT)
+    assert code == 1 and "ZeroDivisionError" in doc["failure"]["message"]

@@ -247,7 +247,7 @@ def plan(
     """
     import time
 
-    from tasp_cli.errors import InternalError, NoTaskPlanError, TimeLimitError
+    from tasp_cli.errors import InternalError, TimeLimitError
     from tasp_cli.symbolic.results import SolveStatus
     from tasp_cli.symbolic.task import TaskProblem
 
@@ -260,7 +260,7 @@ def plan(
     left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.0)
     result = tp.solve(planner, time_limit=left)
     if result.status is SolveStatus.UNSOLVABLE:
-        raise NoTaskPlanError(result.reason)
+        raise result.no_plan_error()
     if result.status is SolveStatus.TIMEOUT:
         limit = f" of {time_limit:g} s" if time_limit is not None else ""
         raise TimeLimitError(f"time limit{limit} reached ({result.reason})")

@@ -22,7 +22,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from tasp_cli.errors import NoTaskPlanError, TimeLimitError
+from tasp_cli.errors import TimeLimitError
 from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.refine.blame import find_obstructions
 from tasp_cli.refine.cip import StepContext, refine_manipulation
@@ -362,7 +362,7 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
                 raise TimeLimitError(f"time limit reached while task planning: {res.reason}")
             if res.status is not SolveStatus.SOLVED:
                 if plans_tried == 0 and not tp.facts:
-                    raise NoTaskPlanError(res.reason or "no task plan exists")
+                    raise res.no_plan_error()
                 if tp.facts and not revisited:
                     # Facts are evidence learned under a sample budget, not proof: before
                     # giving up, revisit the branch that does not assume them, with fresh

@@ -12,21 +12,23 @@ from collections.abc import Sequence
 
 from tasp_cli.manifest.common import param_ref
 from tasp_cli.manifest.literals import Lit
+from tasp_cli.symbolic.explain import (
+    Hints,
+    Unreachable,
+    explain,
+    relaxed_ok,
+    relaxed_state,
+)
 from tasp_cli.symbolic.ir import (
     Action,
     GroundStep,
     Task,
     apply,
     goal_holds,
-    ground,
     holds,
     rebind,
     simulate,
 )
-
-#: Above this many ground actions the relaxed reachability analysis is skipped.
-GROUNDING_LIMIT = 200_000
-
 
 # ------------------------------------------------------------------- shortening
 
@@ -88,48 +90,33 @@ def relaxed_unreachable(task: Task) -> list[Lit] | None:
     """Goal literals not reachable even ignoring that effects undo facts (delete
     relaxation, with 'can become false' tracked for negative conditions). None when the
     task is too large to ground."""
-    ground_actions = []
-    total = 0
-    for action in task.actions:
-        n = 1
-        for p in action.params:
-            n *= len(task.objects_of(p.type))
-        total += n
-        if total > GROUNDING_LIMIT:
-            return None
-        ground_actions.extend((action, args) for args in task.groundings(action))
-    true = set(task.init)
-    falsifiable: set[tuple[str, ...]] = set()
-
-    def ok(lit: Lit, b: dict[str, str]) -> bool:
-        atom = ground(lit, b)
-        return atom not in task.init or atom in falsifiable if lit.negated else atom in true
-
-    pending = list(ground_actions)
-    changed = True
-    while changed:
-        changed = False
-        rest = []
-        for action, args in pending:
-            b = action.binding(args)
-            if all(ok(lit, b) for lit in action.pre):
-                for lit in action.eff:
-                    (falsifiable if lit.negated else true).add(ground(lit, b))
-                changed = True
-            else:
-                rest.append((action, args))
-        pending = rest
-    return [g for g in task.goal if not ok(g, {})]
+    relaxed = relaxed_state(task)
+    if relaxed is None:
+        return None
+    _, true, false = relaxed
+    return [g for g in task.goal if not relaxed_ok(task, g, {}, true, false)]
 
 
-def explain_unsolvable(task: Task) -> str:
-    """The reason for exit 3, in words."""
+def explain_unsolvable(task: Task, hints: Hints | None = None
+                       ) -> tuple[str, list[Unreachable]]:
+    """The reason for exit 3, in words, and per unreachable goal literal what to fix."""
+    why = explain(task, hints or Hints({}, {})) or []
     missing = unachievable(task)
     if missing:
         lits = ", ".join(f"'{g}'" for g in missing)
         return (f"no task plan: no skill achieves the goal literal{'s' if len(missing) > 1 else ''}"
                 f" {lits}, and {'they are' if len(missing) > 1 else 'it is'} false in the "
-                "initial state")
+                "initial state" + _hints(why)), why
+    if why:
+        return "no task plan: " + "; ".join(u.describe() for u in why), why
+    return _generic(task), why
+
+
+def _hints(why: list[Unreachable]) -> str:
+    return "".join(f" ({u.hint})" for u in why if u.missing == u.goal)
+
+
+def _generic(task: Task) -> str:
     relaxed = relaxed_unreachable(task)
     if relaxed:
         lits = ", ".join(f"'{g}'" for g in relaxed)

@@ -52,6 +52,10 @@ class Vocabulary:
     names: frozenset[str] = frozenset()
     initial: Mapping[str, str] = field(default_factory=dict)
     unmoved: str | None = None
+    #: each manifest predicate's kind, and for a derived one the problem's ``derive:``
+    #: leaves out, the facts it would give: what explains an unreachable goal
+    kinds: Mapping[str, str] = field(default_factory=dict)
+    underived: Mapping[str, frozenset[Atom]] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -123,6 +127,10 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
             objects.update({r: spec.args[1] for r in sorted(p.rooms)})
     init |= abstraction.derive_facts(p, {k: v for k, v in specs.items() if v}, p.derive,
                                      objects, known_types(m))
+    underived = {name: frozenset(abstraction.derive_facts(p, {name: spec}, [name], objects,
+                                                          known_types(m)))
+                 for name, spec in specs.items()
+                 if spec and spec.kind == "derived" and name not in p.derive}
 
     # Static models -> one state predicate per model name.
     models = {o: tuple(obj.models) for o, obj in sorted(p.objects.items())
@@ -164,7 +172,8 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
     )
     vocab = Vocabulary(state_predicates=state_preds, models=models,
                        at_pose=at_pose, symbols=symbols,
-                       names=frozenset(namer.taken), initial=initial, unmoved=unmoved)
+                       names=frozenset(namer.taken), initial=initial, unmoved=unmoved,
+                       kinds={n: s.kind for n, s in specs.items() if s}, underived=underived)
     return Compiled(task, vocab)
 
 

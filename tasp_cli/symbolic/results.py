@@ -75,10 +75,20 @@ class SolveResult:
     plan: tuple[PlanStep, ...] = ()
     stats: SolveStats = field(default_factory=lambda: SolveStats(planner=""))
     reason: str = ""
+    #: on UNSOLVABLE: per unreachable goal literal, the missing precondition and a hint
+    unreachable: tuple[dict[str, str], ...] = ()
 
     @property
     def solved(self) -> bool:
         return self.status is SolveStatus.SOLVED
+
+    def no_plan_error(self) -> Any:
+        """The exit-3 error, its details the unreachable goal literals."""
+        from tasp_cli.errors import NoTaskPlanError
+
+        err = NoTaskPlanError(self.reason or "no task plan exists")
+        err.details = {"unreachable": [dict(u) for u in self.unreachable]}
+        return err
 
     def to_json(self) -> dict[str, Any]:
         out: dict[str, Any] = {"status": self.status.value,

@@ -221,10 +221,12 @@ class TaskProblem:
                   solve.Outcome.TIMEOUT: SolveStatus.TIMEOUT,
                   solve.Outcome.BUDGET: SolveStatus.TIMEOUT}.get(last.outcome,
                                                                 SolveStatus.ERROR)
-        reason = last.message
+        reason, why = last.message, []
         if status is SolveStatus.UNSOLVABLE:
-            reason = analysis.explain_unsolvable(task)
-        return SolveResult(status, plan, result_stats, reason)
+            hints = analysis.Hints(self.vocab.kinds, self.vocab.underived)
+            reason, why = analysis.explain_unsolvable(task, hints)
+        return SolveResult(status, plan, result_stats, reason,
+                           tuple(u.to_json() for u in why))
 
     def _regrounded(self, steps: Sequence[GroundStep]) -> tuple[PlanStep, ...]:
         """Shortened ground steps back to plan steps, with the schema each one uses."""

@@ -123,16 +123,53 @@ class InternalError(TaspError):
     exit_code = ExitCode.INTERNAL
 
 
-def did_you_mean(name: str, candidates: Any, *, n: int = 1) -> str:
-    """Return ' (did you mean 'x'?)' for the closest candidate, or ''."""
-    import difflib
+def edit_distance(a: str, b: str) -> int:
+    """Edits (substitution, insertion, deletion, swap of neighbours) from ``a`` to ``b``."""
+    prev2: list[int] = []
+    prev = list(range(len(b) + 1))
+    for i, ca in enumerate(a, 1):
+        cur = [i]
+        for j, cb in enumerate(b, 1):
+            d = min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (ca != cb))
+            if i > 1 and j > 1 and ca == b[j - 2] and a[i - 2] == cb:
+                d = min(d, prev2[j - 2] + 1)
+            cur.append(d)
+        prev2, prev = prev, cur
+    return prev[-1]
 
+
+def ranked(name: str, candidates: Any) -> list[str]:
+    """The candidates ``name`` was likely meant to be, best first (ties kept, at most 3).
+
+    Why edit distance with a budget that grows slowly with the length (1 edit up to 8
+    characters, 2 up to 12...): a typo is an edit or two ('movabel', 'b2' for 'b1'), while
+    a ratio of shared letters pairs unrelated names ('table' and 'movable' share 'able';
+    'eraser' and 'drawer' differ by two). Letter case alone is no difference, and a
+    short start or ending is one slip ('stowed' for 'stow', 'wipe_start' for 'start').
+    """
     pool = sorted({str(c) for c in candidates})
-    close = difflib.get_close_matches(name, pool, n=n, cutoff=0.6)
+    budget = max(1, (len(name) - 1) // 4)
+    low = name.lower()
+    scored = sorted((edit_distance(low, c.lower()), c) for c in pool)
+    close = [(d, c) for d, c in scored if (d <= budget and d < max(len(c), len(name)))
+             or _extends(low, c.lower())]
     if not close:
-        lowered = {c.lower(): c for c in pool}
-        if name.lower() in lowered:
-            close = [lowered[name.lower()]]
+        return []
+    best = close[0][0]
+    return [c for d, c in close if d == best][:3]
+
+
+def _extends(a: str, b: str) -> bool:
+    """One name is the other with a short start or ending added: 'stowed' for 'stow',
+    'wipe_start' for 'start'."""
+    short, long = sorted((a, b), key=len)
+    return (len(short) >= 3 and (long.startswith(short) or long.endswith(short))
+            and len(long) - len(short) <= max(3, len(short)))
+
+
+def did_you_mean(name: str, candidates: Any) -> str:
+    """Return ' (did you mean 'x'?)' for the closest candidates, or ''."""
+    close = ranked(name, candidates)
     if not close:
         return ""
     return " (did you mean " + " or ".join(f"'{c}'" for c in close) + "?)"

@@ -16,7 +16,7 @@ from tasp_cli.manifest.common import is_param, param_name, param_ref
 from tasp_cli.manifest.files import is_file
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.load import LoadedManifest
-from tasp_cli.manifest.messages import did_you_mean, plural
+from tasp_cli.manifest.messages import declared, plural
 from tasp_cli.manifest.model import (
     AttachChange,
     DetachChange,
@@ -231,7 +231,7 @@ def arity_message(lit: Lit, args: list[str]) -> str:
 
 def undeclared(ref: str, params: dict[str, str]) -> str:
     return (f"parameter '{ref}' is used but not declared in 'params'"
-            f"{did_you_mean(ref, [param_ref(p) for p in params])}")
+            f"{declared(ref, [param_ref(p) for p in params])}")
 
 
 def _ref(r: Reporter, path: tuple[Any, ...], ref: str | None, params: dict[str, str],

@@ -21,7 +21,7 @@ from typing import Any
 from tasp_cli.manifest.check import known_types
 from tasp_cli.manifest.common import is_param, param_name
 from tasp_cli.manifest.load import LoadedProblem
-from tasp_cli.manifest.messages import did_you_mean
+from tasp_cli.manifest.messages import declared
 from tasp_cli.manifest.model import ModelChange, ReleaseChange, Skill, TipTarget
 from tasp_cli.manifest.names import is_subtype
 from tasp_cli.manifest.problem import WorldObject
@@ -120,7 +120,7 @@ def check_skill_needs(r: Reporter, lp: LoadedProblem) -> None:
                         path = ("objects", oname, "parts")
                         r.error(path if obj.parts else ("objects", oname), "missing-part",
                                 f"'{oname}' has no part '{ch.release}'"
-                                f"{did_you_mean(ch.release, obj.parts, known=0)}: skill "
+                                f"{declared(ch.release, obj.parts)}: skill "
                                 f"'{sname}' releases it ({where}); declare it under 'parts'",
                                 key=True)
         tips = (_tips(env.initiation.tip, "envelope.initiation.tip")
@@ -153,7 +153,7 @@ def _need_frame(r: Reporter, oname: str, obj: WorldObject, frame: str, model: st
         model, in_model, known = None, "", _all_frames(obj)
     path = _frame_path(r, oname, model)
     r.error(path, "missing-frame", f"'{oname}' has no frame '{frame}'{in_model}"
-            f"{did_you_mean(frame, known, known=0)}: {why}", key=True)
+            f"{declared(frame, known)}: {why}", key=True)
 
 
 def _model_change(r: Reporter, lp: LoadedProblem, sname: str, skill: Skill, ch: ModelChange,
@@ -170,4 +170,4 @@ def _model_change(r: Reporter, lp: LoadedProblem, sname: str, skill: Skill, ch: 
                 r.error(("objects", oname, "models"), "missing-model",
                         f"skill '{sname}' switches '{oname}' from '{ch.from_}' to '{ch.to}', but "
                         f"it has no static model '{state}'"
-                        f"{did_you_mean(state, obj.models, known=0)}", key=True)
+                        f"{declared(state, obj.models)}", key=True)

@@ -20,7 +20,7 @@ from tasp_cli.manifest.common import MeshShape, is_param, param_name
 from tasp_cli.manifest.files import is_file
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.load import LoadedProblem
-from tasp_cli.manifest.messages import did_you_mean, plural
+from tasp_cli.manifest.messages import declared, plural
 from tasp_cli.manifest.model import PlanarBase
 from tasp_cli.manifest.names import RESERVED, is_subtype
 from tasp_cli.manifest.report import Reporter, check_limits, literal_offset, missing_file
@@ -327,7 +327,7 @@ def _facts(r: Reporter, lp: LoadedProblem, types: dict[str, str | None], objs: d
                 extra = "" if arg not in lp.model.objects else " (it has no 'type', so it is " \
                     "plain geometry, not a task-level object)"
                 r.error(path, "unknown-name", f"unknown object '{arg}'{extra}"
-                        f"{'' if extra else did_you_mean(arg, objs)}", offset=off)
+                        f"{'' if extra else declared(arg, objs)}", offset=off)
                 continue
             have = objs[arg]
             if want in types and have in types and not is_subtype(types, have, want):
@@ -366,4 +366,4 @@ def _manifest_refs(r: Reporter, lp: LoadedProblem) -> None:
             reported.add(ref)
             r.error(("manifest",), "unknown-name", f"skill '{sname}' in the manifest refers to "
                     f"object '{ref}', which this problem does not define"
-                    f"{did_you_mean(ref, objects, known=0)}")
+                    f"{declared(ref, objects)}")

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
@@ -18,6 +17,7 @@ from tasp_cli.manifest.common import SUPPORTED_VERSIONS
 from tasp_cli.manifest.diagnose import diagnostics
 from tasp_cli.manifest.files import is_file
 from tasp_cli.manifest.model import Manifest
+from tasp_cli.manifest.partial import Partial, validate_parts
 from tasp_cli.manifest.problem import Problem
 from tasp_cli.manifest.yamlio import Document, load
 
@@ -79,14 +79,16 @@ def _version(doc: Document) -> list[Diagnostic]:
     return []
 
 
-def _validate(doc: Document, model: type[BaseModel]) -> Any:
+def _validate(doc: Document, model: type[BaseModel]) -> Partial:
+    """The model, or the model of the parts that parsed beside the schema errors."""
     errs = _version(doc)
     if errs:
         raise InputError(errs)
     try:
-        return model.model_validate(doc.data, context={"path": doc.path})
+        return Partial(model.model_validate(doc.data, context={"path": doc.path}))
     except ValidationError as exc:
-        raise InputError(sorted_diagnostics(diagnostics(exc, model, doc))) from None
+        diags = sorted_diagnostics(diagnostics(exc, model, doc))
+        return validate_parts(doc, model, exc, diags)
 
 
 def _doc(source: str | Path | Document) -> Document:
@@ -98,13 +100,17 @@ def load_manifest(path: str | Path | Document, *, check: bool = True) -> LoadedM
     if document_kind(doc) != "manifest":
         raise InputError([Diagnostic(doc.location(("manifest",), key=True), "wrong-kind",
                                      "this is a problem file, a manifest was expected")])
-    loaded = LoadedManifest(_validate(doc, Manifest), doc)
+    part = _validate(doc, Manifest)
+    if part.model is None:
+        raise InputError(part.errors)
+    loaded = LoadedManifest(part.model, doc)
+    diags = list(part.errors)
     if check:
         from tasp_cli.manifest.check import check_manifest
 
-        diags = check_manifest(loaded)
-        if diags:
-            raise InputError(sorted_diagnostics(diags))
+        diags += part.keep(check_manifest(loaded))
+    if diags:
+        raise InputError(sorted_diagnostics(diags))
     return loaded
 
 
@@ -121,7 +127,10 @@ def load_problem(path: str | Path | Document, *, check: bool = True) -> LoadedPr
         raise InputError([Diagnostic(doc.location(()), "wrong-kind",
                                      "this is a manifest, a problem (with 'manifest:') was "
                                      "expected")])
-    problem = _validate(doc, Problem)
+    part = _validate(doc, Problem)
+    if part.model is None:
+        raise InputError(part.errors)
+    problem = part.model
     mpath = (doc.path.parent / problem.manifest)
     if not is_file(mpath):
         from tasp_cli.manifest.report import missing_file
@@ -131,12 +140,13 @@ def load_problem(path: str | Path | Document, *, check: bool = True) -> LoadedPr
                                                   doc.path.parent))])
     manifest = _manifest_of(doc, problem.manifest, mpath)
     loaded = LoadedProblem(problem, doc, manifest)
+    diags = list(part.errors)
     if check:
         from tasp_cli.manifest.check_problem import check_problem
 
-        diags = check_problem(loaded)
-        if diags:
-            raise InputError(sorted_diagnostics(diags))
+        diags += part.keep(check_problem(loaded))
+    if diags:
+        raise InputError(sorted_diagnostics(diags))
     return loaded
 
 

@@ -7,11 +7,11 @@ stable and documented in docs/manifest.md; messages are for people.
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Callable, Iterable
 from typing import Any
 
 from tasp_cli.errors import did_you_mean as _base_did_you_mean
+from tasp_cli.errors import ranked
 from tasp_cli.manifest.common import (
     ENTRY_POINT_PATTERN,
     IDENT_PATTERN,
@@ -37,51 +37,42 @@ def plural(n: int, word: str) -> str:
     return f"{n} {word}" if n == 1 else f"{n} {word}s"
 
 
-def _one_edit(a: str, b: str) -> bool:
-    """True if ``a`` and ``b`` differ by one substitution, insertion, deletion or swap."""
-    if a == b or abs(len(a) - len(b)) > 1:
-        return False
-    if len(a) == len(b):
-        diff = [i for i, (x, y) in enumerate(zip(a, b, strict=True)) if x != y]
-        return len(diff) == 1 or (len(diff) == 2 and diff[1] == diff[0] + 1
-                                  and a[diff[0]] == b[diff[1]] and a[diff[1]] == b[diff[0]])
-    short, long = (a, b) if len(a) < len(b) else (b, a)
-    return any(long[:i] + long[i + 1:] == short for i in range(len(long)))
-
-
 def closest(name: str, candidates: Iterable[Any]) -> str | None:
     """The candidate ``name`` was most likely meant to be, or None."""
-    pool = sorted({str(c) for c in candidates})
-    close = difflib.get_close_matches(name, pool, n=1, cutoff=0.6)
-    if close:
-        return close[0]
-    lowered = {c.lower(): c for c in pool}
-    if name.lower() in lowered:
-        return lowered[name.lower()]
-    edits = [c for c in pool if _one_edit(name, c)]  # short names: 'b2' for 'b1'
-    return edits[0] if len(edits) == 1 else None
+    close = ranked(name, candidates)
+    return close[0] if close else None
 
 
-def did_you_mean(name: str, candidates: Iterable[Any], *, known: int = 6) -> str:
-    """' (did you mean 'x'?)', or the list of known names when there are few, or ''.
+#: When nothing is close, up to this many declared names are listed in full.
+LISTED = 12
 
-    Extends ``tasp_cli.errors.did_you_mean`` with a one-edit fallback (difflib's ratio
-    rejects 'b2' for 'b1') and, when nothing is close, the few names that would do.
+
+def did_you_mean(name: str, candidates: Iterable[Any], *, known: int = 6,
+                 listing: str = "expected") -> str:
+    """' (did you mean 'x'?)', else the names that would do (up to ``known``), else ''.
+
+    ``listing`` introduces the list: "expected" for keys and enumerations, "declared"
+    for names the user's files define (the whole list, shortened past ``LISTED``).
     """
     pool = sorted({str(c) for c in candidates})
     hint = _base_did_you_mean(name, pool)
-    if hint:
+    if hint or not known:
         return hint
-    best = closest(name, pool)
-    if best:
-        return f" (did you mean '{best}'?)"
-    if not known:
-        return ""
     if not pool:
-        return " (none are defined)"
+        return " (none are declared)" if listing == "declared" else ""
     if len(pool) <= known:
-        return " (expected " + ", ".join(f"'{c}'" for c in pool) + ")"
+        return f" ({listing}: " + ", ".join(f"'{c}'" for c in pool) + ")"
     return ""
+
+
+def declared(name: str, candidates: Iterable[Any]) -> str:
+    """did_you_mean for a name the user's files declare: suggest, else list them all."""
+    pool = sorted({str(c) for c in candidates})
+    if len(pool) <= LISTED:
+        return did_you_mean(name, pool, known=LISTED, listing="declared")
+    hint = did_you_mean(name, pool, known=0)
+    shown = ", ".join(f"'{c}'" for c in pool[:LISTED])
+    return hint or f" (declared: {shown} and {len(pool) - LISTED} more)"
 
 
 def describe(value: Any) -> str:

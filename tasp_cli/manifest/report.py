@@ -14,7 +14,7 @@ from typing import Any
 from tasp_cli.errors import Diagnostic
 from tasp_cli.manifest.files import is_dir, is_file
 from tasp_cli.manifest.literals import Lit
-from tasp_cli.manifest.messages import closest, did_you_mean
+from tasp_cli.manifest.messages import closest, declared
 from tasp_cli.manifest.urdf import UrdfInfo
 from tasp_cli.manifest.yamlio import Document
 
@@ -34,7 +34,7 @@ class Reporter:
     def unknown(self, path: Iterable[Any], what: str, name: str, known: Iterable[str],
                 *, key: bool = False, offset: int = 0, suffix: str = "") -> None:
         self.error(path, "unknown-name", f"unknown {what} '{name}'{suffix}"
-                   f"{did_you_mean(name, known)}", key=key, offset=offset)
+                   f"{declared(name, known)}", key=key, offset=offset)
 
     def line_of(self, path: Sequence[Any]) -> int:
         return self.doc.location(tuple(path), key=True).line

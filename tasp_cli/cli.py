@@ -180,8 +180,9 @@ def compile_(
 ) -> None:
     """Compile a problem and its manifest to PDDL: DIR/domain.pddl and DIR/problem.pddl.
 
-    The files are plain PDDL (typing, negative preconditions, unit action costs) that Fast
-    Downward and unified-planning's PDDLReader read. stdout: the two paths, one per line
+    The files are plain PDDL (typing, negative preconditions, each skill's cost: as its
+    action cost) that Fast Downward and unified-planning's PDDLReader read. stdout: the
+    two paths, one per line
     (json: {domain, problem, objects, actions}).
 
     Example: tasp compile problems/spot_erase_board.yaml -o build/spot
@@ -254,7 +255,8 @@ def plan(
     start = time.perf_counter()
     reply = _reply("plan", fmt)
     if not task_only:
-        _refine(reply, problem, out, seed, time_limit, anytime, no_learning, fmt, storyboard)
+        _refine(reply, problem, out, planner, seed, time_limit, anytime, no_learning, fmt,
+                storyboard)
         return
     tp = TaskProblem.from_file(problem)
     left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.0)
@@ -394,15 +396,16 @@ def simulate_(
         raise ExecutionFailed(report)
 
 
-def _refine(reply: Any, problem: Path, out: Path | None, seed: int, time_limit: float | None,
-            anytime: bool, no_learning: bool, fmt: Format, storyboard: bool) -> None:
+def _refine(reply: Any, problem: Path, out: Path | None, planner: str, seed: int,
+            time_limit: float | None, anytime: bool, no_learning: bool, fmt: Format,
+            storyboard: bool) -> None:
     """The full TASP pipeline: one request, one library call, the bundle path out."""
     from tasp_cli.refine.run import PlanRequest, run
     from tasp_cli.refine.settings import RefineSettings
 
     console = _stderr()
     settings = RefineSettings(seed=seed, time_limit=time_limit, learning=not no_learning,
-                              anytime_plans=4 if anytime else 0)
+                              anytime_plans=4 if anytime else 0, planner=planner)
     req = PlanRequest(problem=problem, out=out, settings=settings, storyboard=storyboard)
     with console.status("planning...") as status:
         def progress(msg: str) -> None:

@@ -67,8 +67,11 @@ class Outcome:
     cost_curve: list[dict[str, float]] = field(default_factory=list)
 
     @property
-    def cost(self) -> tuple[int, float]:
-        return len(self.plan), sum(r.motion_length for r in self.refinements)
+    def cost(self) -> tuple[float, float]:
+        """Plan quality, compared in order: the sum of the skills' costs, then the motion
+        length."""
+        action = self.task.plan_cost(self.plan) if self.task is not None else len(self.plan)
+        return float(action), sum(r.motion_length for r in self.refinements)
 
 
 class _Clock:
@@ -356,7 +359,7 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
                 clock.add("task_planning", searched_s)
             else:
                 t1 = time.perf_counter()
-                res = tp.solve(time_limit=clock.remaining())
+                res = tp.solve(settings.planner, time_limit=clock.remaining())
                 clock.add("task_planning", time.perf_counter() - t1)
             if res.status is SolveStatus.TIMEOUT:
                 raise TimeLimitError(f"time limit reached while task planning: {res.reason}")
@@ -382,6 +385,7 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
             if refs is not None:
                 out = Outcome("solved", plan, refs, tp, list(tp.facts))
                 curve.append({"plan": plans_tried, "steps": len(plan),
+                              "action_cost": round(out.cost[0], 6),
                               "motion_length": round(out.cost[1], 4),
                               "elapsed_s": round(time.perf_counter() - clock.t0, 3)})
                 if best is None or out.cost < best.cost:

@@ -96,14 +96,16 @@ def build_plan(lp: LoadedProblem, outcome: Outcome, seed: int) -> Plan:
             initiation={k: _r(v) for k, v in sorted(ref.initiation.items())},
             termination={k: _r(v) for k, v in sorted(ref.termination.items())},
             targets=targets, segments=segs, events=events))
-    n, length = outcome.cost
+    action_cost, length = outcome.cost
     return Plan(problem=lp.model.name, robot=lp.manifest.model.robot.name, seed=seed,
-                steps=steps, cost={"steps": float(n), "motion_length": _r(length)})
+                steps=steps, cost={"steps": float(len(outcome.plan)),
+                                   "action_cost": _r(action_cost),
+                                   "motion_length": _r(length)})
 
 
 def plan_pddl(outcome: Outcome) -> str:
     return "".join(f"({s.pddl()})\n" for s in outcome.plan) + \
-        f"; cost = {len(outcome.plan)} (unit cost)\n"
+        f"; cost = {outcome.cost[0]:g} (the sum of the skills' cost:)\n"
 
 
 def write(lp: LoadedProblem, outcome: Outcome, settings: RefineSettings, out: Path,

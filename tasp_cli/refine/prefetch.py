@@ -46,7 +46,7 @@ class FirstPlan:
 
 
 def start(lp: LoadedProblem, time_limit: float | None, *,
-          initial_poses: bool) -> FirstPlan:
+          initial_poses: bool, planner: str = "auto") -> FirstPlan:
     """Compile the task and start its first solve in a background thread."""
     from tasp_cli.symbolic.task import TaskProblem
 
@@ -57,7 +57,7 @@ def start(lp: LoadedProblem, time_limit: float | None, *,
     def solve() -> None:
         t1 = time.perf_counter()
         try:
-            first._result = tp.solve(time_limit=time_limit)
+            first._result = tp.solve(planner, time_limit=time_limit)
         except BaseException as exc:  # handed to the main thread by result()
             first._error = exc
         first._solve_s = time.perf_counter() - t1

@@ -38,12 +38,15 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
     """Plan and write the bundle; raise the UserError that maps to the exit code."""
     from tasp_cli.manifest.load import load_problem
     from tasp_cli.refine import prefetch
+    from tasp_cli.symbolic.solve import check_planner
 
     t0 = time.perf_counter()
+    check_planner(req.settings.planner)         # before any work: a typo is exit 2
     lp = load_problem(req.problem)
     # The first task plan is searched (Fast Downward, in subprocesses) while the
     # geometric stack is imported and the world built: see refine/prefetch.py.
-    first = prefetch.start(lp, req.settings.time_limit, initial_poses=req.settings.learning)
+    first = prefetch.start(lp, req.settings.time_limit, initial_poses=req.settings.learning,
+                           planner=req.settings.planner)
     from tasp_cli.refine import output
     from tasp_cli.refine.atam import refine_problem
 

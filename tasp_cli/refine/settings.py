@@ -29,3 +29,5 @@ class RefineSettings:
     learning: bool = True
     #: the wall-clock failsafe in seconds (None: none)
     time_limit: float | None = None
+    #: the task planner of every task-level search (``tasp plan --planner``)
+    planner: str = "auto"

@@ -239,7 +239,8 @@ class _Builder:
                         Lit(predicate=free, args=(v,), negated=True)]
         base = sname.lower()
         if skill.navigate is None:
-            return [Action(base, sname, tuple(params), declared, tuple(pre), tuple(eff))]
+            return [Action(base, sname, tuple(params), declared, tuple(pre), tuple(eff),
+                           skill.cost)]
         nav = skill.navigate
         if len(self.predicates.get(nav.at, ())) != 1:
             raise UserError(f"skill '{sname}': navigate.at '{nav.at}' must be a predicate "
@@ -257,7 +258,7 @@ class _Builder:
                 extra.append(Lit(predicate=self.state_preds[state], args=(door,)))
                 name = self.namer.fresh(f"{base}_via_{door}_{state}")
             out.append(Action(name, sname, tuple(params), declared, tuple(pre + extra),
-                              tuple(eff)))
+                              tuple(eff), skill.cost))
         return out
 
     # -------------------------------------------------------- navigation

@@ -45,6 +45,8 @@ class Action:
     declared: int
     pre: tuple[Lit, ...]
     eff: tuple[Lit, ...]
+    #: the skill's ``cost:`` (plan quality is the sum of the steps' costs)
+    cost: float = 1.0
 
     def binding(self, args: Sequence[str]) -> dict[str, str]:
         return {param_ref(p.name): a for p, a in zip(self.params, args, strict=True)}

@@ -52,7 +52,7 @@ class UPTask:
 
 def to_up(task: Task) -> UPTask:
     from unified_planning.model import Fluent, InstantaneousAction, Object, Problem
-    from unified_planning.model.metrics import MinimizeSequentialPlanLength
+    from unified_planning.model.metrics import MinimizeActionCosts, MinimizeSequentialPlanLength
 
     env = environment()
     tm, em = env.type_manager, env.expression_manager
@@ -94,7 +94,13 @@ def to_up(task: Task) -> UPTask:
         problem.set_initial_value(fluents[atom[0]](*(objects[a] for a in atom[1:])), True)
     for lit in task.goal:
         problem.add_goal(expr(lit, {}))
-    problem.add_quality_metric(MinimizeSequentialPlanLength(environment=env))
+    if all(a.cost == 1.0 for a in task.actions):
+        problem.add_quality_metric(MinimizeSequentialPlanLength(environment=env))
+    else:
+        scale = cost_scale(task)
+        problem.add_quality_metric(MinimizeActionCosts(
+            {problem.action(a.name): em.Int(pddl_cost(a, scale)) for a in task.actions},
+            environment=env))
     return UPTask(problem, task)
 
 
@@ -118,16 +124,31 @@ def constants(task: Task) -> list[str]:
     return sorted(used)
 
 
-def _action(action: Action) -> str:
+def cost_scale(task: Task) -> int:
+    """The power of ten that makes every action cost an integer (Fast Downward reads
+    integer costs only): 1 when costs are whole numbers, as the default 1 is."""
+    for scale in (1, 10, 100, 1000):
+        if all(abs(a.cost * scale - round(a.cost * scale)) < 1e-9 for a in task.actions):
+            return scale
+    return 1000
+
+
+def pddl_cost(action: Action, scale: int) -> int:
+    return max(1, round(action.cost * scale))
+
+
+def _action(action: Action, scale: int) -> str:
     params = " ".join(f"?{p.name} - {p.type}" for p in action.params)
     pre = " ".join(_lit(x) for x in action.pre)
-    eff = " ".join([*(_lit(x) for x in action.eff), "(increase (total-cost) 1)"])
+    eff = " ".join([*(_lit(x) for x in action.eff),
+                    f"(increase (total-cost) {pddl_cost(action, scale)})"])
     return (f" (:action {action.name}\n  :parameters ({params})\n"
             f"  :precondition (and {pre})\n  :effect (and {eff}))\n")
 
 
 def domain_text(task: Task) -> str:
-    """The domain; every action costs 1, so the metric is the plan length."""
+    """The domain; each action costs its skill's ``cost:`` (scaled to integers by
+    ``cost_scale``), so the metric is the plan's total cost."""
     out = [f"(define (domain {task.name}-domain)\n",
            " (:requirements :strips :typing :negative-preconditions :action-costs)\n",
            " (:types\n"]
@@ -146,7 +167,8 @@ def domain_text(task: Task) -> str:
         args = _typed([f"?x{i}" for i in range(1, len(sig) + 1)], sig)
         out.append(f"    ({name}{' ' + args if args else ''})\n")
     out.append(" )\n (:functions (total-cost) - number)\n")
-    out.extend(_action(a) for a in task.actions)
+    scale = cost_scale(task)
+    out.extend(_action(a, scale) for a in task.actions)
     out.append(")\n")
     return "".join(out)
 

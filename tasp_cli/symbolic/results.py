@@ -77,6 +77,8 @@ class SolveResult:
     reason: str = ""
     #: on UNSOLVABLE: per unreachable goal literal, the missing precondition and a hint
     unreachable: tuple[dict[str, str], ...] = ()
+    #: the sum of the steps' skill costs (the plan length when every cost is 1)
+    cost: float = 0.0
 
     @property
     def solved(self) -> bool:
@@ -94,7 +96,8 @@ class SolveResult:
         out: dict[str, Any] = {"status": self.status.value,
                                "plan": [{"step": i, **s.to_json()}
                                         for i, s in enumerate(self.plan, 1)],
-                               "length": len(self.plan), "stats": self.stats.to_json()}
+                               "length": len(self.plan), "cost": round(self.cost, 6),
+                               "stats": self.stats.to_json()}
         if self.reason:
             out["reason"] = self.reason
         return out

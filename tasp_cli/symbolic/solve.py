@@ -240,6 +240,13 @@ def installed_engines() -> list[str]:
     return sorted(n for n in factory.engines if factory.engine(n).is_oneshot_planner())
 
 
+def check_planner(name: str) -> None:
+    """Refuse an unknown planner name (exit 2, naming the installed ones)."""
+    if name not in DRIVER_PLANNERS and name not in installed_engines():
+        raise UserError(f"unknown planner '{name}': use one of "
+                        f"{', '.join([*DRIVER_PLANNERS, *installed_engines()])}")
+
+
 def run_up_engine(problem: Any, name: str, *, deadline: Deadline) -> EngineRun:
     """Solve a unified-planning problem through ``OneshotPlanner(name=...)``, compiling
     away what the engine lacks and mapping its plan back."""
@@ -248,9 +255,7 @@ def run_up_engine(problem: Any, name: str, *, deadline: Deadline) -> EngineRun:
     from tasp_cli.symbolic.pddl import environment
 
     env = environment()
-    if name not in installed_engines():
-        raise UserError(f"unknown planner '{name}': use one of "
-                        f"{', '.join([*DRIVER_PLANNERS, *installed_engines()])}")
+    check_planner(name)
     engine = env.factory.engine(name)
     if not engine.supports(problem.kind) and problem.quality_metrics:
         problem = problem.clone()

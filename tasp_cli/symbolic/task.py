@@ -226,7 +226,13 @@ class TaskProblem:
             hints = analysis.Hints(self.vocab.kinds, self.vocab.underived)
             reason, why = analysis.explain_unsolvable(task, hints)
         return SolveResult(status, plan, result_stats, reason,
-                           tuple(u.to_json() for u in why))
+                           tuple(u.to_json() for u in why), self.plan_cost(plan))
+
+    def plan_cost(self, plan: Sequence[PlanStep]) -> float:
+        """The plan's quality at the task level: the sum of its skills' ``cost:``."""
+        costs = {a.name: a.cost for a in self.task.actions}
+        by_skill = {a.skill: a.cost for a in self.task.actions}
+        return float(sum(costs.get(s.action, by_skill.get(s.skill, 1.0)) for s in plan))
 
     def _regrounded(self, steps: Sequence[GroundStep]) -> tuple[PlanStep, ...]:
         """Shortened ground steps back to plan steps, with the schema each one uses."""

@@ -132,8 +132,8 @@ def test_anytime_reports_a_cost_curve_and_keeps_the_cheapest(
     summary = json.loads(capsys.readouterr().out)["data"]
     curve = summary["cost_curve"]
     assert len(curve) >= 2
-    best = min((c["steps"], c["motion_length"]) for c in curve)
+    best = min((c["action_cost"], c["motion_length"]) for c in curve)
     plan = json.loads((out / "plan.json").read_text())
-    assert (plan["cost"]["steps"], plan["cost"]["motion_length"]) == pytest.approx(best,
+    assert (plan["cost"]["action_cost"], plan["cost"]["motion_length"]) == pytest.approx(best,
                                                                                    abs=1e-4)
     assert [p["step"] for p in summary["statistics"]["per_step"]] == [1, 2, 3, 4, 5]

@@ -11,8 +11,11 @@ Each module (`rooms`, `clutter`, `packed`) exposes the same small interface, whi
     def write(size: int, folder: Path) -> Path
         # writes one instance (the problem, and any manifest or robot file it needs)
         # under `folder`, which exists and is empty; returns the problem file's path.
-        # Deterministic: the same size gives byte-identical files.
+        # Deterministic: the same size and folder give byte-identical files.
 
-Instances are written to a temporary folder, never committed; the repository's
-`manifests/` and `robots/` may be referenced by absolute path or copied.
+Instances are written to a temporary folder, never committed. They name the
+repository's `manifests/`, `robots/` and `docs/` by paths relative to the folder they
+are written in (each module's `_rel`: they are imported by path, not as a
+package), so an instance moved together with the checkout still loads and
+no file records where the checkout was.
 """

@@ -19,6 +19,7 @@ shipped Spot robot with one Pick (a top and a front grasp) and one Place; no nav
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 NAME = "clutter"
@@ -111,6 +112,11 @@ skills:
 """
 
 
+
+def _rel(target: Path, folder: Path | str) -> str:
+    """``target`` relative to ``folder``, where the file naming it is written."""
+    return Path(os.path.relpath(Path(target).resolve(), Path(folder).resolve())).as_posix()
+
 def _f(v: float) -> str:
     s = f"{round(v, 4):.4f}".rstrip("0").rstrip(".")
     return "0.0" if s in ("-0", "0") else (s if "." in s else s + ".0")
@@ -190,7 +196,7 @@ def write(size: int, folder: Path) -> Path:
     problem's path."""
     folder = Path(folder)
     (folder / "clutter_spot.yaml").write_text(
-        MANIFEST.format(urdf=_ROOT / "robots" / "spot_arm.urdf"), encoding="utf-8")
+        MANIFEST.format(urdf=_rel(_ROOT / "robots" / "spot_arm.urdf", folder)), encoding="utf-8")
     path = folder / f"clutter_{size}.yaml"
     path.write_text(text(size), encoding="utf-8")
     return path

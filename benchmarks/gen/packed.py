@@ -15,6 +15,7 @@ the loader accepts, so an instance is one file.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 NAME = "packed"
@@ -25,6 +26,12 @@ SIZE_OFFSET = 0
 _REPO = Path(__file__).resolve().parents[2]
 MANIFEST = _REPO / "manifests" / "bench" / "blocks.yaml"
 
+
+
+
+def _rel(target: Path, folder: Path | str) -> str:
+    """``target`` relative to ``folder``, where the file naming it is written."""
+    return Path(os.path.relpath(Path(target).resolve(), Path(folder).resolve())).as_posix()
 
 def plate_side(size: int) -> float:
     """The plate's side for ``size`` blocks (metres): 0.17 + 0.02 M, 0.27 m for five.
@@ -46,7 +53,7 @@ def block_positions(size: int) -> list[tuple[float, float]]:
     return out
 
 
-def render(size: int) -> str:
+def render(size: int, folder: Path | str = ".") -> str:
     """The problem's YAML text for ``size`` blocks."""
     if size not in SIZES:
         raise ValueError(f"packed: size {size} is not one of {SIZES}")
@@ -61,7 +68,7 @@ def render(size: int) -> str:
         "tasp: 1",
         f"name: packed_{size}",
         f"description: Pack {size} block(s) onto a plate at the centre of a table.",
-        f"manifest: {MANIFEST}",
+        f"manifest: {_rel(MANIFEST, folder)}",
         "",
         "objects:",
         "  floor: {shape: {box: [4.0, 4.0, 0.1], color: [0.85, 0.85, 0.8, 1]},",
@@ -121,5 +128,5 @@ def render(size: int) -> str:
 def write(size: int, folder: Path) -> Path:
     """Write the instance of ``size`` blocks under ``folder``; returns its path."""
     path = Path(folder) / f"packed_{size}.yaml"
-    path.write_text(render(size), encoding="utf-8")
+    path.write_text(render(size, folder), encoding="utf-8")
     return path

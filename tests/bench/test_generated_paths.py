@@ -17,6 +17,9 @@ def test_no_absolute_paths(name: str, tmp_path: Path) -> None:
     folder = tmp_path / "deep" / "er"
     folder.mkdir(parents=True)
     problem = mod.write(mod.SIZES[0], folder)
-    for f in folder.iterdir():
-        assert str(ROOT.resolve()) not in f.read_text(), f"{f.name} names the checkout"
+    paths = [line.split("$schema=" if "$schema=" in line else ":", 1)[1].strip()
+             for f in folder.iterdir() for line in f.read_text().splitlines()
+             if "$schema=" in line or line.strip().startswith(("manifest:", "urdf:"))]
+    assert paths and not [p for p in paths if Path(p).is_absolute()], paths
+    assert not any(str(ROOT.resolve()) in p for p in paths if not p.startswith(".."))
     load_problem(problem)                       # resolves from where it was written

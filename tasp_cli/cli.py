@@ -170,6 +170,32 @@ def schema(
     _stderr().print(f"the packaged copy (for a $schema= modeline): {packaged}", markup=False)
 
 
+@app.command()
+def init(
+    directory: Annotated[Path, typer.Argument(help="The project folder to create (new or "
+                                              "empty).")],
+    fmt: Annotated[Format, typer.Option("--format", help="text or json (stdout).")]
+    = Format.text,
+) -> None:
+    """Start a project: a small manifest, problem, robot and schema that work as written.
+
+    The folder must be new or empty (nothing is overwritten). stdout: the folder's path.
+
+    Example: tasp init demo && cd demo && tasp plan problem.yaml -o out && tasp simulate out
+    """
+    from tasp_cli.data import init_project
+
+    reply = _reply("init", fmt)
+    files = init_project(directory)
+    reply.data = {"directory": str(directory), "files": [str(f) for f in files]}
+    reply.message = f"wrote {len(files)} files into {directory}"
+    console = _stderr()
+    console.print(reply.message + f"; next: cd {directory} && tasp plan problem.yaml -o out "
+                  "&& tasp simulate out", markup=False)
+    if fmt is Format.text:
+        sys.stdout.write(f"{directory}\n")
+
+
 @app.command("compile")
 def compile_(
     problem: Annotated[Path, typer.Argument(help="Problem YAML file (names its manifest).")],

@@ -170,3 +170,10 @@ def test_internal_error_still_writes_the_document(capsys: pytest.CaptureFixture[
     monkeypatch.setattr(load, "load_any", bug)
     code, doc = result(capsys, "validate", "--format", "json", SPOT)
     assert code == 1 and "ZeroDivisionError" in doc["failure"]["message"]
+
+
+def test_init(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    code, doc = result(capsys, "init", tmp_path / "demo", "--format", "json")
+    assert code == 0 and doc["data"]["directory"] == str(tmp_path / "demo")
+    code, doc = result(capsys, "init", tmp_path / "demo", "--format", "json")
+    assert code == 2 and "not empty" in doc["message"]

@@ -29,3 +29,47 @@ def schema_text(kind: str) -> str:
     from tasp_cli.manifest.schema import json_schema_text
 
     return json_schema_text()
+
+
+#: What ``tasp init`` writes: project path -> packaged file.
+STARTER = {
+    "README.md": DATA / "starter" / "README.md",
+    "manifest.yaml": DATA / "starter" / "manifest.yaml",
+    "problem.yaml": DATA / "starter" / "problem.yaml",
+    "robots/kuka_iiwa_gripper.urdf": DATA / "robots" / "kuka_iiwa_gripper.urdf",
+    "tasp.schema.json": DATA / "schema" / SCHEMA_FILES["manifest"],
+}
+
+
+def init_project(directory: Path) -> list[Path]:
+    """Write the starter project into ``directory`` (new, or empty); return its files.
+
+    Why all or nothing: the files are written into a hidden sibling folder and renamed
+    into place at the end, so an interrupted init leaves no half project, and an existing
+    non-empty folder is refused, never overwritten.
+    """
+    import os
+    import shutil
+    import tempfile
+
+    from tasp_cli.errors import UserError
+
+    directory = Path(directory)
+    if directory.exists() and (not directory.is_dir() or any(directory.iterdir())):
+        raise UserError(f"refusing to write into '{directory}': it exists and is not empty "
+                        "(tasp init never overwrites files)")
+    parent = directory.resolve().parent
+    if not parent.is_dir():
+        raise UserError(f"cannot create '{directory}': no folder '{parent}'")
+    tmp = Path(tempfile.mkdtemp(prefix=f".{directory.name}.", dir=parent))
+    try:
+        for rel, src in STARTER.items():
+            (tmp / rel).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(src, tmp / rel)
+        if directory.exists():
+            directory.rmdir()
+        os.replace(tmp, directory)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return [directory / rel for rel in STARTER]

@@ -88,21 +88,14 @@ def _spot_arm_erase(world: Any, seed: int) -> Any:
 
 
 def _bimanual_knife(world: Any, seed: int) -> Any:
-    from tasp_cli.motion import envelope as env
-    from tasp_cli.motion.bind import ik_goals, plan_joints
+    from tasp_cli.motion.bind import plan_joints
 
-    m = world.problem.manifest.model
     left = world.group_joints("left")
     home = np.array([world.named_configuration("home")[j] for j in left])
     hand = world.hand_links("left")
     allowed = [*(("k0", h) for h in hand), *((h, "table") for h in hand if "finger" in h)]
+    goals = _knife_goals(world, seed)
     with world.checker.allowed(allowed):
-        goals = []
-        for tg in env.grasp_goals(world, m, m.skills["Grasp"].grasps,
-                                  {"$obj": "k0", "$hand": "left"}):
-            sols, _ = ik_goals(world, "left", *tg.pose, seed=seed, tol_xyz=tg.tol_xyz,
-                               tol_rpy=tg.tol_rpy, count=1, tries=2)
-            goals += sols
         return plan_joints(world, "left", goals, seed=seed, start=home)
 
 
@@ -131,18 +124,49 @@ def _eraser_at_board(w: Any) -> None:
 
 
 def _jar_in_right_hand(w: Any) -> None:
+    """The right hand holds the jar, by the first grasp that leaves the knife reachable.
+
+    Why not simply the first reachable grasp: with some grasps the right arm stands where
+    every left-hand grasp of the knife collides with it, so the knife query would have
+    no goal at all (the benchmark crashed so). Refinement samples grasps until the later
+    steps fit; the benchmark measures the motion query in such a state.
+    """
     from tasp_cli.motion import envelope as env
     from tasp_cli.world.kinematics import ik
 
     m = w.problem.manifest.model
+    right = w.group_joints("right")
+    home = np.array([w.named_configuration("home")[j] for j in right])
     for jt in env.grasp_goals(w, m, m.skills["Grasp"].grasps, {"$obj": "j0", "$hand": "right"}):
         with w.checker.grasping("j0", "right"):
-            r = ik(w, "right", *jt.pose, 0.005, 0.05, np.random.default_rng(0))
-        if r.ok:
-            w.set_positions(w.group_joints("right"), r.q)
-            w.attach("j0", "right", jt.grasp)
+            r = ik(w, "right", *jt.pose, 0.005, 0.05, np.random.default_rng(0), seed=home)
+        if not r.ok:
+            continue
+        snap = w.snapshot()
+        w.set_positions(right, r.q)
+        w.attach("j0", "right", jt.grasp)
+        if _knife_goals(w, seed=0):
             return
-    raise RuntimeError("no grasp of the jar is reachable")
+        w.restore(snap)
+    raise RuntimeError("no grasp of the jar leaves the knife reachable")
+
+
+def _knife_goals(world: Any, seed: int) -> list[Any]:
+    """Collision-free left-arm configurations grasping the knife (the query's goal)."""
+    from tasp_cli.motion import envelope as env
+    from tasp_cli.motion.bind import ik_goals
+
+    m = world.problem.manifest.model
+    hand = world.hand_links("left")
+    allowed = [*(("k0", h) for h in hand), *((h, "table") for h in hand if "finger" in h)]
+    goals = []
+    with world.checker.allowed(allowed):
+        for tg in env.grasp_goals(world, m, m.skills["Grasp"].grasps,
+                                  {"$obj": "k0", "$hand": "left"}):
+            sols, _ = ik_goals(world, "left", *tg.pose, seed=seed, tol_xyz=tg.tol_xyz,
+                               tol_rpy=tg.tol_rpy, count=1, tries=2)
+            goals += sols
+    return goals
 
 
 # ------------------------------------------------------------------- running

@@ -17,8 +17,10 @@ hide growth. The slope is also given for whole-process wall time, for comparison
     python benchmarks/run_all.py [--quick] [--seeds 5] [--out FILE] [--only NAME ...]
 
 `--quick` runs a subset (fewer seeds, the families' QUICK_SIZES) meant to finish in
-about two minutes; CI runs it and reports its figures, never asserting them. Exit 0
-when the harness ran (unsolved instances are figures, not errors); 2 on bad options.
+about two minutes; CI runs it and reports its figures, never asserting them (a missed
+speed target is a figure). Exit 0 when every instance solved; 1 when one failed to
+solve or its process crashed (named on stderr, the figures still written); 2 on bad
+options.
 """
 
 from __future__ import annotations
@@ -321,7 +323,21 @@ def main(argv: list[str] | None = None) -> int:
         tmp_out = args.out.with_name(args.out.name + ".tmp")
         tmp_out.write_text(json.dumps(report, indent=1) + "\n")
         os.replace(tmp_out, args.out)
-    return 0
+    return unsolved_exit(report)
+
+
+def unsolved_exit(report: dict[str, Any]) -> int:
+    """1 when an instance failed to solve (or its run crashed), else 0.
+
+    Why this and not the targets: speed figures vary with the machine and its load, so
+    they are reported, never asserted; an instance that no longer solves is a defect.
+    """
+    rows = list(report["problems"]) + [m for f in report["families"] for m in f["members"]]
+    bad = [r for r in rows if r["solved"] < r["runs"]]
+    for r in bad:
+        print(f"UNSOLVED {r['name']}: {r['runs'] - r['solved']} of {r['runs']} run(s) failed: "
+              + "; ".join(r["errors"]), file=sys.stderr)
+    return 1 if bad else 0
 
 
 if __name__ == "__main__":

@@ -61,3 +61,22 @@ def test_unknown_names_are_refused() -> None:
     with pytest.raises(SystemExit) as exc:
         run_all.main(["--only", "kuka_cok"])
     assert exc.value.code == 2
+
+
+def test_an_unsolved_instance_fails_the_run(capsys: pytest.CaptureFixture[str]) -> None:
+    """Figures are not asserted, but an instance that no longer solves fails the run."""
+    run_all = _load("run_all")
+    row = {"name": "x", "runs": 2, "solved": 1, "errors": ["no task plan"]}
+    assert run_all.unsolved_exit({"problems": [row], "families": []}) == 1
+    assert "UNSOLVED x: 1 of 2 run(s) failed: no task plan" in capsys.readouterr().err
+    ok = {**row, "solved": 2, "errors": []}
+    family = {"members": [ok]}
+    assert run_all.unsolved_exit({"problems": [ok], "families": [family]}) == 0
+
+
+def test_every_script_has_a_smoke_entry() -> None:
+    """benchmarks/smoke.py (run by CI) covers every script, so none can rot unseen."""
+    smoke = _load("smoke")
+    scripts = {p.name for p in (ROOT / "benchmarks").glob("*.py")}
+    assert scripts == set(smoke.SMOKE) | smoke.ELSEWHERE
+    assert smoke.main(["--only", "families.py"]) == 0

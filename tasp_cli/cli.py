@@ -62,6 +62,12 @@ def _reply(command: str, fmt: Format) -> Any:
     return reply
 
 
+def _warnings(loaded: Any) -> list[Any]:
+    """A loaded file's warnings, with its manifest's for a problem (validated with it)."""
+    manifest = getattr(loaded, "manifest", None)
+    return [*(manifest.warnings if manifest is not None else []), *loaded.warnings]
+
+
 def _version_callback(value: bool) -> None:
     if value:
         sys.stdout.write(f"tasp {__version__}\n")
@@ -106,11 +112,16 @@ def validate(
             fresh = [d for d in exc.diagnostics if d not in diags]  # a shared manifest once
             diags.extend(fresh)
             checked.append({"file": str(path), "kind": None, "ok": False,
-                            "summary": f"{len(fresh)} error(s)"})
+                            "summary": f"{sum(d.severity == 'error' for d in fresh)} error(s)"})
             if fmt is Format.text:
                 for d in fresh:
                     console.print(d.format(), markup=False)
             continue
+        fresh = [d for d in _warnings(loaded) if d not in diags]  # a shared manifest once
+        diags.extend(fresh)
+        if fmt is Format.text:
+            for d in fresh:
+                console.print(d.format(), markup=False)
         if isinstance(loaded, LoadedProblem):
             kind, what = "problem", (f"problem '{loaded.model.name}' "
                                      f"({len(loaded.model.objects)} objects, "
@@ -121,14 +132,17 @@ def validate(
         checked.append({"file": str(path), "kind": kind, "ok": True, "summary": what})
         if fmt is Format.text:
             console.print(f"ok: {path}: {what}", markup=False)
-    n = len(diags)
+    n = len([d for d in diags if d.severity == "error"])
+    n_warn = len(diags) - n
     reply.diagnostics = diags
-    reply.data = {"files": checked, "errors": n, "warnings": 0}
-    reply.message = f"{len(files)} file(s) valid"
-    if diags:
+    reply.data = {"files": checked, "errors": n, "warnings": n_warn}
+    reply.message = f"{len(files)} file(s) valid" + (f", {n_warn} warning(s)" if n_warn else "")
+    if n:
         if fmt is Format.text:
             console.print(f"{n} error{'s' if n != 1 else ''} found", markup=False)
         raise InputError([])
+    if n_warn and fmt is Format.text:
+        console.print(f"{n_warn} warning{'s' if n_warn != 1 else ''}", markup=False)
 
 
 class SchemaKind(StrEnum):

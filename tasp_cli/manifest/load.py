@@ -7,8 +7,9 @@ or any code named in a manifest.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TypeVar
 
 from pydantic import BaseModel, ValidationError
 
@@ -41,19 +42,23 @@ class _FromFile:
 
 @dataclass
 class LoadedManifest(_FromFile):
-    """A validated manifest with its source document (for locations) and folder."""
+    """A validated manifest with its source document (for locations) and folder;
+    ``warnings`` are findings that leave it valid (severity "warning")."""
 
     model: Manifest
     doc: Document
+    warnings: list[Diagnostic] = field(default_factory=list)
 
 
 @dataclass
 class LoadedProblem(_FromFile):
-    """A validated problem, its source document, and the manifest it names."""
+    """A validated problem, its source document, and the manifest it names;
+    ``warnings`` are the problem file's own (its manifest keeps its own)."""
 
     model: Problem
     doc: Document
     manifest: LoadedManifest
+    warnings: list[Diagnostic] = field(default_factory=list)
 
 
 def document_kind(doc: Document) -> str:
@@ -102,15 +107,26 @@ def load_manifest(path: str | Path | Document, *, check: bool = True) -> LoadedM
                                      "this is a problem file, a manifest was expected")])
     part = _validate(doc, Manifest)
     if part.model is None:
-        raise InputError(part.errors)
+        raise InputError(sorted_diagnostics([*part.errors, *doc.warnings]))
     loaded = LoadedManifest(part.model, doc)
     diags = list(part.errors)
     if check:
         from tasp_cli.manifest.check import check_manifest
 
         diags += part.keep(check_manifest(loaded))
-    if diags:
-        raise InputError(sorted_diagnostics(diags))
+    return _finish(loaded, doc, diags)
+
+
+_Loaded = TypeVar("_Loaded", "LoadedManifest", "LoadedProblem")
+
+
+def _finish(loaded: _Loaded, doc: Document, diags: list[Diagnostic]) -> _Loaded:
+    """Raise the errors (with the warnings beside them), or keep the warnings."""
+    warnings = [d for d in [*doc.warnings, *diags] if d.severity == "warning"]
+    errors = [d for d in diags if d.severity != "warning"]
+    if errors:
+        raise InputError(sorted_diagnostics(errors + warnings))
+    loaded.warnings = sorted_diagnostics(warnings)
     return loaded
 
 
@@ -129,7 +145,7 @@ def load_problem(path: str | Path | Document, *, check: bool = True) -> LoadedPr
                                      "expected")])
     part = _validate(doc, Problem)
     if part.model is None:
-        raise InputError(part.errors)
+        raise InputError(sorted_diagnostics([*part.errors, *doc.warnings]))
     problem = part.model
     mpath = (doc.path.parent / problem.manifest)
     if not is_file(mpath):
@@ -145,9 +161,7 @@ def load_problem(path: str | Path | Document, *, check: bool = True) -> LoadedPr
         from tasp_cli.manifest.check_problem import check_problem
 
         diags += part.keep(check_problem(loaded))
-    if diags:
-        raise InputError(sorted_diagnostics(diags))
-    return loaded
+    return _finish(loaded, doc, diags)
 
 
 #: Validated manifests by (resolved path, mtime, size): problems that share a manifest

@@ -31,6 +31,12 @@ class Reporter:
         self.items.append(Diagnostic(self.doc.location(tuple(path), key=key, offset=offset),
                                      code, message))
 
+    def warn(self, path: Iterable[Any], code: str, message: str, *, key: bool = False,
+             offset: int = 0) -> None:
+        """A finding that leaves the file valid: ``tasp validate`` shows it, exit 0."""
+        self.items.append(Diagnostic(self.doc.location(tuple(path), key=key, offset=offset),
+                                     code, message, severity="warning"))
+
     def unknown(self, path: Iterable[Any], what: str, name: str, known: Iterable[str],
                 *, key: bool = False, offset: int = 0, suffix: str = "") -> None:
         self.error(path, "unknown-name", f"unknown {what} '{name}'{suffix}"

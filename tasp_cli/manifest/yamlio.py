@@ -28,6 +28,8 @@ MAX_DEPTH = 64
 MAX_NODES = 200_000
 
 _STD = "tag:yaml.org,2002:"
+#: Plain scalars YAML 1.1 reads as booleans and YAML 1.2 as strings.
+_TRUTHY = {"on": True, "yes": True, "off": False, "no": False}
 _SCALAR_TAGS = {f"{_STD}{t}" for t in ("null", "bool", "int", "float", "str", "timestamp")}
 
 Path_t = tuple[str | int, ...]
@@ -47,6 +49,8 @@ class Document:
     key_positions: dict[Path_t, tuple[int, int]] = field(default_factory=dict)
     quoted: set[Path_t] = field(default_factory=set)
     flow_lists: set[Path_t] = field(default_factory=set)
+    #: findings that do not make the file invalid (severity "warning"), in file order
+    warnings: list[Diagnostic] = field(default_factory=list)
 
     @property
     def display(self) -> str:
@@ -295,6 +299,7 @@ class _Builder:
         if isinstance(node, ScalarNode):
             if getattr(node, "style", None) in ("'", '"'):
                 self.doc.quoted.add(path)
+            self._truthy(node)
             return self._scalar(node, tag)
         if isinstance(node, SequenceNode):
             if tag and tag != f"{_STD}seq":
@@ -310,6 +315,18 @@ class _Builder:
             return self._mapping(node, path, depth)
         self._error(node, "yaml-syntax", "unsupported YAML node")
         return None
+
+    def _truthy(self, node: Any) -> None:
+        """Warn about a plain on/off/yes/no: YAML 1.1 parsers (PyYAML, many linters and
+        tools) read it as a boolean, tasp (YAML 1.2) as a string, so the two disagree."""
+        value = node.value
+        if getattr(node, "style", None) is None and isinstance(value, str) and \
+                value.lower() in _TRUTHY:
+            self.doc.warnings.append(Diagnostic(
+                self._loc(node), "truthy",
+                f"plain '{value}' is the string '{value}' here (YAML 1.2) but a boolean "
+                f"({str(_TRUTHY[value.lower()]).lower()}) to YAML 1.1 parsers such as "
+                f"PyYAML: quote it ('{value}')", severity="warning"))
 
     def _scalar(self, node: Any, tag: str) -> Any:
         if tag not in _SCALAR_TAGS:
@@ -342,6 +359,7 @@ class _Builder:
             if not isinstance(key_node, ScalarNode):
                 self._error(key_node, "yaml-syntax", "mapping keys must be plain names")
                 continue
+            self._truthy(key_node)
             key = self._scalar(key_node, str(key_node.tag))
             key = "null" if key is None else str(key).lower() if isinstance(key, bool) else str(key)
             if key in first_seen:

@@ -51,7 +51,8 @@ def test_broken_file(case: Path, tasp: Any, monkeypatch: pytest.MonkeyPatch) -> 
     assert diags, "a broken file must report at least one diagnostic"
     for d in diags:
         assert d["line"] >= 1 and d["column"] >= 1, d
-        assert d["severity"] == "error"
+        assert d["severity"] in ("error", "warning")
+    assert any(d["severity"] == "error" for d in diags), "a broken file has an error"
     got = _lines(diags)
     golden = case.with_suffix(".expected")
     if UPDATE:

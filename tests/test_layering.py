@@ -15,7 +15,10 @@ PKG = Path(__file__).resolve().parents[1] / "tasp_cli"
 BASE = {"errors", "atomic", "console", "__init__"}
 #: package -> the tasp_cli packages it may import (docs/architecture.md, "Dependency rules").
 ALLOWED: dict[str, set[str]] = {
-    "cli": {"refine", "simulate", "symbolic", "manifest"},
+    "cli": {"refine", "simulate", "symbolic", "manifest", "result", "data"},
+    "result": set(),
+    "result_models": set(),
+    "data": {"manifest", "result_models"},
     "refine": {"bundle", "symbolic", "motion", "world", "manifest"},
     "simulate": {"bundle", "skills", "motion", "world", "manifest"},
     "skills": {"world", "manifest"},

@@ -25,7 +25,7 @@ os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
 import typer
 
 from tasp_cli import __version__
-from tasp_cli.errors import ExitCode, InputError, TaspError
+from tasp_cli.errors import ExitCode, InputError, TaspError, UsageError
 
 app = typer.Typer(
     name="tasp",
@@ -62,12 +62,6 @@ def _reply(command: str, fmt: Format) -> Any:
     return reply
 
 
-def _warnings(loaded: Any) -> list[Any]:
-    """A loaded file's warnings, with its manifest's for a problem (validated with it)."""
-    manifest = getattr(loaded, "manifest", None)
-    return [*(manifest.warnings if manifest is not None else []), *loaded.warnings]
-
-
 def _version_callback(value: bool) -> None:
     if value:
         sys.stdout.write(f"tasp {__version__}\n")
@@ -99,50 +93,28 @@ def validate(
 
     Example: tasp validate manifests/*.yaml problems/*.yaml
     """
-    from tasp_cli.manifest.load import LoadedProblem, load_any
+    from tasp_cli.manifest.validate import validate_files
 
     reply = _reply("validate", fmt)
-    diags: list[Any] = []
-    checked: list[dict[str, Any]] = []
     console = _stderr()
-    for path in files:
-        try:
-            loaded = load_any(path)
-        except InputError as exc:
-            fresh = [d for d in exc.diagnostics if d not in diags]  # a shared manifest once
-            diags.extend(fresh)
-            checked.append({"file": str(path), "kind": None, "ok": False,
-                            "summary": f"{sum(d.severity == 'error' for d in fresh)} error(s)"})
-            if fmt is Format.text:
-                for d in fresh:
-                    console.print(d.format(), markup=False)
-            continue
-        fresh = [d for d in _warnings(loaded) if d not in diags]  # a shared manifest once
-        diags.extend(fresh)
+    checked = []
+    for res in validate_files(files):
+        checked.append(res.to_json())
+        reply.diagnostics += res.diagnostics
         if fmt is Format.text:
-            for d in fresh:
+            for d in res.diagnostics:
                 console.print(d.format(), markup=False)
-        if isinstance(loaded, LoadedProblem):
-            kind, what = "problem", (f"problem '{loaded.model.name}' "
-                                     f"({len(loaded.model.objects)} objects, "
-                                     f"manifest {loaded.manifest.path.name})")
-        else:
-            kind, what = "manifest", (f"manifest for robot '{loaded.model.robot.name}' "
-                                      f"({len(loaded.model.skills)} skills)")
-        checked.append({"file": str(path), "kind": kind, "ok": True, "summary": what})
-        if fmt is Format.text:
-            console.print(f"ok: {path}: {what}", markup=False)
-    n = len([d for d in diags if d.severity == "error"])
-    n_warn = len(diags) - n
-    reply.diagnostics = diags
+            if res.ok:
+                console.print(f"ok: {res.file}: {res.summary}", markup=False)
+    n = sum(d.severity == "error" for d in reply.diagnostics)
+    n_warn = len(reply.diagnostics) - n
     reply.data = {"files": checked, "errors": n, "warnings": n_warn}
     reply.message = f"{len(files)} file(s) valid" + (f", {n_warn} warning(s)" if n_warn else "")
+    if fmt is Format.text and (n or n_warn):
+        console.print(f"{n} error{'s' if n != 1 else ''} found" if n else
+                      f"{n_warn} warning{'s' if n_warn != 1 else ''}", markup=False)
     if n:
-        if fmt is Format.text:
-            console.print(f"{n} error{'s' if n != 1 else ''} found", markup=False)
         raise InputError([])
-    if n_warn and fmt is Format.text:
-        console.print(f"{n_warn} warning{'s' if n_warn != 1 else ''}", markup=False)
 
 
 class SchemaKind(StrEnum):
@@ -269,8 +241,8 @@ def plan(
 ) -> None:
     """Plan a problem: a task plan refined into an executable plan bundle.
 
-    Writes the bundle atomically and prints its path (or, with --format json, a summary)
-    on stdout; progress goes to stderr. With --task-only, print the task plan only, one
+    Writes the bundle atomically and prints its path (or, with --format json, the result
+    document) on stdout; progress goes to stderr. With --task-only, print the task plan only, one
     skill a line. Exit 3 when no task plan exists, 4 when none can be refined
     geometrically (the step, the skill and the blamed objects are named), 5 at the time
     limit.
@@ -280,34 +252,21 @@ def plan(
     With --task-only:
 
     Steps use the manifest's skill names and declared arguments, e.g. Erase(b1, e1, p_b1);
-    --format json gives {status, plan: [{skill, args, symbols, pddl}], length, stats}.
-    Exit 3 when no task plan exists (the reason names goal literals no skill achieves),
-    5 when the time limit is reached.
+    --format json: the result document, data {task_only, status, plan: [{step, skill,
+    args, symbols, pddl}], length, cost, stats}. Exit 3 when no task plan exists (each
+    unreachable goal literal is named with the precondition nothing provides), 5 when
+    the time limit is reached.
 
     Example: tasp plan --task-only problems/spot_erase_board.yaml
     """
-    import time
+    from tasp_cli.symbolic.task import solve_file
 
-    from tasp_cli.errors import InternalError, TimeLimitError
-    from tasp_cli.symbolic.results import SolveStatus
-    from tasp_cli.symbolic.task import TaskProblem
-
-    start = time.perf_counter()
     reply = _reply("plan", fmt)
     if not task_only:
         _refine(reply, problem, out, planner, seed, time_limit, anytime, no_learning, fmt,
                 storyboard)
         return
-    tp = TaskProblem.from_file(problem)
-    left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.0)
-    result = tp.solve(planner, time_limit=left)
-    if result.status is SolveStatus.UNSOLVABLE:
-        raise result.no_plan_error()
-    if result.status is SolveStatus.TIMEOUT:
-        limit = f" of {time_limit:g} s" if time_limit is not None else ""
-        raise TimeLimitError(f"time limit{limit} reached ({result.reason})")
-    if result.status is not SolveStatus.SOLVED:
-        raise InternalError(f"planner '{planner}' failed: {result.reason}")
+    result = solve_file(problem, planner, time_limit)
     reply.data = {"task_only": True, **result.to_json()}
     if fmt is Format.text:
         sys.stdout.write("".join(f"{step}\n" for step in result.plan))
@@ -523,13 +482,6 @@ def _dispatch(args: list[str]) -> int:
         _stderr().print(traceback.format_exc().splitlines()[-1], markup=False)
         return int(ExitCode.INTERNAL)
     return int(code) if isinstance(code, int) else 0
-
-
-class UsageError(TaspError):
-    """A bad option or a missing argument (exit 2), as click reported it."""
-
-    exit_code = ExitCode.INVALID_INPUT
-    kind = "usage"
 
 
 def main() -> None:

@@ -99,6 +99,12 @@ class InputError(UserError):
         return "\n".join(d.format() for d in self.diagnostics)
 
 
+class UsageError(UserError):
+    """A bad option or a missing argument (exit 2), as the command line parser said."""
+
+    kind = "usage"
+
+
 class NoTaskPlanError(UserError):
     """The goal is unreachable at the symbolic level (exit 3)."""
 

@@ -243,3 +243,24 @@ class TaskProblem:
             out.append(self.steps([(action.name, g.args)])[0])
             state = apply(action, g.args, state)
         return tuple(out)
+
+
+def solve_file(problem: str | Path, planner: str = solve.AUTO,
+               time_limit: float | None = None) -> SolveResult:
+    """``tasp plan --task-only``: the solved result, or the error of its exit code (3 no
+    task plan, with the unreachable goal literals explained; 5 time limit; 1 a planner
+    that failed). The time limit counts from the call, loading included."""
+    from tasp_cli.errors import InternalError, TimeLimitError
+
+    start = time.perf_counter()
+    tp = TaskProblem.from_file(problem)
+    left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.0)
+    result = tp.solve(planner, time_limit=left)
+    if result.status is SolveStatus.UNSOLVABLE:
+        raise result.no_plan_error()
+    if result.status is SolveStatus.TIMEOUT:
+        limit = f" of {time_limit:g} s" if time_limit is not None else ""
+        raise TimeLimitError(f"time limit{limit} reached ({result.reason})")
+    if result.status is not SolveStatus.SOLVED:
+        raise InternalError(f"planner '{planner}' failed: {result.reason}")
+    return result

@@ -433,12 +433,15 @@ def _run(argv: list[str] | None = None) -> int:
     try:
         code = _dispatch(args)
     finally:  # a --debug traceback still propagates, after its document is written
-        reply = _state["reply"] or reply_from_argv(args, _COMMANDS)
+        reply = _state["reply"] or reply_from_argv(args, _command_names())
         reply.finish(code, _state["error"] or sys.exc_info()[1])
     return code
 
 
-_COMMANDS = ("validate", "schema", "compile", "plan", "inspect", "simulate", "init")
+def _command_names() -> list[str]:
+    """Every command's name, as typer registered it (a new command needs no list)."""
+    return [c.name or (c.callback.__name__ if c.callback else "")
+            for c in app.registered_commands]
 
 
 def _dispatch(args: list[str]) -> int:

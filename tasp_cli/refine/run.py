@@ -95,10 +95,10 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
 
 
 def _fact_json(fact: Any) -> dict[str, Any]:
-    """A learned fact as people read it: the step it was found at counts from 1."""
+    """A learned fact as facts.json holds it, but with the step it was found at counted
+    from 1 (``found_at_step``, the step of ``provenance.plan``), as messages count."""
     out = fact.to_json()
     prov = dict(out.pop("provenance", {}))
     step = prov.pop("step", None)
     out["found_at_step"] = step + 1 if isinstance(step, int) else None
-    out["why"] = prov.pop("reason", None)
     return {**out, "provenance": prov}

@@ -47,10 +47,13 @@ def test_spot_discovers_that_the_open_door_blocks_the_board(spot: PlanReport) ->
         ("d1", "open", "Erase")]
     prov = facts[0]["provenance"]
     assert prov["plan"] and "Erase(b1, e1, p_b1)" in prov["plan"]
-    assert prov["plan"][prov["step"]].startswith("Erase(b1")
+    assert prov["plan"][facts[0]["found_at_step"] - 1].startswith("Erase(b1")  # 1-based
     assert "d1" in prov["contacts"]
-    bundle = json.loads((spot.bundle / "facts.json").read_text())
-    assert bundle == facts
+    [stored] = json.loads((spot.bundle / "facts.json").read_text())
+    assert stored["provenance"]["step"] == facts[0]["found_at_step"] - 1     # 0-based index
+    assert {**stored, "provenance": {k: v for k, v in stored["provenance"].items()
+                                     if k != "step"}} == {k: v for k, v in facts[0].items()
+                                                          if k != "found_at_step"}
 
 
 def test_spot_without_learning_cannot_be_refined(tmp_path: Path) -> None:

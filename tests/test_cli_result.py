@@ -8,6 +8,8 @@ result``): the document parses, is alone on stdout, names the command, and its
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import shutil
 from pathlib import Path
@@ -37,18 +39,33 @@ def result(capsys: pytest.CaptureFixture[str], *args: object) -> tuple[int, dict
     code = _run([str(a) for a in args])
     out = capsys.readouterr().out
     doc = json.loads(out)                      # exactly one document: trailing text fails
+    _check(doc, code)
+    return code, doc
+
+
+def _check(doc: dict[str, Any], code: int) -> None:
     errors = [f"{list(e.absolute_path)}: {e.message}" for e in VALIDATOR.iter_errors(doc)]
     assert errors == [], errors
     assert doc["exit_code"] == code and doc["status"] == STATUS[code]
     assert (doc["failure"] is None) == (code == 0)
-    return code, doc
 
 
 @pytest.fixture(scope="module")
-def bundle(tmp_path_factory: pytest.TempPathFactory) -> Path:
+def planned(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, Any]]:
+    """The whole pipeline once (exit 0), its document kept for the plan test."""
     out = tmp_path_factory.mktemp("result") / "move"
-    assert _run(["plan", str(MOVE), "-o", str(out)]) == 0
-    return out
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        code = _run(["plan", str(MOVE), "-o", str(out), "--format", "json"])
+    doc = json.loads(buf.getvalue())
+    _check(doc, code)
+    assert code == 0
+    return out, doc
+
+
+@pytest.fixture(scope="module")
+def bundle(planned: tuple[Path, dict[str, Any]]) -> Path:
+    return planned[0]
 
 
 @pytest.mark.parametrize("kind", ["manifest", "result"])
@@ -93,9 +110,11 @@ def test_plan_task_only(capsys: pytest.CaptureFixture[str]) -> None:
     assert code == 2 and "unknown planner 'bogus'" in doc["message"]
 
 
-def test_plan_full_pipeline(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
-    code, doc = result(capsys, "plan", MOVE, "-o", tmp_path / "b", "--format", "json")
-    assert code == 0 and doc["data"]["bundle"] == str(tmp_path / "b")
+def test_plan_full_pipeline(capsys: pytest.CaptureFixture[str], tmp_path: Path,
+                            planned: tuple[Path, dict[str, Any]]) -> None:
+    out, doc = planned
+    assert doc["data"]["bundle"] == str(out) and doc["data"]["task_only"] is False
+    assert [s["step"] for s in doc["data"]["plan"]] == [1, 2]
     code, doc = result(capsys, "plan", UNREACHABLE, "-o", tmp_path / "u", "--format", "json")
     assert code == 3 and not (tmp_path / "u").exists()
     code, doc = result(capsys, "plan", BROKEN, "--format", "json")

@@ -14,7 +14,7 @@ from typing import Any
 from tasp_cli.errors import Diagnostic
 from tasp_cli.manifest.files import is_dir, is_file
 from tasp_cli.manifest.literals import Lit
-from tasp_cli.manifest.messages import closest, did_you_mean
+from tasp_cli.manifest.messages import closest, declared
 from tasp_cli.manifest.urdf import UrdfInfo
 from tasp_cli.manifest.yamlio import Document
 
@@ -31,10 +31,16 @@ class Reporter:
         self.items.append(Diagnostic(self.doc.location(tuple(path), key=key, offset=offset),
                                      code, message))
 
+    def warn(self, path: Iterable[Any], code: str, message: str, *, key: bool = False,
+             offset: int = 0) -> None:
+        """A finding that leaves the file valid: ``tasp validate`` shows it, exit 0."""
+        self.items.append(Diagnostic(self.doc.location(tuple(path), key=key, offset=offset),
+                                     code, message, severity="warning"))
+
     def unknown(self, path: Iterable[Any], what: str, name: str, known: Iterable[str],
                 *, key: bool = False, offset: int = 0, suffix: str = "") -> None:
         self.error(path, "unknown-name", f"unknown {what} '{name}'{suffix}"
-                   f"{did_you_mean(name, known)}", key=key, offset=offset)
+                   f"{declared(name, known)}", key=key, offset=offset)
 
     def line_of(self, path: Sequence[Any]) -> int:
         return self.doc.location(tuple(path), key=True).line

@@ -38,12 +38,15 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
     """Plan and write the bundle; raise the UserError that maps to the exit code."""
     from tasp_cli.manifest.load import load_problem
     from tasp_cli.refine import prefetch
+    from tasp_cli.symbolic.solve import check_planner
 
     t0 = time.perf_counter()
+    check_planner(req.settings.planner)         # before any work: a typo is exit 2
     lp = load_problem(req.problem)
     # The first task plan is searched (Fast Downward, in subprocesses) while the
     # geometric stack is imported and the world built: see refine/prefetch.py.
-    first = prefetch.start(lp, req.settings.time_limit, initial_poses=req.settings.learning)
+    first = prefetch.start(lp, req.settings.time_limit, initial_poses=req.settings.learning,
+                           planner=req.settings.planner)
     from tasp_cli.refine import output
     from tasp_cli.refine.atam import refine_problem
 
@@ -51,11 +54,18 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
     if outcome.status != "solved":
         f = outcome.failure
         facts = "; ".join(str(x) for x in outcome.facts)
-        raise RefinementError(
+        err = RefinementError(
             "no task plan could be refined geometrically within the limits"
             + (f": {f.describe()}" if f else "")
             + (f" (learned: {facts})" if facts else "")
             + ("" if req.settings.learning else " [learning disabled: --no-learning]"))
+        err.details = {"step": f.step + 1 if f else None, "skill": f.skill if f else None,
+                       "args": list(f.args) if f else [], "reason": f.reason if f else "",
+                       "blamed": list(f.blamed) if f else [],
+                       "fixed": list(f.fixed) if f else [],
+                       "facts": [_fact_json(x) for x in outcome.facts],
+                       "learning": req.settings.learning}
+        raise err
     extra: dict[str, bytes] = {}
     if req.storyboard:
         from tasp_cli.refine.output import build_plan
@@ -72,12 +82,23 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
     except FileExistsError as exc:
         raise UserError(f"refusing to write the bundle: {exc}") from None
     summary = {
-        "status": "solved", "bundle": str(bundle), "problem": lp.model.name,
+        "task_only": False, "bundle": str(bundle), "problem": lp.model.name,
         "seed": req.settings.seed,
-        "plan": [{"skill": s.skill, "args": list(s.args)} for s in outcome.plan],
+        "plan": [{"step": i, "skill": s.skill, "args": list(s.args)}
+                 for i, s in enumerate(outcome.plan, 1)],
         "length": len(outcome.plan),
-        "facts": [f.to_json() for f in outcome.facts],
+        "facts": [_fact_json(f) for f in outcome.facts],
         "statistics": {**outcome.stats, "wall_s": round(time.perf_counter() - t0, 3)},
         "cost_curve": outcome.cost_curve,
     }
     return PlanReport(bundle, summary)
+
+
+def _fact_json(fact: Any) -> dict[str, Any]:
+    """A learned fact as facts.json holds it, but with the step it was found at counted
+    from 1 (``found_at_step``, the step of ``provenance.plan``), as messages count."""
+    out = fact.to_json()
+    prov = dict(out.pop("provenance", {}))
+    step = prov.pop("step", None)
+    out["found_at_step"] = step + 1 if isinstance(step, int) else None
+    return {**out, "provenance": prov}

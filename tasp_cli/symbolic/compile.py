@@ -52,6 +52,10 @@ class Vocabulary:
     names: frozenset[str] = frozenset()
     initial: Mapping[str, str] = field(default_factory=dict)
     unmoved: str | None = None
+    #: each manifest predicate's kind, and for a derived one the problem's ``derive:``
+    #: leaves out, the facts it would give: what explains an unreachable goal
+    kinds: Mapping[str, str] = field(default_factory=dict)
+    underived: Mapping[str, frozenset[Atom]] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -123,6 +127,10 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
             objects.update({r: spec.args[1] for r in sorted(p.rooms)})
     init |= abstraction.derive_facts(p, {k: v for k, v in specs.items() if v}, p.derive,
                                      objects, known_types(m))
+    underived = {name: frozenset(abstraction.derive_facts(p, {name: spec}, [name], objects,
+                                                          known_types(m)))
+                 for name, spec in specs.items()
+                 if spec and spec.kind == "derived" and name not in p.derive}
 
     # Static models -> one state predicate per model name.
     models = {o: tuple(obj.models) for o, obj in sorted(p.objects.items())
@@ -164,7 +172,8 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
     )
     vocab = Vocabulary(state_predicates=state_preds, models=models,
                        at_pose=at_pose, symbols=symbols,
-                       names=frozenset(namer.taken), initial=initial, unmoved=unmoved)
+                       names=frozenset(namer.taken), initial=initial, unmoved=unmoved,
+                       kinds={n: s.kind for n, s in specs.items() if s}, underived=underived)
     return Compiled(task, vocab)
 
 
@@ -230,7 +239,8 @@ class _Builder:
                         Lit(predicate=free, args=(v,), negated=True)]
         base = sname.lower()
         if skill.navigate is None:
-            return [Action(base, sname, tuple(params), declared, tuple(pre), tuple(eff))]
+            return [Action(base, sname, tuple(params), declared, tuple(pre), tuple(eff),
+                           skill.cost)]
         nav = skill.navigate
         if len(self.predicates.get(nav.at, ())) != 1:
             raise UserError(f"skill '{sname}': navigate.at '{nav.at}' must be a predicate "
@@ -248,7 +258,7 @@ class _Builder:
                 extra.append(Lit(predicate=self.state_preds[state], args=(door,)))
                 name = self.namer.fresh(f"{base}_via_{door}_{state}")
             out.append(Action(name, sname, tuple(params), declared, tuple(pre + extra),
-                              tuple(eff)))
+                              tuple(eff), skill.cost))
         return out
 
     # -------------------------------------------------------- navigation

@@ -75,15 +75,29 @@ class SolveResult:
     plan: tuple[PlanStep, ...] = ()
     stats: SolveStats = field(default_factory=lambda: SolveStats(planner=""))
     reason: str = ""
+    #: on UNSOLVABLE: per unreachable goal literal, the missing precondition and a hint
+    unreachable: tuple[dict[str, str], ...] = ()
+    #: the sum of the steps' skill costs (the plan length when every cost is 1)
+    cost: float = 0.0
 
     @property
     def solved(self) -> bool:
         return self.status is SolveStatus.SOLVED
 
+    def no_plan_error(self) -> Any:
+        """The exit-3 error, its details the unreachable goal literals."""
+        from tasp_cli.errors import NoTaskPlanError
+
+        err = NoTaskPlanError(self.reason or "no task plan exists")
+        err.details = {"unreachable": [dict(u) for u in self.unreachable]}
+        return err
+
     def to_json(self) -> dict[str, Any]:
         out: dict[str, Any] = {"status": self.status.value,
-                               "plan": [s.to_json() for s in self.plan],
-                               "length": len(self.plan), "stats": self.stats.to_json()}
+                               "plan": [{"step": i, **s.to_json()}
+                                        for i, s in enumerate(self.plan, 1)],
+                               "length": len(self.plan), "cost": round(self.cost, 6),
+                               "stats": self.stats.to_json()}
         if self.reason:
             out["reason"] = self.reason
         return out

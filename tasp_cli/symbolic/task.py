@@ -221,10 +221,18 @@ class TaskProblem:
                   solve.Outcome.TIMEOUT: SolveStatus.TIMEOUT,
                   solve.Outcome.BUDGET: SolveStatus.TIMEOUT}.get(last.outcome,
                                                                 SolveStatus.ERROR)
-        reason = last.message
+        reason, why = last.message, []
         if status is SolveStatus.UNSOLVABLE:
-            reason = analysis.explain_unsolvable(task)
-        return SolveResult(status, plan, result_stats, reason)
+            hints = analysis.Hints(self.vocab.kinds, self.vocab.underived)
+            reason, why = analysis.explain_unsolvable(task, hints)
+        return SolveResult(status, plan, result_stats, reason,
+                           tuple(u.to_json() for u in why), self.plan_cost(plan))
+
+    def plan_cost(self, plan: Sequence[PlanStep]) -> float:
+        """The plan's quality at the task level: the sum of its skills' ``cost:``."""
+        costs = {a.name: a.cost for a in self.task.actions}
+        by_skill = {a.skill: a.cost for a in self.task.actions}
+        return float(sum(costs.get(s.action, by_skill.get(s.skill, 1.0)) for s in plan))
 
     def _regrounded(self, steps: Sequence[GroundStep]) -> tuple[PlanStep, ...]:
         """Shortened ground steps back to plan steps, with the schema each one uses."""
@@ -235,3 +243,24 @@ class TaskProblem:
             out.append(self.steps([(action.name, g.args)])[0])
             state = apply(action, g.args, state)
         return tuple(out)
+
+
+def solve_file(problem: str | Path, planner: str = solve.AUTO,
+               time_limit: float | None = None) -> SolveResult:
+    """``tasp plan --task-only``: the solved result, or the error of its exit code (3 no
+    task plan, with the unreachable goal literals explained; 5 time limit; 1 a planner
+    that failed). The time limit counts from the call, loading included."""
+    from tasp_cli.errors import InternalError, TimeLimitError
+
+    start = time.perf_counter()
+    tp = TaskProblem.from_file(problem)
+    left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.0)
+    result = tp.solve(planner, time_limit=left)
+    if result.status is SolveStatus.UNSOLVABLE:
+        raise result.no_plan_error()
+    if result.status is SolveStatus.TIMEOUT:
+        limit = f" of {time_limit:g} s" if time_limit is not None else ""
+        raise TimeLimitError(f"time limit{limit} reached ({result.reason})")
+    if result.status is not SolveStatus.SOLVED:
+        raise InternalError(f"planner '{planner}' failed: {result.reason}")
+    return result

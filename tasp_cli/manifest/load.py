@@ -89,6 +89,12 @@ def _validate(doc: Document, model: type[BaseModel]) -> Any:
         raise InputError(sorted_diagnostics(diagnostics(exc, model, doc))) from None
 
 
+def validate_document(doc: Document, model: type[BaseModel]) -> Any:
+    """Check the format version, then validate ``doc`` against ``model`` with located
+    errors: the one way every tasp document kind (a batch spec too) is read."""
+    return _validate(doc, model)
+
+
 def _doc(source: str | Path | Document) -> Document:
     return source if isinstance(source, Document) else load(source)
 

@@ -361,6 +361,81 @@ def simulate_(
         raise ExecutionFailed(report)
 
 
+class BatchBackend(StrEnum):
+    local = "local"
+    ray = "ray"
+
+
+@app.command()
+def batch(
+    inputs: Annotated[list[Path], typer.Argument(help="A batch spec (YAML), or problem "
+                                                 "files (the short form).")],
+    out: Annotated[Path | None, typer.Option("-o", "--out", help="Run directory: bundles, "
+                                             "logs and the results table (default: "
+                                             "out/<spec stem>, or out/batch).")] = None,
+    seeds: Annotated[str | None, typer.Option("--seeds", help="Short form: seeds, e.g. "
+                                              "1-20 or 0-4,9 (default 0).")] = None,
+    time_limit: Annotated[float | None, typer.Option("--time-limit", min=0.0, help="Short "
+                                                     "form: tasp plan --time-limit.")]
+    = None,
+    perturb: Annotated[list[float] | None, typer.Option("--perturb", min=0.0, metavar="SIGMA",
+                                                        help="Short form: simulate each "
+                                                        "bundle with this perturbation "
+                                                        "(repeatable).")] = None,
+    record: Annotated[bool, typer.Option("--record", help="Short form: record each "
+                                         "simulation.")] = False,
+    timeout: Annotated[float | None, typer.Option("--timeout", min=0.0, help="Short form: "
+                                                  "kill an item's process after this many "
+                                                  "seconds (default 600).")] = None,
+    memory: Annotated[int | None, typer.Option("--memory", metavar="MIB", help="Short "
+                                               "form: address-space limit per process.")]
+    = None,
+    jobs: Annotated[int | None, typer.Option("--jobs", "-j", min=1, help="Items at once "
+                                             "(default: the number of cores).")] = None,
+    backend: Annotated[BatchBackend, typer.Option("--backend", help="local (a process "
+                                                  "pool) or ray.")] = BatchBackend.local,
+    address: Annotated[str | None, typer.Option("--address", help="Ray: auto or "
+                                                "ray://HOST:PORT (default: a new local "
+                                                "instance).")] = None,
+    retry_failed: Annotated[bool, typer.Option("--retry-failed", help="Run again the "
+                                               "items whose row is not ok.")] = False,
+    fmt: Annotated[Format, typer.Option("--format", help="text (stderr) or json (stdout).")]
+    = Format.text,
+) -> None:
+    """Plan (and simulate) many problems and seeds, each item in its own process.
+
+    Items already in RUN_DIR's table are skipped (their key hashes the problem's files,
+    the options, the seed and the tasp version); --retry-failed runs the failed ones
+    again. Writes RUN_DIR/results.parquet and results.jsonl; progress and a summary go
+    to stderr, and --format json prints the summary on stdout. Exit 0 when every item is
+    ok, 4 when some are not (the table says why), 2 for an invalid spec, 130 on Ctrl-C
+    (finished rows are kept; run again to resume).
+
+    Example: tasp batch problems/bench/kuka_cook.yaml --seeds 1-20 -o out/kuka
+
+    Example: tasp batch nightly.yaml -o /shared/runs/nightly --backend ray --address auto
+    """
+    from tasp_cli.batch.run import Backend, BatchRequest, run_batch
+    from tasp_cli.batch.shortform import resolve
+    from tasp_cli.cli_batch import BatchProgress, print_summary, report_json
+
+    options = {"seeds": seeds, "time_limit": time_limit, "perturb": perturb,
+               "record": record, "timeout": timeout, "memory_mib": memory}
+    spec, base, loaded = resolve(inputs, options)
+    run_dir = out or Path("out") / (inputs[0].stem if loaded else "batch")
+    req = BatchRequest(spec, base, run_dir, Backend(backend.value), jobs, address,
+                       retry_failed, loaded.where if loaded else None)
+    with BatchProgress() as progress:
+        report = run_batch(req, progress)
+    print_summary(report)
+    if fmt is Format.json:
+        _emit_json(report_json(report))
+    if report.interrupted:
+        raise typer.Exit(130)
+    if not report.all_ok:
+        raise typer.Exit(int(ExitCode.REFINEMENT_FAILED))
+
+
 def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None,
             anytime: bool, no_learning: bool, fmt: Format, storyboard: bool) -> None:
     """The full TASP pipeline: one request, one library call, the bundle path out."""

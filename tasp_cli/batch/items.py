@@ -93,6 +93,12 @@ def _matches(base: Path, pattern: str) -> list[Path]:
     return [Path(full).resolve()] if os.path.isfile(full) else []
 
 
+def _display(path: Path, base: Path) -> str:
+    """Relative to ``base`` when the file lies under it, else absolute."""
+    rel = os.path.relpath(path, base)
+    return str(path) if rel.startswith("..") else rel
+
+
 def input_digest(problem: Path, base: Path) -> list[tuple[str, str]]:
     """(path relative to ``base``, SHA-256) of the problem and every file it reads.
 
@@ -149,7 +155,7 @@ def expand(spec: BatchSpec, base: Path, where: Any = None) -> list[Item]:
         limits = ItemLimits.of(merged(spec.limits, entry.limits, Limits))
         options = canonical({"plan": plan, "simulate": sim})
         for problem in found:
-            display = os.path.relpath(problem, base)
+            display = _display(problem, base)
             if problem not in digests:
                 digests[problem] = input_digest(problem, base)
             for seed in entry.seeds or spec.seeds:

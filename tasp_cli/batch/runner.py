@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import shutil
 import sys
 import threading
 from pathlib import Path
@@ -99,6 +100,8 @@ def run_item(item: Item, run_dir: str, stop: threading.Event | None = None
     root = Path(run_dir)
     bundle = root / "bundles" / item.slug
     bundle.parent.mkdir(parents=True, exist_ok=True)
+    for partial in bundle.parent.glob(f".{item.slug}.*.partial"):  # a killed earlier try
+        shutil.rmtree(partial, ignore_errors=True)
     lim = item.limits
     res = run_process(plan_command(item, bundle), timeout_s=lim.timeout_s,
                       memory_mib=lim.memory_mib, stop=stop)

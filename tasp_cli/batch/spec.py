@@ -13,13 +13,16 @@ every problem entry; an entry may override single fields of each.
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any
 
 from pydantic import BeforeValidator, Field, model_validator
 from pydantic_core import PydanticCustomError
 
+from tasp_cli.errors import Location
 from tasp_cli.manifest.common import NonNegative, Positive, RelPath, Strict
+from tasp_cli.manifest.yamlio import Document
 
 _RANGE = re.compile(r"^\s*(\d+)\s*(?:-\s*(\d+)\s*)?$")
 MAX_SEEDS = 100_000
@@ -136,12 +139,30 @@ def merged(base: Strict | None, over: Strict | None, cls: type[Strict]) -> Any:
     return cls(**data)
 
 
-def load_spec(path: Path) -> BatchSpec:
+@dataclass(frozen=True)
+class LoadedSpec:
+    """A validated spec and its source, for errors located in it after validation (a
+    glob that matches no file)."""
+
+    spec: BatchSpec
+    doc: Document
+
+    @property
+    def base(self) -> Path:
+        return self.doc.path.resolve().parent
+
+    def where(self, index: int) -> Location:
+        return self.doc.location(("problems", index, "path")) if isinstance(
+            self.doc.get(("problems", index)), dict) else self.doc.location(("problems", index))
+
+
+def load_spec(path: Path) -> LoadedSpec:
     """Read and validate a spec file; InputError with located diagnostics otherwise."""
     from tasp_cli.manifest.load import validate_document
     from tasp_cli.manifest.yamlio import load
 
-    return validate_document(load(path), BatchSpec)
+    doc = load(path)
+    return LoadedSpec(validate_document(doc, BatchSpec), doc)
 
 
 def is_spec(path: Path) -> bool:

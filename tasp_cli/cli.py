@@ -124,14 +124,21 @@ def validate(
 def schema(
     out: Annotated[Path | None, typer.Option("-o", "--out", help="Write to this file instead "
                                              "of stdout.")] = None,
+    batch_spec: Annotated[bool, typer.Option("--batch", help="The schema of tasp batch "
+                                             "specs instead.")] = False,
 ) -> None:
     """Print the JSON Schema of manifests and problems (both document kinds).
 
     Example: tasp schema -o docs/tasp.schema.json
+
+    Example: tasp schema --batch -o docs/batch.schema.json
     """
     from tasp_cli.atomic import write_text_atomic
-    from tasp_cli.manifest.schema import json_schema_text
 
+    if batch_spec:
+        from tasp_cli.batch.spec import json_schema_text
+    else:
+        from tasp_cli.manifest.schema import json_schema_text
     text = json_schema_text()
     if out is None:
         sys.stdout.write(text)

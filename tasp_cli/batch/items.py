@@ -139,7 +139,7 @@ def expand(spec: BatchSpec, base: Path, where: Any = None) -> list[Item]:
     seen: set[str] = set()
     errors: list[Diagnostic] = []
     digests: dict[Path, list[tuple[str, str]]] = {}
-    for i, entry in enumerate(spec.problems):
+    for i, entry in enumerate(spec.entries):
         found = _matches(base, entry.path)
         if not found:
             what = "matches no file" if _GLOB_CHARS & set(entry.path) else "no such file"

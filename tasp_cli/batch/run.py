@@ -80,6 +80,10 @@ def to_run(items: list[Item], done: dict[str, dict[str, Any]], retry_failed: boo
 def run_batch(req: BatchRequest, progress: Progress | None = None) -> BatchReport:
     """Run the batch; an interrupt keeps every finished row and marks the report."""
     require_pyarrow()
+    if req.backend is Backend.ray:
+        from tasp_cli.batch.ray_backend import import_ray
+
+        import_ray()  # a missing extra is said before anything is written
     items = expand(req.spec, req.base, req.where)
     run_dir = req.run_dir
     done = read_journal(run_dir)

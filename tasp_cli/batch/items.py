@@ -14,6 +14,7 @@ import glob
 import hashlib
 import json
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -79,6 +80,12 @@ class Item:
         if self.simulate is None:
             return []
         return list(self.simulate.get("perturb") or [0.0])
+
+
+#: Called by a backend, in the coordinator's thread, as each item's row comes back.
+OnRow = Callable[[Item, dict[str, Any]], None]
+#: A backend: run these items with this run directory, reporting each row.
+Runner = Callable[[list[Item], Path, OnRow], None]
 
 
 def canonical(data: Any) -> str:

@@ -8,15 +8,12 @@ all the pool needs, and a stop event reaches every running item at once.
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
 from pathlib import Path
 from typing import Any
 
-from tasp_cli.batch.items import Item
+from tasp_cli.batch.items import Item, OnRow
 from tasp_cli.batch.runner import run_item
-
-OnRow = Callable[[Item, dict[str, Any]], None]
 
 
 def run_local(items: list[Item], run_dir: Path, jobs: int, on_row: OnRow) -> None:

@@ -15,11 +15,12 @@ all nodes share.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from tasp_cli.batch.items import Item
-from tasp_cli.batch.local import OnRow
+from tasp_cli.batch.items import Item, OnRow, Runner
 from tasp_cli.batch.runner import base_row
 from tasp_cli.batch.table import Status
 from tasp_cli.errors import UserError
@@ -56,29 +57,35 @@ def connect(ray: Any, address: str | None, jobs: int | None) -> bool:
     return True
 
 
-def run_ray(items: list[Item], run_dir: Path, address: str | None, jobs: int | None,
-            on_row: OnRow) -> None:
-    """Run every item as a Ray task; call ``on_row`` here as each row comes back."""
+@contextmanager
+def session(address: str | None, jobs: int | None) -> Iterator[Runner]:
+    """Connect (or start a local instance) first, so that an unreachable cluster is said
+    before anything is written; shut down on leaving only what this call started."""
     ray = import_ray()
     started = connect(ray, address, jobs)
     try:
-        remote = ray.remote(_task)
-        refs = {remote.options(num_cpus=it.limits.cpus, max_retries=it.limits.retries,
-                               retry_exceptions=False, name=f"tasp-batch:{it.slug}")
-                .remote(it, str(run_dir.resolve())): it for it in items}
-        pending = list(refs)
-        try:
-            while pending:
-                ready, pending = ray.wait(pending, num_returns=1)
-                for ref in ready:
-                    on_row(refs[ref], _row(ray, ref, refs[ref]))
-        except BaseException:
-            for ref in pending:
-                ray.cancel(ref, force=False, recursive=True)
-            raise
+        yield lambda items, run_dir, on_row: run_tasks(ray, items, run_dir, on_row)
     finally:
         if started:
             ray.shutdown()
+
+
+def run_tasks(ray: Any, items: list[Item], run_dir: Path, on_row: OnRow) -> None:
+    """Run every item as a Ray task; call ``on_row`` here as each row comes back."""
+    remote = ray.remote(_task)
+    refs = {remote.options(num_cpus=it.limits.cpus, max_retries=it.limits.retries,
+                           retry_exceptions=False, name=f"tasp-batch:{it.slug}")
+            .remote(it, str(run_dir.resolve())): it for it in items}
+    pending = list(refs)
+    try:
+        while pending:
+            ready, pending = ray.wait(pending, num_returns=1)
+            for ref in ready:
+                on_row(refs[ref], _row(ray, ref, refs[ref]))
+    except BaseException:
+        for ref in pending:
+            ray.cancel(ref, force=False, recursive=True)
+        raise
 
 
 def _row(ray: Any, ref: Any, item: Item) -> dict[str, Any]:

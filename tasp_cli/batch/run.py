@@ -8,6 +8,7 @@ interleave their writes and a lost worker loses no other item's row.
 
 from __future__ import annotations
 
+import contextlib
 import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -15,7 +16,7 @@ from enum import StrEnum
 from pathlib import Path
 from typing import Any, Protocol
 
-from tasp_cli.batch.items import Item, expand
+from tasp_cli.batch.items import Item, OnRow, Runner, expand
 from tasp_cli.batch.spec import BatchSpec
 from tasp_cli.batch.table import Journal, Status, finish, read_journal, require_pyarrow
 
@@ -80,14 +81,33 @@ def to_run(items: list[Item], done: dict[str, dict[str, Any]], retry_failed: boo
 def run_batch(req: BatchRequest, progress: Progress | None = None) -> BatchReport:
     """Run the batch; an interrupt keeps every finished row and marks the report."""
     require_pyarrow()
-    if req.backend is Backend.ray:
-        from tasp_cli.batch.ray_backend import import_ray
-
-        import_ray()  # a missing extra is said before anything is written
     items = expand(req.spec, req.base, req.where)
-    run_dir = req.run_dir
-    done = read_journal(run_dir)
+    done = read_journal(req.run_dir)
     todo = to_run(items, done, req.retry_failed)
+    with contextlib.ExitStack() as stack:
+        runner: Runner = _no_items
+        if todo and req.backend is Backend.ray:
+            from tasp_cli.batch.ray_backend import session
+
+            runner = stack.enter_context(session(req.address, req.jobs))
+        elif todo:
+            from tasp_cli.batch.local import run_local
+
+            jobs = req.jobs or default_jobs()
+
+            def runner(todo: list[Item], run_dir: Path, on_row: OnRow) -> None:
+                run_local(todo, run_dir, jobs, on_row)
+
+        return _run(req, items, done, todo, runner, progress)
+
+
+def _no_items(todo: list[Item], run_dir: Path, on_row: OnRow) -> None:
+    del todo, run_dir, on_row
+
+
+def _run(req: BatchRequest, items: list[Item], done: dict[str, dict[str, Any]],
+         todo: list[Item], runner: Runner, progress: Progress | None) -> BatchReport:
+    run_dir = req.run_dir
     report = BatchReport(run_dir, items, [], skipped=len(items) - len(todo))
     if progress is not None:
         progress.start(len(items), report.skipped)
@@ -103,14 +123,7 @@ def run_batch(req: BatchRequest, progress: Progress | None = None) -> BatchRepor
             progress.item_done(item, row)
 
     try:
-        if req.backend is Backend.ray:
-            from tasp_cli.batch.ray_backend import run_ray
-
-            run_ray(todo, run_dir, req.address, req.jobs, on_row)
-        else:
-            from tasp_cli.batch.local import run_local
-
-            run_local(todo, run_dir, req.jobs or default_jobs(), on_row)
+        runner(todo, run_dir, on_row)
     except KeyboardInterrupt:
         report.interrupted = True
     finally:

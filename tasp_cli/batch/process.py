@@ -10,14 +10,18 @@ Ctrl-C at the terminal reaches the batch, which then stops its items on purpose.
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import os
 import resource
 import signal
 import subprocess
+import sys
 import tempfile
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 
 @dataclass(frozen=True)
@@ -34,15 +38,36 @@ class ProcessResult:
     stopped: bool = False   # by the batch stopping (Ctrl-C, cancellation)
 
 
-def _limit_memory(mib: int | None):  # type: ignore[no-untyped-def]
-    if mib is None:
+def _prctl() -> Any:
+    """libc's prctl on Linux, looked up before any fork (a child must only call it)."""
+    if not sys.platform.startswith("linux"):
+        return None
+    try:
+        return ctypes.CDLL(None, use_errno=True).prctl
+    except (OSError, AttributeError):
         return None
 
-    def apply() -> None:  # runs in the child between fork and exec: only a system call
-        cap = mib * 1024 * 1024
-        resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
 
-    return apply
+_PRCTL = _prctl()
+_PR_SET_PDEATHSIG = 1
+
+
+def _child_setup(memory_mib: int | None) -> Callable[[], None]:
+    """What the child does between fork and exec: only system calls.
+
+    The parent-death signal: when the thread waiting for the item dies (a Ray worker
+    killed by its node, the batch killed with SIGKILL), the item's process is killed
+    too instead of running on unwatched.
+    """
+    cap = None if memory_mib is None else memory_mib * 1024 * 1024
+
+    def setup() -> None:
+        if _PRCTL is not None:
+            _PRCTL(_PR_SET_PDEATHSIG, signal.SIGKILL)
+        if cap is not None:
+            resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
+
+    return setup
 
 
 def run_process(cmd: list[str], *, timeout_s: float, memory_mib: int | None = None,
@@ -59,7 +84,7 @@ def run_process(cmd: list[str], *, timeout_s: float, memory_mib: int | None = No
     with tempfile.TemporaryFile() as out_f, tempfile.TemporaryFile() as err_f:
         proc = subprocess.Popen(cmd, stdout=out_f, stderr=err_f, stdin=subprocess.DEVNULL,
                                 start_new_session=True, env=env,
-                                preexec_fn=_limit_memory(memory_mib))
+                                preexec_fn=_child_setup(memory_mib))
         killed = stopped = False
         try:
             while True:

@@ -9,11 +9,15 @@ With Ray installed it also starts a local Ray instance and measures:
 - the coordination cost per task: the wall time per task of K empty tasks submitted at
   once and collected with `ray.wait` one at a time, as the batch does, on one worker
   (each asks for every CPU, so they run one after another);
-- the same batch as the local pool, on Ray, to compare.
+- the same batch as the local pool, on Ray, to compare;
+
+and, on any backend, the coordinator's own cost per row: appending and fsyncing the
+journal.
 
 From those it estimates the throughput on 100 workers (one CPU each) as
-`min(100 / per_item_wall, 1 / coordination_cost)` items per second, i.e. the workers'
-capacity unless the coordinator's per-row cost binds first.
+`min(100 / per_item_time, 1 / (coordination_cost + journal_cost))` items per second,
+i.e. the workers' capacity unless the coordinator's per-row cost binds first, with the
+per-item time taken as the measured wall time and as the CPU time.
 
     python benchmarks/batch.py [--quick] [--seeds 5] [--jobs 2] [--no-ray] [--out FILE]
 
@@ -88,6 +92,22 @@ def measure(name: str, problems: list[Path], seeds: int, jobs: int, run_dir: Pat
     return rec
 
 
+def journal_cost(run_dir: Path, rows: int = 200) -> float:
+    """Seconds per row the coordinator spends appending and fsyncing the journal."""
+    from tasp_cli.batch.table import Journal
+
+    row = json.loads((run_dir / "results.jsonl").read_text().splitlines()[0])
+    target = run_dir / "journal-cost"
+    journal = Journal(target)
+    t0 = time.perf_counter()
+    for _ in range(rows):
+        journal.append(row)
+    journal.close()
+    cost = (time.perf_counter() - t0) / rows
+    print(f"journal: {1000 * cost:.2f} ms per row (append and fsync, {rows} rows)")
+    return cost
+
+
 def _noop() -> None:
     return None
 
@@ -134,6 +154,7 @@ def main(argv: list[str] | None = None) -> int:
         for name, problems, seeds in sets:
             report["runs"].append(measure(name, problems, seeds, args.jobs,
                                           t / f"{name}-local"))
+        report["journal_s_per_row"] = round(journal_cost(t / f"{sets[0][0]}-local"), 5)
         ray_rec = None if args.no_ray else ray_figures(50 if args.quick else 300, args.jobs)
         if ray_rec is not None:
             import ray
@@ -145,26 +166,34 @@ def main(argv: list[str] | None = None) -> int:
             finally:
                 ray.shutdown()
             report["ray"] = ray_rec
-            report["estimate_100_workers"] = estimate(report["runs"], ray_rec)
+            report["estimate_100_workers"] = estimate(
+                report["runs"], ray_rec["coordination_s_per_task"]
+                + report["journal_s_per_row"])
     if args.out:
         args.out.write_text(json.dumps(report, indent=2) + "\n")
     return 0
 
 
-def estimate(runs: list[dict[str, Any]], ray_rec: dict[str, Any]) -> list[dict[str, Any]]:
+def estimate(runs: list[dict[str, Any]], cost: float) -> list[dict[str, Any]]:
     """Items per minute on 100 one-CPU workers: their capacity, unless the coordinator's
-    per-task cost binds first."""
+    per-row cost (``cost``: Ray's per task and the journal's per row) binds first.
+    Per-item cost two ways: the measured wall time (on this machine, shared: an upper
+    bound) and the CPU time (a dedicated core: a lower bound)."""
     out = []
-    cost = ray_rec["coordination_s_per_task"]
     for r in runs:
         if r["backend"] != "local" or not r["item_wall_s"]["median"]:
             continue
-        workers = 100 / r["item_wall_s"]["median"]
-        rate = min(workers, 1 / cost)
-        out.append({"name": r["name"], "items_per_min": round(60 * rate, 0),
-                    "bound": "workers" if workers <= 1 / cost else "coordinator"})
-        print(f"estimate, 100 workers, {r['name']}: {60 * rate:.0f} items/min "
-              f"(bound by the {out[-1]['bound']})")
+        rec: dict[str, Any] = {"name": r["name"]}
+        for basis in ("item_wall_s", "item_cpu_s"):
+            workers = 100 / r[basis]["median"]
+            rate = min(workers, 1 / cost)
+            rec[f"from_{basis}"] = {"items_per_min": round(60 * rate),
+                                    "bound": "workers" if workers <= 1 / cost
+                                    else "coordinator"}
+        out.append(rec)
+        print(f"estimate, 100 workers, {r['name']}: {rec['from_item_wall_s']['items_per_min']}"
+              f" items/min from the measured wall time, {rec['from_item_cpu_s']['items_per_min']}"
+              f" from CPU time (coordinator bound: {round(60 / cost)} items/min)")
     return out
 
 

@@ -369,6 +369,9 @@ def simulate_(
 
 
 class BatchBackend(StrEnum):
+    """tasp_cli.batch.run.Backend's values, here so that every other command starts
+    without importing the batch package (typer needs the choices at definition)."""
+
     local = "local"
     ray = "ray"
 

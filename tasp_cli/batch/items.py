@@ -140,7 +140,7 @@ def expand(spec: BatchSpec, base: Path, where: Any = None) -> list[Item]:
     """Every item of ``spec`` in spec order (entries, their matches sorted, seeds).
 
     ``where(index)`` gives the location of problem entry ``index`` for errors (a glob
-    that matches nothing); without it errors name ``base``.
+    that matches nothing); without it (the short form) errors name the path given.
     """
     items: list[Item] = []
     seen: set[str] = set()
@@ -149,10 +149,10 @@ def expand(spec: BatchSpec, base: Path, where: Any = None) -> list[Item]:
     for i, entry in enumerate(spec.entries):
         found = _matches(base, entry.path)
         if not found:
-            what = "matches no file" if _GLOB_CHARS & set(entry.path) else "no such file"
-            loc = where(i) if where else Location(str(base))
-            errors.append(Diagnostic(loc, "file-not-found", f"'{entry.path}' {what} "
-                                     f"(relative to {base})"))
+            what = (f"'{entry.path}' matches no file" if _GLOB_CHARS & set(entry.path)
+                    else f"no such file: '{entry.path}'")
+            loc = where(i) if where else Location(entry.path)
+            errors.append(Diagnostic(loc, "file-not-found", f"{what} (relative to {base})"))
             continue
         plan = merged(spec.plan, entry.plan, PlanOptions).model_dump(exclude_none=True)
         sim = None

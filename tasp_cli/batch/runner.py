@@ -113,8 +113,13 @@ def run_item(item: Item, run_dir: str, stop: threading.Event | None = None
                cpu_s=round(res.cpu_s, 3), peak_rss_mib=round(res.peak_rss_mib, 1))
     if status is not Status.OK:
         return row
-    summary = json.loads(res.stdout)
-    st = summary["statistics"]
+    try:
+        summary = json.loads(res.stdout)
+        st = summary["statistics"]
+    except (ValueError, KeyError, TypeError):
+        row.update(status=str(Status.INTERNAL_ERROR),
+                   error="tasp plan exited 0 without its JSON summary on stdout")
+        return row
     row.update(problem_name=summary["problem"], steps=summary["length"],
                task_plans=st["task_plans"], facts=st["facts"],
                phases_s={k: float(v) for k, v in st.get("phases_s", {}).items()},

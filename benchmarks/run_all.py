@@ -28,9 +28,7 @@ import importlib.util
 import json
 import math
 import os
-import signal
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -67,30 +65,16 @@ class Job:
 def run_process(cmd: list[str], timeout_s: float) -> tuple[int, str, str, float, int]:
     """Run `cmd`; return (exit, stdout, stderr, wall s, peak RSS of the tree in KiB).
 
-    `os.wait4` gives the resource use of this child including the descendants it waited
-    for (Fast Downward's translator and search), which `resource.getrusage` cannot
-    attribute to one run.
+    The process runs as `tasp batch` runs an item (`tasp_cli/batch/process.py`): its
+    own session, killed with its children at the deadline, and its resource use from
+    `wait4`, which counts the descendants it waited for (Fast Downward's translator and
+    search) and which `resource.getrusage` cannot attribute to one run.
     """
-    t0 = time.perf_counter()
-    with tempfile.TemporaryFile() as out_f, tempfile.TemporaryFile() as err_f:
-        proc = subprocess.Popen(cmd, stdout=out_f, stderr=err_f, cwd=ROOT,
-                                start_new_session=True)
-        deadline = t0 + timeout_s
-        while True:
-            pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
-            if pid:
-                break
-            if time.perf_counter() > deadline:
-                os.killpg(proc.pid, signal.SIGKILL)
-                pid, status, usage = os.wait4(proc.pid, 0)
-                break
-            time.sleep(0.005)
-        wall = time.perf_counter() - t0
-        proc.returncode = os.waitstatus_to_exitcode(status)  # Popen must not reap it again
-        out_f.seek(0)
-        err_f.seek(0)
-        return (proc.returncode, out_f.read().decode(errors="replace"),
-                err_f.read().decode(errors="replace"), wall, int(usage.ru_maxrss))
+    from tasp_cli.batch.process import run_process as run_isolated
+
+    res = run_isolated(cmd, timeout_s=timeout_s, cwd=ROOT)
+    return (res.exit_code, res.stdout, res.stderr, res.wall_s,
+            round(res.peak_rss_mib * 1024))
 
 
 def run_plan(job: Job, timeout_s: float) -> dict[str, Any]:

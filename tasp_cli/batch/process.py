@@ -71,7 +71,7 @@ def _child_setup(memory_mib: int | None) -> Callable[[], None]:
 
 
 def run_process(cmd: list[str], *, timeout_s: float, memory_mib: int | None = None,
-                stop: threading.Event | None = None, env: dict[str, str] | None = None
+                stop: threading.Event | None = None, cwd: str | os.PathLike[str] | None = None
                 ) -> ProcessResult:
     """Run ``cmd`` to its end, its deadline, or ``stop``; never raise for its outcome.
 
@@ -83,7 +83,7 @@ def run_process(cmd: list[str], *, timeout_s: float, memory_mib: int | None = No
     t0 = time.perf_counter()
     with tempfile.TemporaryFile() as out_f, tempfile.TemporaryFile() as err_f:
         proc = subprocess.Popen(cmd, stdout=out_f, stderr=err_f, stdin=subprocess.DEVNULL,
-                                start_new_session=True, env=env,
+                                start_new_session=True, cwd=cwd,
                                 preexec_fn=_child_setup(memory_mib))
         killed = stopped = False
         try:

@@ -88,7 +88,10 @@ def test_ctrl_c_keeps_finished_rows_and_the_next_run_resumes(tmp_path: Path) -> 
     run = tmp_path / "run"
     cmd = [sys.executable, "-m", "tasp_cli.cli", "batch", str(KUKA), "--seeds", "0-2",
            "-j", "1", "-o", str(run)]
-    proc = subprocess.Popen(cmd, cwd=REPO, stderr=subprocess.PIPE, text=True)
+    # As a terminal's Ctrl-C finds it: a shell that started pytest in the background
+    # (nohup, `&`) makes its children ignore SIGINT, and Python keeps an ignored SIGINT.
+    proc = subprocess.Popen(cmd, cwd=REPO, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     journal = run / "results.jsonl"
     deadline = time.monotonic() + 120
     while not (journal.exists() and journal.stat().st_size) and time.monotonic() < deadline:

@@ -76,3 +76,16 @@ def test_ray_missing_is_a_clear_error(tmp_path: Path, monkeypatch: pytest.Monkey
     with pytest.raises(UserError, match=r"pip install 'tasp\[ray\]'"):
         run_batch(req)
     assert not any(tmp_path.iterdir()), "nothing is written without Ray"
+
+
+def test_no_cluster_is_said_before_anything_is_written(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    pytest.importorskip("ray", reason="Ray is the optional extra tasp[ray]")
+    if Path("/tmp/ray/ray_current_cluster").exists():
+        pytest.skip("a Ray cluster runs on this machine: --address auto would join it")
+    monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    run = tmp_path / "run"
+    code, _, err = batch(capsys, KUKA, "-o", run, "--backend", "ray", "--address", "auto")
+    assert code == 2 and "cannot connect to Ray at 'auto'" in err, err
+    assert not run.exists()

@@ -12,6 +12,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import signal
 import sys
 from enum import StrEnum
 from pathlib import Path
@@ -435,6 +436,9 @@ def batch(
     run_dir = out or Path("out") / (inputs[0].stem if loaded else "batch")
     req = BatchRequest(spec, base, run_dir, Backend(backend.value), jobs, address,
                        retry_failed, loaded.where if loaded else None)
+    # SIGTERM (a CI job cancelled, a pod evicted) stops the batch as Ctrl-C does: the
+    # running items are killed, the finished rows kept, the table written.
+    signal.signal(signal.SIGTERM, _interrupt)
     with BatchProgress() as progress:
         report = run_batch(req, progress)
     print_summary(report)
@@ -444,6 +448,11 @@ def batch(
         raise typer.Exit(130)
     if not report.all_ok:
         raise typer.Exit(int(ExitCode.REFINEMENT_FAILED))
+
+
+def _interrupt(signum: int, frame: Any) -> None:
+    del signum, frame
+    raise KeyboardInterrupt
 
 
 def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None,

@@ -100,10 +100,10 @@ def _matches(base: Path, pattern: str) -> list[Path]:
     return [Path(full).resolve()] if os.path.isfile(full) else []
 
 
-def _display(path: Path, base: Path) -> str:
-    """Relative to ``base`` when the file lies under it, else absolute."""
-    rel = os.path.relpath(path, base)
-    return str(path) if rel.startswith("..") else rel
+def _display(path: Path, base: Path, pattern: str) -> str:
+    """As the user wrote it: relative to ``base`` (the spec's folder, ``..`` included),
+    or absolute when the entry is an absolute path or glob."""
+    return str(path) if os.path.isabs(pattern) else os.path.relpath(path, base)
 
 
 def input_digest(problem: Path, base: Path) -> list[tuple[str, str]]:
@@ -162,7 +162,7 @@ def expand(spec: BatchSpec, base: Path, where: Any = None) -> list[Item]:
         limits = ItemLimits.of(merged(spec.limits, entry.limits, Limits))
         options = canonical({"plan": plan, "simulate": sim})
         for problem in found:
-            display = _display(problem, base)
+            display = _display(problem, base, entry.path)
             if problem not in digests:
                 digests[problem] = input_digest(problem, base)
             for seed in entry.seeds or spec.seeds:

@@ -78,6 +78,7 @@ def test_ray_missing_is_a_clear_error(tmp_path: Path, monkeypatch: pytest.Monkey
     assert not any(tmp_path.iterdir()), "nothing is written without Ray"
 
 
+@pytest.mark.slow  # importing Ray and looking for a cluster: ~10 s
 def test_no_cluster_is_said_before_anything_is_written(
         tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:

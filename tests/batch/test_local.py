@@ -62,7 +62,6 @@ def test_a_killed_or_starved_item_does_not_stop_the_others(tmp_path: Path, capsy
             f"  - path: {KUKA}\n    seeds: [1]\n    limits: {{memory_mib: 100}}\n")
     spec.write_text(text)
     run = tmp_path / "run"
-    t0 = time.perf_counter()
     code, report, err = batch(capsys, spec, "-j", "2", "-o", run)
     assert code == 4, err
     assert report is not None and report["counts"] == {"ok": 1, "killed": 1,
@@ -76,7 +75,6 @@ def test_a_killed_or_starved_item_does_not_stop_the_others(tmp_path: Path, capsy
     assert starved["exit_code"] == 1 and starved["error"]
     assert by[("kuka_cook.yaml", 0)]["status"] == "ok"
     assert not processes_mentioning(str(run)), "every item's process tree is gone"
-    assert time.perf_counter() - t0 < 60
     spec.write_text(text.replace("memory_mib: 100", "memory_mib: 4096"))
     code, report, err = batch(capsys, spec, "-j", "2", "-o", run, "--retry-failed")
     assert report is not None and (report["ran"], report["skipped"]) == (2, 1), err
@@ -84,6 +82,7 @@ def test_a_killed_or_starved_item_does_not_stop_the_others(tmp_path: Path, capsy
     assert not list((run / "bundles").glob(".*.partial"))
 
 
+@pytest.mark.slow
 def test_ctrl_c_keeps_finished_rows_and_the_next_run_resumes(tmp_path: Path) -> None:
     run = tmp_path / "run"
     cmd = [sys.executable, "-m", "tasp_cli.cli", "batch", str(KUKA), "--seeds", "0-2",

@@ -134,3 +134,16 @@ def test_schema_copy_is_current_and_example_satisfies_it() -> None:
 def test_cli_schema_batch(capsys: pytest.CaptureFixture[str]) -> None:
     assert _run(["schema", "--batch"]) == 0
     assert json.loads(capsys.readouterr().out)["title"] == "tasp batch spec"
+
+
+def test_the_documented_spec_is_valid(tmp_path: Path) -> None:
+    """docs/batch.md's example spec, every key of the format, stays true to the model."""
+    text = (REPO / "docs" / "batch.md").read_text()
+    block = text.split("```yaml\n", 1)[1].split("```", 1)[0]
+    spec = load_spec(write(tmp_path / "doc.yaml", block)).spec
+    assert spec.seeds == list(range(20)) and spec.simulate is not None
+    documented = {line.split(":")[0].strip() for line in block.splitlines()
+                  if ":" in line and not line.lstrip().startswith(("#", "-"))}
+    for model in (BatchSpec, *(type(getattr(spec, k)) for k in ("plan", "simulate",
+                                                                "limits"))):
+        assert set(model.model_fields) <= documented, model.__name__

@@ -42,9 +42,11 @@ def local_one(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 @pytest.mark.slow
 def test_one_and_two_workers_agree(local_one: Path, tmp_path: Path,
-                                   capsys: pytest.CaptureFixture[str]) -> None:
-    code, _, err = batch(capsys, KUKA, "--seeds", "0-1", "--perturb", "0.01", "-j", "2",
-                         "-o", tmp_path)
+                                   capsys: pytest.CaptureFixture[str],
+                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(REPO)  # the short form, from where the spec's paths start
+    code, _, err = batch(capsys, KUKA.relative_to(REPO), "--seeds", "0-1", "--perturb",
+                         "0.01", "-j", "2", "-o", tmp_path)
     assert code == 0, err
     one, two = tables(local_one), tables(tmp_path)
     assert [r["key"] for r in one] == [r["key"] for r in two]

@@ -17,11 +17,13 @@ from batch_helpers import KUKA, PACKED, REPO, batch, processes_mentioning, table
 from tasp_cli.batch.table import COLUMNS
 
 
-def test_plans_simulates_writes_one_table_and_resumes(tmp_path: Path, capsys:
-                                                      pytest.CaptureFixture[str]) -> None:
+def test_plans_simulates_writes_one_table_and_resumes(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(REPO)  # the short form's paths are relative to the working directory
     run = tmp_path / "run"
-    code, report, err = batch(capsys, KUKA, "--seeds", "0-1", "--perturb", "0.01",
-                              "-j", "2", "-o", run)
+    code, report, err = batch(capsys, KUKA.relative_to(REPO), "--seeds", "0-1",
+                              "--perturb", "0.01", "-j", "2", "-o", run)
     assert code == 0, err
     assert report is not None and report["counts"] == {"ok": 2}
     assert (report["items"], report["ran"], report["skipped"]) == (2, 2, 0)
@@ -44,8 +46,8 @@ def test_plans_simulates_writes_one_table_and_resumes(tmp_path: Path, capsys:
             files, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
         assert (run / "logs" / bundle.name / "plan.log").is_file()
     assert rows[0]["bundle_hash"] != rows[1]["bundle_hash"]
-    code, report, err = batch(capsys, KUKA, "--seeds", "0-1", "--perturb", "0.01",
-                              "-o", run)
+    code, report, err = batch(capsys, KUKA.relative_to(REPO), "--seeds", "0-1",
+                              "--perturb", "0.01", "-o", run)
     assert code == 0, err
     assert report is not None and (report["ran"], report["skipped"]) == (0, 2)
     assert tables(run) == rows, "a resumed run keeps the rows it did not re-run"

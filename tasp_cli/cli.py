@@ -420,7 +420,7 @@ def batch(
     again. Writes RUN_DIR/results.parquet and results.jsonl; progress and a summary go
     to stderr, and --format json prints the summary on stdout. Exit 0 when every item is
     ok, 4 when some are not (the table says why), 2 for an invalid spec, 130 on Ctrl-C
-    (finished rows are kept; run again to resume).
+    or SIGTERM (finished rows are kept; run again to resume).
 
     Example: tasp batch problems/bench/kuka_cook.yaml --seeds 1-20 -o out/kuka
 
@@ -438,7 +438,8 @@ def batch(
                        retry_failed, loaded.where if loaded else None)
     # SIGTERM (a CI job cancelled, a pod evicted) stops the batch as Ctrl-C does: the
     # running items are killed, the finished rows kept, the table written.
-    signal.signal(signal.SIGTERM, _interrupt)
+    with contextlib.suppress(ValueError):  # not the main thread: a library caller's choice
+        signal.signal(signal.SIGTERM, _interrupt)
     with BatchProgress() as progress:
         report = run_batch(req, progress)
     print_summary(report)

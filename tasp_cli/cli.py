@@ -438,10 +438,15 @@ def batch(
                        retry_failed, loaded.where if loaded else None)
     # SIGTERM (a CI job cancelled, a pod evicted) stops the batch as Ctrl-C does: the
     # running items are killed, the finished rows kept, the table written.
+    previous = None
     with contextlib.suppress(ValueError):  # not the main thread: a library caller's choice
-        signal.signal(signal.SIGTERM, _interrupt)
-    with BatchProgress() as progress:
-        report = run_batch(req, progress)
+        previous = signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        with BatchProgress() as progress:
+            report = run_batch(req, progress)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
     print_summary(report)
     if fmt is Format.json:
         _emit_json(report_json(report))

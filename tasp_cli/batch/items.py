@@ -130,9 +130,10 @@ def input_digest(problem: Path, base: Path) -> list[tuple[str, str]]:
     return out
 
 
-def item_key(digest: list[tuple[str, str]], display: str, seed: int, options: str) -> str:
+def item_key(digest: list[tuple[str, str]], display: str, seed: int,
+             options: dict[str, Any]) -> str:
     blob = canonical({"tasp": __version__, "problem": display, "inputs": digest,
-                      "seed": seed, "options": json.loads(options)})
+                      "seed": seed, "options": options})
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
@@ -160,7 +161,7 @@ def expand(spec: BatchSpec, base: Path, where: Any = None) -> list[Item]:
             sim = merged(spec.simulate, entry.simulate, SimulateOptions).model_dump(
                 exclude_none=True)
         limits = ItemLimits.of(merged(spec.limits, entry.limits, Limits))
-        options = canonical({"plan": plan, "simulate": sim})
+        options = {"plan": plan, "simulate": sim}
         for problem in found:
             display = _display(problem, base, entry.path)
             if problem not in digests:

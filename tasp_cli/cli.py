@@ -12,6 +12,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import signal
 import sys
 from enum import StrEnum
 from pathlib import Path
@@ -120,6 +121,7 @@ def validate(
 class SchemaKind(StrEnum):
     manifest = "manifest"
     result = "result"
+    batch = "batch"
 
 
 @app.command()
@@ -127,7 +129,8 @@ def schema(
     out: Annotated[Path | None, typer.Option("-o", "--out", help="Write to this file instead "
                                              "of stdout.")] = None,
     kind: Annotated[SchemaKind, typer.Option("--kind", help="manifest (manifests and "
-                                             "problems) or result (--format json output).")]
+                                             "problems), result (--format json output) or "
+                                             "batch (tasp batch specs).")]
     = SchemaKind.manifest,
     fmt: Annotated[Format, typer.Option("--format", help="text (the schema itself) or json "
                                         "(a result document holding it).")] = Format.text,
@@ -138,6 +141,8 @@ def schema(
     '# yaml-language-server: $schema=PATH' in your own files.
 
     Example: tasp schema -o docs/tasp.schema.json
+
+    Example: tasp schema --kind batch -o docs/batch.schema.json
     """
     from tasp_cli.atomic import write_text_atomic
     from tasp_cli.data import schema_file, schema_text
@@ -393,6 +398,99 @@ def simulate_(
                           markup=False)
     if not report.success:
         raise ExecutionFailed(report)
+
+
+class BatchBackend(StrEnum):
+    """tasp_cli.batch.run.Backend's values, here so that every other command starts
+    without importing the batch package (typer needs the choices at definition)."""
+
+    local = "local"
+    ray = "ray"
+
+
+@app.command()
+def batch(
+    inputs: Annotated[list[Path], typer.Argument(help="A batch spec (YAML), or problem "
+                                                 "files (the short form).")],
+    out: Annotated[Path | None, typer.Option("-o", "--out", help="Run directory: bundles, "
+                                             "logs and the results table (default: "
+                                             "out/<spec stem>, or out/batch).")] = None,
+    seeds: Annotated[str | None, typer.Option("--seeds", help="Short form: seeds, e.g. "
+                                              "1-20 or 0-4,9 (default 0).")] = None,
+    time_limit: Annotated[float | None, typer.Option("--time-limit", min=0.0, help="Short "
+                                                     "form: tasp plan --time-limit.")]
+    = None,
+    perturb: Annotated[list[float] | None, typer.Option("--perturb", min=0.0, metavar="SIGMA",
+                                                        help="Short form: simulate each "
+                                                        "bundle with this perturbation "
+                                                        "(repeatable).")] = None,
+    record: Annotated[bool, typer.Option("--record", help="Short form: record each "
+                                         "simulation.")] = False,
+    timeout: Annotated[float | None, typer.Option("--timeout", min=0.0, help="Short form: "
+                                                  "kill an item's process after this many "
+                                                  "seconds (default 600).")] = None,
+    memory: Annotated[int | None, typer.Option("--memory", metavar="MIB", help="Short "
+                                               "form: address-space limit per process.")]
+    = None,
+    jobs: Annotated[int | None, typer.Option("--jobs", "-j", min=1, help="Items at once "
+                                             "(default: the number of cores).")] = None,
+    backend: Annotated[BatchBackend, typer.Option("--backend", help="local (a process "
+                                                  "pool) or ray.")] = BatchBackend.local,
+    address: Annotated[str | None, typer.Option("--address", help="Ray: auto or "
+                                                "ray://HOST:PORT (default: a new local "
+                                                "instance).")] = None,
+    retry_failed: Annotated[bool, typer.Option("--retry-failed", help="Run again the "
+                                               "items whose row is not ok.")] = False,
+    fmt: Annotated[Format, typer.Option("--format", help="text (stderr) or json (stdout).")]
+    = Format.text,
+) -> None:
+    """Plan (and simulate) many problems and seeds, each item in its own process.
+
+    Items already in RUN_DIR's table are skipped (their key hashes the problem's files,
+    the options, the seed and the tasp version); --retry-failed runs the failed ones
+    again. Writes RUN_DIR/results.parquet and results.jsonl; progress and a summary go
+    to stderr, and --format json prints the summary on stdout. Exit 0 when every item is
+    ok, 4 when some are not (the table says why), 2 for an invalid spec, 130 on Ctrl-C
+    or SIGTERM (finished rows are kept; run again to resume).
+
+    Example: tasp batch problems/bench/kuka_cook.yaml --seeds 1-20 -o out/kuka
+
+    Example: tasp batch nightly.yaml -o /shared/runs/nightly --backend ray --address auto
+    """
+    from tasp_cli.batch.run import Backend, BatchRequest, run_batch
+    from tasp_cli.batch.shortform import resolve
+    from tasp_cli.cli_batch import BatchProgress, print_summary, report_json
+
+    reply = _reply("batch", fmt)
+    options = {"seeds": seeds, "time_limit": time_limit, "perturb": perturb,
+               "record": record, "timeout": timeout, "memory_mib": memory}
+    spec, base, loaded = resolve(inputs, options)
+    run_dir = out or Path("out") / (inputs[0].stem if loaded else "batch")
+    req = BatchRequest(spec, base, run_dir, Backend(backend.value), jobs, address,
+                       retry_failed, loaded.where if loaded else None)
+    # SIGTERM (a CI job cancelled, a pod evicted) stops the batch as Ctrl-C does: the
+    # running items are killed, the finished rows kept, the table written.
+    previous = None
+    with contextlib.suppress(ValueError):  # not the main thread: a library caller's choice
+        previous = signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        with BatchProgress() as progress:
+            report = run_batch(req, progress)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+    print_summary(report)
+    reply.data = report_json(report)
+    reply.message = f"batch: {report.ran} item(s) run, {report.skipped} skipped"
+    if report.interrupted:
+        raise typer.Exit(130)
+    if not report.all_ok:
+        raise typer.Exit(int(ExitCode.REFINEMENT_FAILED))
+
+
+def _interrupt(signum: int, frame: Any) -> None:
+    del signum, frame
+    raise KeyboardInterrupt
 
 
 def _refine(reply: Any, problem: Path, out: Path | None, planner: str, seed: int,

@@ -121,7 +121,7 @@ class SimulateData(_Open):
 
 
 class SchemaData(_Open):
-    kind: Literal["manifest", "result"]
+    kind: Literal["manifest", "result", "batch"]
     packaged_file: str = Field(description="the schema file inside the installed package, "
                                "for a `$schema=` modeline")
     schema_: dict[str, Any] = Field(alias="schema")
@@ -130,6 +130,21 @@ class SchemaData(_Open):
 class InitData(_Open):
     directory: str
     files: list[str]
+
+
+class BatchResults(_Strict):
+    parquet: str
+    jsonl: str
+
+
+class BatchData(_Open):
+    run_dir: str
+    results: BatchResults = Field(description="the results table, one row per item")
+    items: int = Field(ge=0, description="items in the batch")
+    ran: int = Field(ge=0, description="items run by this invocation")
+    skipped: int = Field(ge=0, description="items already in the table (resumed)")
+    interrupted: bool
+    counts: dict[str, int] = Field(description="rows by status")
 
 
 def _result(command: str, data: Any) -> type[BaseModel]:
@@ -159,6 +174,7 @@ COMMANDS: dict[str, Any] = {
     "simulate": SimulateData,
     "schema": SchemaData,
     "init": InitData,
+    "batch": BatchData,
     "": dict[str, Any],
 }
 

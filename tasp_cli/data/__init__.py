@@ -12,11 +12,12 @@ from __future__ import annotations
 from pathlib import Path
 
 DATA = Path(__file__).resolve().parent
-SCHEMA_FILES = {"manifest": "tasp.schema.json", "result": "tasp.result.schema.json"}
+SCHEMA_FILES = {"manifest": "tasp.schema.json", "result": "tasp.result.schema.json",
+                "batch": "tasp.batch.schema.json"}
 
 
 def schema_file(kind: str) -> Path:
-    """The packaged copy of the ``kind`` schema (``manifest`` or ``result``)."""
+    """The packaged copy of the ``kind`` schema (``manifest``, ``result`` or ``batch``)."""
     return DATA / "schema" / SCHEMA_FILES[kind]
 
 
@@ -26,6 +27,10 @@ def schema_text(kind: str) -> str:
         from tasp_cli.result_models import result_schema_text
 
         return result_schema_text()
+    if kind == "batch":
+        from tasp_cli.batch.spec import json_schema_text as batch_schema_text
+
+        return batch_schema_text()
     from tasp_cli.manifest.schema import json_schema_text
 
     return json_schema_text()

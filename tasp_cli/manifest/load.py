@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TypeVar
+from typing import Any, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
@@ -94,6 +94,17 @@ def _validate(doc: Document, model: type[BaseModel]) -> Partial:
     except ValidationError as exc:
         diags = sorted_diagnostics(diagnostics(exc, model, doc))
         return validate_parts(doc, model, exc, diags)
+
+
+def validate_document(doc: Document, model: type[BaseModel]) -> Any:
+    """Check the format version, then validate ``doc`` against ``model`` with located
+    errors: the one way every tasp document kind (a batch spec too) is read. Any schema
+    error is raised: a document other than a manifest or problem has no cross-reference
+    checks for a partial model to feed."""
+    part = _validate(doc, model)
+    if part.model is None or part.errors:
+        raise InputError(sorted_diagnostics(part.errors))
+    return part.model
 
 
 def _doc(source: str | Path | Document) -> Document:

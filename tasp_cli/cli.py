@@ -195,6 +195,9 @@ def plan(
     storyboard: Annotated[bool, typer.Option("--storyboard", help="Add storyboard.png: a "
                                              "picture of the world after each step.")]
     = False,
+    force: Annotated[bool, typer.Option("--force", help="Replace the bundle at -o even if "
+                                        "it holds files it does not list (never a folder "
+                                        "that is not a bundle).")] = False,
 ) -> None:
     """Plan a problem: a task plan refined into an executable plan bundle.
 
@@ -223,7 +226,7 @@ def plan(
 
     start = time.perf_counter()
     if not task_only:
-        _refine(problem, out, seed, time_limit, anytime, no_learning, fmt, storyboard)
+        _refine(problem, out, seed, time_limit, anytime, no_learning, fmt, storyboard, force)
         return
     tp = TaskProblem.from_file(problem)
     left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.0)
@@ -362,7 +365,8 @@ def simulate_(
 
 
 def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None,
-            anytime: bool, no_learning: bool, fmt: Format, storyboard: bool) -> None:
+            anytime: bool, no_learning: bool, fmt: Format, storyboard: bool,
+            force: bool = False) -> None:
     """The full TASP pipeline: one request, one library call, the bundle path out."""
     from tasp_cli.refine.run import PlanRequest, run
     from tasp_cli.refine.settings import RefineSettings
@@ -370,7 +374,8 @@ def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None
     console = _stderr()
     settings = RefineSettings(seed=seed, time_limit=time_limit, learning=not no_learning,
                               anytime_plans=4 if anytime else 0)
-    req = PlanRequest(problem=problem, out=out, settings=settings, storyboard=storyboard)
+    req = PlanRequest(problem=problem, out=out, settings=settings, storyboard=storyboard,
+                      force=force)
     with console.status("planning...") as status:
         def progress(msg: str) -> None:
             status.update(msg)

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from tasp_cli.bundle.format import BundleInfo, Plan
+from tasp_cli.bundle.target import check_target, contents, judge
 
 
 def canonical_json(data: Any) -> bytes:
@@ -36,22 +37,22 @@ def _check_rel(rel: str) -> None:
 
 
 def write_bundle(out: str | Path, info: BundleInfo, plan: Plan, files: Mapping[str, bytes],
-                 *, overwrite: bool = True) -> Path:
+                 *, force: bool = False) -> Path:
     """Write ``plan.json``, the extra ``files`` and ``bundle.json`` (with every file's
     hash) into ``out`` atomically; return the final path.
 
-    An existing bundle at ``out`` is replaced only once the new one is complete.
+    An existing ``out`` is replaced only if ``bundle/target.py`` judges it a bundle whose
+    every file is its own (``force``: a bundle with other files too), and only once the
+    new one is complete; otherwise InputError (exit 2) and nothing is touched.
     """
-    target = Path(out)
-    parent = target.parent if str(target.parent) else Path(".")
-    parent.mkdir(parents=True, exist_ok=True)
-    if target.exists() and not overwrite:
-        raise FileExistsError(str(target))
-    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".partial", dir=parent))
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o777 & ~umask)      # mkdtemp makes it private; a bundle is shared
+    target = check_target(Path(out), force=force)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".partial",
+                                dir=target.parent))
     try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o777 & ~umask)      # mkdtemp makes it private; a bundle is shared
         contents: dict[str, bytes] = {"plan.json": canonical_json(plan.model_dump(
             mode="json", by_alias=True))}
         for rel, data in files.items():
@@ -70,30 +71,76 @@ def write_bundle(out: str | Path, info: BundleInfo, plan: Plan, files: Mapping[s
             hashes[rel] = sha256(contents[rel])
         final_info = info.model_copy(update={"files": hashes})
         (tmp / "bundle.json").write_bytes(canonical_json(final_info.model_dump(mode="json")))
-        _replace_dir(tmp, target)
+        _replace_dir(tmp, target, force)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    return target
+    return Path(out)
 
 
-def _replace_dir(new: Path, target: Path) -> None:
-    """Rename ``new`` to ``target``; an old ``target`` is moved aside first and removed
-    after, so at every instant ``target`` is either the old or the new complete bundle
-    (or, for a moment between the two renames, absent)."""
-    if not target.exists():
-        os.replace(new, target)
+def _replace_dir(new: Path, target: Path, force: bool) -> None:
+    """Put the complete bundle ``new`` at ``target``: at every instant ``target`` is the
+    old folder or the new bundle, and the old folder is deleted only once it is judged
+    (again, after the swap: files added while planning ran count) to hold nothing but a
+    bundle's own files."""
+    if not os.path.lexists(target):
+        os.rename(new, target)       # an empty folder made meanwhile is replaced: no loss
+        _fsync_dir(target.parent)
         return
-    if not target.is_dir() or target.is_symlink():
-        raise FileExistsError(f"{target} exists and is not a bundle directory")
-    if not (target / "bundle.json").is_file() and any(target.iterdir()):
-        raise FileExistsError(f"{target} exists and is not a tasp bundle; not replacing it")
-    old = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".old", dir=target.parent))
-    os.rmdir(old)
-    os.replace(target, old)
+    check_target(target, force=force)
+    new_inode = os.stat(new).st_ino
     try:
-        os.replace(new, target)
+        swap_dirs(new, target)
+        judge(target, contents(new), force=force)   # ``new`` now holds the old folder
     except BaseException:
-        os.replace(old, target)
+        if os.stat(target).st_ino == new_inode:   # swapped: put the old folder back
+            swap_dirs(new, target)
         raise
-    shutil.rmtree(old, ignore_errors=True)
+    _fsync_dir(target.parent)
+    shutil.rmtree(new, ignore_errors=True)
+
+
+def _fsync_dir(path: Path) -> None:
+    fd = os.open(path, os.O_RDONLY | os.O_DIRECTORY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def swap_dirs(a: Path, b: Path) -> None:
+    """Exchange two directories of one file system: atomically with Linux's
+    ``renameat2(RENAME_EXCHANGE)``, else by three renames (not atomic; restored on error)."""
+    if _exchange(a, b):
+        return
+    aside = Path(tempfile.mkdtemp(prefix=f".{b.name}.", suffix=".old", dir=b.parent))
+    os.rmdir(aside)
+    os.rename(b, aside)
+    try:
+        os.rename(a, b)
+    except BaseException:
+        os.rename(aside, b)
+        raise
+    os.rename(aside, a)
+
+
+_RENAME_EXCHANGE = 2
+_AT_FDCWD = -100
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """True if the kernel swapped ``a`` and ``b``; False if it cannot (then nothing moved)."""
+    import ctypes
+    import errno
+
+    try:
+        fn = ctypes.CDLL(None, use_errno=True).renameat2
+    except (AttributeError, OSError):
+        return False
+    rc = fn(_AT_FDCWD, os.fsencode(str(a)), _AT_FDCWD, os.fsencode(str(b)), _RENAME_EXCHANGE)
+    if rc == 0:
+        return True
+    err = ctypes.get_errno()
+    if err in (errno.EINVAL, errno.ENOSYS, errno.EOPNOTSUPP):
+        return False
+    raise OSError(err, os.strerror(err), str(b))

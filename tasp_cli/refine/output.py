@@ -107,7 +107,8 @@ def plan_pddl(outcome: Outcome) -> str:
 
 
 def write(lp: LoadedProblem, outcome: Outcome, settings: RefineSettings, out: Path,
-          *, wall_s: float, extra_files: dict[str, bytes] | None = None) -> Path:
+          *, wall_s: float, extra_files: dict[str, bytes] | None = None,
+          force: bool = False) -> Path:
     """Write the bundle for a solved outcome, atomically."""
     plan = build_plan(lp, outcome, settings.seed)
     tp = outcome.task
@@ -134,7 +135,7 @@ def write(lp: LoadedProblem, outcome: Outcome, settings: RefineSettings, out: Pa
         statistics={**outcome.stats, "wall_s": round(wall_s, 3),
                     "cost_curve": outcome.cost_curve},
         inputs=records)
-    return write_bundle(out, info, plan, files)
+    return write_bundle(out, info, plan, files, force=force)
 
 
 def _display(path: str) -> str:

@@ -22,6 +22,8 @@ class PlanRequest:
     out: Path | None
     settings: RefineSettings
     storyboard: bool = False
+    #: replace a bundle at ``out`` even if it holds files it does not list
+    force: bool = False
 
 
 @dataclass
@@ -36,10 +38,15 @@ def default_out(problem: Path) -> Path:
 
 def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> PlanReport:
     """Plan and write the bundle; raise the UserError that maps to the exit code."""
+    from tasp_cli.bundle.target import check_target
     from tasp_cli.manifest.load import load_problem
     from tasp_cli.refine import prefetch
 
     t0 = time.perf_counter()
+    # Before any work: an output that may not be replaced is refused now, not after
+    # seconds of planning (and is checked again when the bundle is swapped in).
+    out = req.out or default_out(req.problem)
+    check_target(out, force=req.force)
     lp = load_problem(req.problem)
     # The first task plan is searched (Fast Downward, in subprocesses) while the
     # geometric stack is imported and the world built: see refine/prefetch.py.
@@ -65,12 +72,11 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
         extra["storyboard.png"] = storyboard_png(lp, build_plan(lp, outcome,
                                                                 req.settings.seed))
         outcome.stats["storyboard_s"] = round(time.perf_counter() - t1, 3)
-    out = req.out or default_out(req.problem)
     try:
         bundle = output.write(lp, outcome, req.settings, out, wall_s=time.perf_counter() - t0,
-                              extra_files=extra)
-    except FileExistsError as exc:
-        raise UserError(f"refusing to write the bundle: {exc}") from None
+                              extra_files=extra, force=req.force)
+    except OSError as exc:  # the parent vanished, the disk is full...
+        raise UserError(f"cannot write the bundle to {out}: {exc}") from None
     summary = {
         "status": "solved", "bundle": str(bundle), "problem": lp.model.name,
         "seed": req.settings.seed,

@@ -135,6 +135,6 @@ def test_replaces_an_existing_bundle_but_not_other_directories(tmp_path: Path) -
     precious = tmp_path / "precious"
     precious.mkdir()
     (precious / "thesis.tex").write_text("...")
-    with pytest.raises(FileExistsError):
+    with pytest.raises(InputError, match="not a tasp bundle"):
         writer.write_bundle(precious, _info(), _plan(), {})
     assert (precious / "thesis.tex").exists()

@@ -105,9 +105,10 @@ class Plan(_Model):
 
 
 class InputFile(_Model):
-    role: Literal["problem", "manifest", "urdf", "mesh", "trajectory", "other"]
+    role: Literal["problem", "manifest", "urdf", "mesh", "trajectory", "weights", "other"]
     path: str = Field(description="relative to the bundle, under inputs/")
-    original: str = Field(description="the path as the user gave it")
+    original: str = Field(description="relative to the folder holding every input (no "
+                          "absolute path, no '..': nothing of the machine it was made on)")
     sha256: str
 
 

@@ -1,10 +1,11 @@
 """Read and verify a bundle without ever following a path out of its directory.
 
-Why so careful: bundles travel. A bundle is untrusted input: its files are read only
-by relative paths checked to stay inside the bundle (no ``..``, no absolute paths, no
-symbolic links anywhere), its JSON is validated by the format models, and the hashes
-in ``bundle.json`` are checked against the bytes, so an edited trajectory or input is
-detected. Every problem is an InputError (exit 2) naming the file.
+Why so careful: bundles travel. A bundle is untrusted input: every check of
+``integrity.py`` (no escaping path string in its JSON, no link or unlisted file, every
+input reference inside it) and of the hashes in ``bundle.json`` passes before anything
+else reads it, its JSON is validated by the format models, and its problem is loaded
+confined to the bundle folder, so a reference out of it is refused before the file
+is opened. Every problem is an InputError (exit 2) naming the file.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
+from tasp_cli.bundle import integrity
 from tasp_cli.bundle.format import FORMAT_VERSION, BundleInfo, Plan
 from tasp_cli.bundle.writer import sha256
 from tasp_cli.errors import Diagnostic, InputError, Location
@@ -35,6 +37,31 @@ class Bundle:
 
     def read_bytes(self, rel: str) -> bytes:
         return read_inside(self.root, rel)
+
+    def input_path(self, role: str) -> str:
+        rel = next((i.path for i in self.info.inputs if i.role == role), None)
+        if rel is None:
+            raise _err(self.root, "bundle.json", "bundle-incomplete",
+                       f"bundle.json lists no {role} input")
+        return rel
+
+    def load_problem(self) -> Any:
+        """The bundle's copy of the problem and its manifest, loaded confined to the
+        bundle: a reference out of it (a manifest, URDF, mesh, trajectory, a mesh a URDF
+        names, a weights file) is refused before it is opened."""
+        from tasp_cli.manifest.files import confined_to
+        from tasp_cli.manifest.load import load_problem
+        from tasp_cli.manifest.references import input_files, param_files
+
+        with confined_to(self.root):
+            lp = load_problem(self.path(self.input_path("problem")))
+            refs = [(f"{role} {p.name}", p) for role, p in input_files(lp)]
+            base = lp.manifest.base_dir
+            for st in self.plan.steps:
+                refs += [(f"step {st.index + 1} ({st.skill}) parameter file", p)
+                         for p in param_files(st.implementation.params, base)]
+        integrity.check_references(self.root, set(self.info.files), refs)
+        return lp
 
 
 def _err(root: Path, rel: str, code: str, message: str) -> InputError:
@@ -99,6 +126,7 @@ def read_bundle(path: str | Path, *, verify: bool = True) -> Bundle:
         raise _err(root, "bundle.json", "not-a-bundle",
                    "missing bundle.json: not a tasp bundle, or an incomplete one")
     meta = _json(root, "bundle.json")
+    integrity.check_json_paths(root, "bundle.json", meta)
     if isinstance(meta, dict) and meta.get("format_version") not in (None, FORMAT_VERSION):
         raise _err(root, "bundle.json", "bundle-version",
                    f"bundle format version {meta.get('format_version')!r} is not supported "
@@ -106,6 +134,13 @@ def read_bundle(path: str | Path, *, verify: bool = True) -> Bundle:
     info: BundleInfo = _validate(root, "bundle.json", BundleInfo, meta)
     if "plan.json" not in info.files:
         raise _err(root, "bundle.json", "bundle-corrupt", "bundle.json does not list plan.json")
+    integrity.check_tree(root, set(info.files))
+    for rel in info.files:
+        safe_path(root, rel)
+    for i, inp in enumerate(info.inputs):
+        if info.files.get(inp.path) != inp.sha256:
+            raise _err(root, "bundle.json", "bundle-corrupt", f"inputs.{i}: {inp.path!r} is "
+                       "not listed in files with the same SHA-256")
     if verify:
         bad = []
         for rel, digest in sorted(info.files.items()):
@@ -116,5 +151,7 @@ def read_bundle(path: str | Path, *, verify: bool = True) -> Bundle:
                                          "contents do not match the hash in bundle.json "
                                          "(the file was changed after planning)")
                               for rel in bad])
-    plan: Plan = _validate(root, "plan.json", Plan, _json(root, "plan.json"))
+    raw_plan = _json(root, "plan.json")
+    integrity.check_json_paths(root, "plan.json", raw_plan)
+    plan: Plan = _validate(root, "plan.json", Plan, raw_plan)
     return Bundle(root, info, plan)

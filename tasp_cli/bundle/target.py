@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from tasp_cli.errors import Diagnostic, InputError, Location
+from tasp_cli.manifest.files import describe_mode
 
 #: bundle.json larger than this is not one tasp wrote (it lists files, not data).
 MAX_MANIFEST_BYTES = 16 * 1024 * 1024
@@ -213,12 +214,3 @@ def _check_parent(out: Path, path: Path) -> None:
         if not os.access(parent, os.W_OK | os.X_OK):
             raise refused(out, f"cannot create files in {parent}: permission denied")
         return
-
-
-def describe_mode(mode: int) -> str:
-    """What a file system entry is, in words ('a directory', 'a FIFO'...)."""
-    kinds = [(stat.S_ISREG, "a regular file"), (stat.S_ISDIR, "a directory"),
-             (stat.S_ISLNK, "a symbolic link"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
-             (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
-             (stat.S_ISSOCK, "a socket")]
-    return next((text for test, text in kinds if test(mode)), "not a regular file")

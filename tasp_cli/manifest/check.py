@@ -12,7 +12,7 @@ import math
 from typing import Any
 
 from tasp_cli.errors import Diagnostic
-from tasp_cli.manifest.files import is_file
+from tasp_cli.manifest.files import what_is
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.load import LoadedManifest
 from tasp_cli.manifest.messages import did_you_mean, plural
@@ -27,7 +27,7 @@ from tasp_cli.manifest.model import (
     TipTarget,
 )
 from tasp_cli.manifest.names import RESERVED, is_subtype
-from tasp_cli.manifest.report import Reporter, check_limits, literal_offset, missing_file
+from tasp_cli.manifest.report import Reporter, check_limits, file_problem, literal_offset
 from tasp_cli.manifest.urdf import UrdfError, UrdfInfo, read_urdf
 
 __all__ = ["Reporter", "check_manifest", "known_types", "literal_offset", "robot_urdf"]
@@ -61,7 +61,7 @@ def robot_urdf(lm: LoadedManifest) -> UrdfInfo | None:
     """The robot's URDF skeleton, or None when it is missing or unreadable (reported by
     check_manifest); cached by path and mtime, so the problem checks reuse it."""
     path = lm.resolve(lm.model.robot.urdf)
-    if not is_file(path):
+    if what_is(path) is not None:
         return None
     try:
         return read_urdf(path)
@@ -121,9 +121,9 @@ def _check_robot(r: Reporter, lm: LoadedManifest) -> UrdfInfo | None:
     robot = lm.model.robot
     urdf_path = lm.resolve(robot.urdf)
     info: UrdfInfo | None = None
-    if not is_file(urdf_path):
-        r.error(("robot", "urdf"), "file-not-found", missing_file("URDF file", robot.urdf,
-                                                                   lm.base_dir))
+    bad = file_problem("URDF file", robot.urdf, lm.base_dir)
+    if bad is not None:
+        r.error(("robot", "urdf"), *bad)
     else:
         try:
             info = read_urdf(urdf_path)
@@ -288,9 +288,10 @@ def _check_skill(r: Reporter, m: Manifest, types: dict[str, str | None],
     if skill.tail and skill.tail.then and skill.tail.then not in m.robot.configurations:
         r.unknown((*sp, "tail", "then"), "configuration", skill.tail.then, m.robot.configurations)
     impl = skill.implementation
-    if impl.trajectory and not is_file(r.doc.path.parent / impl.trajectory):
-        r.error((*sp, "implementation", "trajectory"), "file-not-found",
-                missing_file("trajectory file", impl.trajectory, r.doc.path.parent))
+    bad = impl.trajectory and file_problem("trajectory file", impl.trajectory,
+                                           r.doc.path.parent)
+    if bad:
+        r.error((*sp, "implementation", "trajectory"), *bad)
 
 
 def _nonzero(r: Reporter, path: tuple[Any, ...], v: tuple[float, float, float],

@@ -17,13 +17,12 @@ from tasp_cli.manifest.check import arity_message, known_types, robot_urdf
 from tasp_cli.manifest.check_frames import check_pose_frames, check_skill_needs
 from tasp_cli.manifest.check_world import check_geometry
 from tasp_cli.manifest.common import MeshShape
-from tasp_cli.manifest.files import is_file
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.manifest.messages import did_you_mean, plural
 from tasp_cli.manifest.model import PlanarBase
 from tasp_cli.manifest.names import RESERVED, is_subtype
-from tasp_cli.manifest.report import Reporter, check_limits, literal_offset, missing_file
+from tasp_cli.manifest.report import Reporter, check_limits, file_problem, literal_offset
 from tasp_cli.manifest.urdf import UrdfError, read_urdf
 
 
@@ -100,9 +99,8 @@ def _object(r: Reporter, lp: LoadedProblem, types: dict[str, str | None], name: 
     for pname, part in obj.parts.items():
         shapes += [((*op, "parts", pname, "shapes", i), s) for i, s in enumerate(part.shapes)]
     for sp, s in shapes:
-        if isinstance(s, MeshShape) and not is_file(lp.resolve(s.mesh)):
-            r.error((*sp, "mesh"), "file-not-found", missing_file("mesh file", s.mesh,
-                                                                   lp.base_dir))
+        if isinstance(s, MeshShape):
+            _mesh(r, lp, sp, s.mesh)
     if obj.models is not None and obj.state not in obj.models:
         r.unknown((*op, "state"), "static model", str(obj.state), obj.models)
     if obj.sim_model:
@@ -135,13 +133,21 @@ def _namespace(r: Reporter, lp: LoadedProblem) -> None:
                     "place", key=True)
 
 
+def _mesh(r: Reporter, lp: LoadedProblem, sp: tuple[Any, ...], mesh: str) -> None:
+    """A mesh is checked as a URDF is: it must be a regular file whose header (and
+    declared counts) make sense, found without loading it (manifest/meshcheck.py)."""
+    bad = file_problem("mesh file", mesh, lp.base_dir)
+    if bad is not None:
+        r.error((*sp, "mesh"), *bad)
+
+
 def _sim_model(r: Reporter, lp: LoadedProblem, op: tuple[Any, ...], obj: Any) -> None:
     sm = obj.sim_model
     path = lp.resolve(sm.urdf)
     joint = None
-    if not is_file(path):
-        r.error((*op, "sim_model", "urdf"), "file-not-found",
-                missing_file("URDF file", sm.urdf, lp.base_dir))
+    bad = file_problem("URDF file", sm.urdf, lp.base_dir)
+    if bad is not None:
+        r.error((*op, "sim_model", "urdf"), *bad)
     else:
         try:
             info = read_urdf(path)

@@ -7,13 +7,82 @@ cross-reference checks need the same forgiving ``is_file`` for the paths users w
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import os
+import stat
+from collections.abc import Iterator
+from contextvars import ContextVar
 from pathlib import Path
 
 from tasp_cli.errors import Diagnostic, InputError, Location
 
 #: Files larger than this are refused before parsing (override with TASP_MAX_FILE_BYTES).
 DEFAULT_MAX_BYTES = 4 * 1024 * 1024
+
+
+#: While a bundle is read, the folder every file reference must stay inside (see
+#: ``confined_to``); None otherwise.
+_CONFINE: ContextVar[Path | None] = ContextVar("tasp_confine", default=None)
+
+
+@contextlib.contextmanager
+def confined_to(root: Path) -> Iterator[None]:
+    """Within this block, a file reference that leaves ``root`` is an error, found before
+    the file is opened. Why lexical: a bundle holds no symbolic links (the reader refuses
+    them), so normalising ``..`` away is exact."""
+    token = _CONFINE.set(Path(os.path.abspath(root)))
+    try:
+        yield
+    finally:
+        _CONFINE.reset(token)
+
+
+def outside_confinement(path: Path) -> Path | None:
+    """The confining folder if ``path`` leaves it, else None (also when not confined)."""
+    root = _CONFINE.get()
+    if root is None:
+        return None
+    p = Path(os.path.normpath(os.path.abspath(path)))
+    return None if p == root or root in p.parents else root
+
+
+def describe_mode(mode: int) -> str:
+    """What a file system entry is, in words ('a directory', 'a FIFO (named pipe)'...)."""
+    kinds = [(stat.S_ISREG, "a regular file"), (stat.S_ISDIR, "a directory"),
+             (stat.S_ISLNK, "a symbolic link"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
+             (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+             (stat.S_ISSOCK, "a socket")]
+    return next((text for test, text in kinds if test(mode)), "not a regular file")
+
+
+def what_is(path: Path) -> tuple[str, str] | None:
+    """None for a readable regular file; else (code, words) saying what the path is:
+    ``file-not-found`` (words ''), ``not-a-file`` ('is a directory', 'is a FIFO'...),
+    ``symlink-loop``, ``outside-bundle`` or ``unreadable``. Never opens the file."""
+    root = outside_confinement(path)
+    if root is not None:
+        return "outside-bundle", f"resolves outside the bundle folder {display_path(root)}"
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        try:
+            if stat.S_ISLNK(os.lstat(path).st_mode):
+                return "file-not-found", "is a symbolic link to a file that does not exist"
+        except OSError:
+            pass
+        return "file-not-found", ""
+    except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            return "symlink-loop", "is a loop of symbolic links"
+        if exc.errno == errno.ENOTDIR:
+            return "file-not-found", ""
+        return "unreadable", f"cannot be used: {exc.strerror}"
+    except ValueError:  # an embedded NUL
+        return "unreadable", "is not a valid path (it contains a NUL character)"
+    if not stat.S_ISREG(st.st_mode):
+        return "not-a-file", f"is {describe_mode(st.st_mode)}, not a regular file"
+    return None
 
 
 def display_path(path: Path) -> str:
@@ -58,16 +127,10 @@ def file_error(path: Path, code: str, message: str, line: int = 0, col: int = 0
 
 def read_text(path: Path) -> str:
     """Read a UTF-8 text file with the checks that must come before parsing."""
-    try:
-        exists = path.exists()
-    except (OSError, ValueError) as exc:
-        raise file_error(path, "unreadable", f"cannot use this path: {exc}") from None
-    if not exists:
-        raise file_error(path, "file-not-found", "no such file")
-    if is_dir(path):
-        raise file_error(path, "not-a-file", "is a directory, expected a YAML file")
-    if not is_file(path):
-        raise file_error(path, "not-a-file", "is not a regular file")
+    bad = what_is(path)
+    if bad is not None:
+        code, words = bad
+        raise file_error(path, code, words or "no such file")
     try:
         size = path.stat().st_size
     except OSError as exc:

@@ -16,7 +16,6 @@ from pydantic import BaseModel, ValidationError
 from tasp_cli.errors import Diagnostic, InputError
 from tasp_cli.manifest.common import SUPPORTED_VERSIONS
 from tasp_cli.manifest.diagnose import diagnostics
-from tasp_cli.manifest.files import is_file
 from tasp_cli.manifest.model import Manifest
 from tasp_cli.manifest.problem import Problem
 from tasp_cli.manifest.yamlio import Document, load
@@ -123,12 +122,11 @@ def load_problem(path: str | Path | Document, *, check: bool = True) -> LoadedPr
                                      "expected")])
     problem = _validate(doc, Problem)
     mpath = (doc.path.parent / problem.manifest)
-    if not is_file(mpath):
-        from tasp_cli.manifest.report import missing_file
+    from tasp_cli.manifest.report import file_problem
 
-        raise InputError([Diagnostic(doc.location(("manifest",)), "file-not-found",
-                                     missing_file("manifest", problem.manifest,
-                                                  doc.path.parent))])
+    bad = file_problem("manifest", problem.manifest, doc.path.parent)
+    if bad is not None:
+        raise InputError([Diagnostic(doc.location(("manifest",)), *bad)])
     manifest = _manifest_of(doc, problem.manifest, mpath)
     loaded = LoadedProblem(problem, doc, manifest)
     if check:

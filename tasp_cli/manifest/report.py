@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from tasp_cli.errors import Diagnostic
-from tasp_cli.manifest.files import is_dir, is_file
+from tasp_cli.manifest.files import is_dir, is_file, what_is
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.messages import closest, did_you_mean
 from tasp_cli.manifest.urdf import UrdfInfo
@@ -53,6 +53,20 @@ def literal_offset(doc: Document, path: tuple[Any, ...], lit: Lit, arg: int | No
         if i == arg:
             return max(start, 0)
     return 0
+
+
+def file_problem(what: str, rel: str, base: Path) -> tuple[str, str] | None:
+    """(code, message) when ``base/rel`` is not a usable regular file, else None: it says
+    what the path is (a directory, a FIFO, a device, a loop of links, outside the bundle
+    being read) rather than "not found", and offers a did-you-mean only when it is
+    missing."""
+    bad = what_is(base / rel)
+    if bad is None:
+        return None
+    code, words = bad
+    if code == "file-not-found":
+        return code, missing_file(what, rel, base)
+    return code, f"{what} '{rel}' {words}"
 
 
 def missing_file(what: str, rel: str, base: Path) -> str:

@@ -33,6 +33,8 @@ class UrdfInfo:
     name: str
     links: list[str] = field(default_factory=list)
     joints: dict[str, JointInfo] = field(default_factory=dict)
+    #: the files its <mesh filename=...> elements name, as written
+    files: list[str] = field(default_factory=list)
 
     def movable_joints(self) -> list[str]:
         return [n for n, j in self.joints.items() if j.movable]
@@ -65,6 +67,7 @@ def read_urdf(path: Path) -> UrdfInfo:
         raise UrdfError(f"not a URDF: root element is <{root.tag}>, expected <robot>")
     info = UrdfInfo(name=root.get("name", ""))
     info.links = [link.get("name", "") for link in root.findall("link")]
+    info.files = sorted({m.get("filename", "") for m in root.iter("mesh") if m.get("filename")})
     for j in root.findall("joint"):
         jtype = j.get("type", "")
         limit = j.find("limit")

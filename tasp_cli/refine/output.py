@@ -25,6 +25,7 @@ from tasp_cli.bundle.format import (
 )
 from tasp_cli.bundle.writer import canonical_json, sha256, write_bundle
 from tasp_cli.manifest.load import LoadedProblem
+from tasp_cli.manifest.references import input_files
 from tasp_cli.refine.atam import Outcome
 from tasp_cli.refine.settings import RefineSettings
 
@@ -34,36 +35,6 @@ DIGITS = 6
 def _r(x: float) -> float:
     v = round(float(x), DIGITS)
     return 0.0 if v == 0 else v
-
-
-def input_files(lp: LoadedProblem) -> list[tuple[str, Path]]:
-    """Every file the plan depends on: problem, manifest, URDFs, meshes, trajectories."""
-    files: list[tuple[str, Path]] = [("problem", lp.path.resolve()),
-                                     ("manifest", lp.manifest.path.resolve())]
-    m, p = lp.manifest.model, lp.model
-    files.append(("urdf", lp.manifest.resolve(m.robot.urdf)))
-    for skill in m.skills.values():
-        if skill.implementation.trajectory:
-            files.append(("trajectory", lp.manifest.resolve(skill.implementation.trajectory)))
-    for obj in p.objects.values():
-        if obj.sim_model:
-            files.append(("urdf", lp.resolve(obj.sim_model.urdf)))
-        shapes = [obj.shape] if obj.shape else list(obj.shapes or [])
-        for model in (obj.models or {}).values():
-            shapes += model.shapes
-        for part in obj.parts.values():
-            shapes += part.shapes
-        for s in shapes:
-            mesh = getattr(s, "mesh", None)
-            if mesh:
-                files.append(("mesh", lp.resolve(mesh)))
-    seen: set[Path] = set()
-    out = []
-    for role, path in files:
-        if path not in seen:
-            seen.add(path)
-            out.append((role, path))
-    return out
 
 
 def build_plan(lp: LoadedProblem, outcome: Outcome, seed: int) -> Plan:
@@ -123,10 +94,10 @@ def write(lp: LoadedProblem, outcome: Outcome, settings: RefineSettings, out: Pa
     records = []
     for role, path in inputs:
         data = path.read_bytes()
-        rel = "inputs/" + path.relative_to(root).as_posix()
+        original = path.relative_to(root).as_posix()
+        rel = "inputs/" + original
         files[rel] = data
-        original = os.path.relpath(path) if not os.path.isabs(str(path)) else str(path)
-        records.append(InputFile(role=role, path=rel, original=_display(original),
+        records.append(InputFile(role=role, path=rel, original=original,
                                  sha256=sha256(data)))
     files.update(extra_files or {})
     info = BundleInfo(
@@ -136,10 +107,3 @@ def write(lp: LoadedProblem, outcome: Outcome, settings: RefineSettings, out: Pa
                     "cost_curve": outcome.cost_curve},
         inputs=records)
     return write_bundle(out, info, plan, files, force=force)
-
-
-def _display(path: str) -> str:
-    try:
-        return os.path.relpath(path)
-    except ValueError:
-        return path

@@ -11,7 +11,6 @@ Three checks, each independent of how the plan was made:
 
 from __future__ import annotations
 
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -65,6 +64,9 @@ def _one_based(step: Any) -> int | None:
 
 
 def check_task_plan(b: Bundle) -> list[str]:
+    from tasp_cli.symbolic.upsafe import import_unified_planning
+
+    import_unified_planning()
     from unified_planning.engines import ValidationResultStatus
     from unified_planning.io import PDDLReader
     from unified_planning.plans import ActionInstance, SequentialPlan
@@ -72,11 +74,9 @@ def check_task_plan(b: Bundle) -> list[str]:
     from tasp_cli.symbolic.pddl import environment, parse_plan
 
     env = environment()
-    with tempfile.TemporaryDirectory() as tmp:
-        for name in ("domain.pddl", "problem.pddl"):
-            (Path(tmp) / name).write_bytes(b.read_bytes(name))
-        problem = PDDLReader(env).parse_problem(str(Path(tmp) / "domain.pddl"),
-                                                str(Path(tmp) / "problem.pddl"))
+    # parsed from the bundle's bytes: no copy of them is written anywhere
+    problem = PDDLReader(env).parse_problem_string(b.read_bytes("domain.pddl").decode(),
+                                                   b.read_bytes("problem.pddl").decode())
     steps = parse_plan(b.read_bytes("plan.pddl").decode())
     try:
         actions = [ActionInstance(problem.action(name), [problem.object(a) for a in args])
@@ -92,15 +92,11 @@ def check_task_plan(b: Bundle) -> list[str]:
     return []
 
 
-def check_trajectories(b: Bundle, *, step: float = 0.01) -> list[str]:
+def check_trajectories(b: Bundle, *, step: float = 0.01, lp: Any = None) -> list[str]:
     """Replay every segment in a fresh world from the bundle's inputs; report collisions."""
-    from tasp_cli.manifest.load import load_problem
     from tasp_cli.world.scene import World
 
-    problem_file = next((i.path for i in b.info.inputs if i.role == "problem"), None)
-    if problem_file is None:
-        return ["bundle.json lists no problem input"]
-    lp = load_problem(b.path(problem_file))
+    lp = lp if lp is not None else b.load_problem()
     out: list[str] = []
     with World.from_problem(lp) as w:
         names = set(w.object_names())
@@ -143,10 +139,11 @@ def _apply(w: Any, ev: Any) -> None:
 def inspect(path: str | Path, *, geometry: bool = True) -> Report:
     """Read (hashes verified: a mismatch raises InputError), summarise and re-check."""
     b = read_bundle(path)
+    lp = b.load_problem()   # every input reference inside the bundle, before any check
     report = Report(summarize(b))
     report.problems += check_task_plan(b)
     if geometry:
-        report.problems += check_trajectories(b)
+        report.problems += check_trajectories(b, lp=lp)
     report.summary["checks"] = {"hashes": "ok", "task_plan": "ok" if not any(
         "plan.pddl" in p for p in report.problems) else "failed",
         "trajectories": "skipped" if not geometry else (

@@ -32,12 +32,7 @@ def _err(b: Bundle, rel: str, code: str, msg: str) -> InputError:
 
 def load_inputs(b: Bundle) -> Any:
     """The problem (and its manifest) from the bundle's own copy of the inputs."""
-    from tasp_cli.manifest.load import load_problem
-
-    rel = next((i.path for i in b.info.inputs if i.role == "problem"), None)
-    if rel is None:
-        raise _err(b, "bundle.json", "bundle-incomplete", "bundle.json lists no problem input")
-    lp = load_problem(b.path(rel))
+    lp = b.load_problem()
     skills = lp.manifest.model.skills
     for st in b.plan.steps:
         if st.skill not in skills:

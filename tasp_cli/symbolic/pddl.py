@@ -26,7 +26,11 @@ from tasp_cli.symbolic.ir import ROOT, Action, Task
 
 def environment() -> Any:
     """unified-planning's global environment with its credits banner silenced (it would
-    otherwise be printed on stdout, where only data belongs)."""
+    otherwise be printed on stdout, where only data belongs); imported through
+    ``upsafe`` so that it reads nothing from the working directory."""
+    from tasp_cli.symbolic.upsafe import import_unified_planning
+
+    import_unified_planning()
     from unified_planning.environment import get_environment
 
     env = get_environment()
@@ -43,6 +47,9 @@ class UPTask:
 
     def texts(self) -> tuple[str, str]:
         """(domain, problem) PDDL as unified-planning's own writer prints them."""
+        from tasp_cli.symbolic.upsafe import import_unified_planning
+
+        import_unified_planning()
         from unified_planning.io import PDDLWriter
 
         writer = PDDLWriter(self.problem)
@@ -50,6 +57,9 @@ class UPTask:
 
 
 def to_up(task: Task) -> UPTask:
+    from tasp_cli.symbolic.upsafe import import_unified_planning
+
+    import_unified_planning()
     from unified_planning.model import Fluent, InstantaneousAction, Object, Problem
     from unified_planning.model.metrics import MinimizeSequentialPlanLength
 

@@ -243,6 +243,9 @@ def installed_engines() -> list[str]:
 def run_up_engine(problem: Any, name: str, *, deadline: Deadline) -> EngineRun:
     """Solve a unified-planning problem through ``OneshotPlanner(name=...)``, compiling
     away what the engine lacks and mapping its plan back."""
+    from tasp_cli.symbolic.upsafe import import_unified_planning
+
+    import_unified_planning()
     from unified_planning.engines import CompilationKind, PlanGenerationResultStatus
 
     from tasp_cli.symbolic.pddl import environment

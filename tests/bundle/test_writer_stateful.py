@@ -8,6 +8,7 @@ statements, as a Ctrl-C would land. Deterministic (derandomize) and bounded.
 
 from __future__ import annotations
 
+import json
 import shutil
 import sys
 import tempfile
@@ -21,7 +22,6 @@ from hypothesis.stateful import RuleBasedStateMachine, invariant, rule
 
 from tasp_cli.bundle import target, writer
 from tasp_cli.bundle.format import BundleInfo, Plan
-from tasp_cli.bundle.reader import read_bundle
 from tasp_cli.errors import InputError
 
 WATCHED = {writer.__file__, target.__file__}
@@ -60,6 +60,16 @@ def interrupted_at(k: int, fn: Any, *args: Any, **kwargs: Any) -> bool:
     return bool(count["fired"])
 
 
+def held(folder: Path) -> int:
+    """The seed of the complete bundle in ``folder``: every listed file present with its
+    hash (files the user added are allowed here; read_bundle would refuse them)."""
+    found = target.contents(folder)
+    assert found.is_bundle and not found.modified, found
+    files = target.bundle_manifest(folder)
+    assert files is not None and all((folder / rel).is_file() for rel in files)
+    return int(json.loads((folder / "plan.json").read_text())["seed"])
+
+
 class WriterMachine(RuleBasedStateMachine):
     def __init__(self) -> None:
         super().__init__()
@@ -76,7 +86,7 @@ class WriterMachine(RuleBasedStateMachine):
         if self.user_file is not None and not force:
             assert self.user_file.exists()
         if self.folder.exists() and (self.folder / "bundle.json").exists():
-            got = read_bundle(self.folder).plan.seed
+            got = held(self.folder)
             assert got in (self.seed, new), (got, self.seed, new)
             self.seed = got
             if got == new and force:
@@ -110,7 +120,7 @@ class WriterMachine(RuleBasedStateMachine):
     @invariant()
     def old_or_new_complete_and_nothing_lost(self) -> None:
         if self.seed is not None:
-            assert read_bundle(self.folder).plan.seed == self.seed
+            assert held(self.folder) == self.seed
         if self.user_file is not None:
             assert self.user_file.read_text() == "the user's"
         # temporary folders beside the bundle are removed, even when interrupted

@@ -19,6 +19,7 @@ from tasp_cli.manifest.check_world import check_geometry
 from tasp_cli.manifest.common import MeshShape
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.load import LoadedProblem
+from tasp_cli.manifest.meshcheck import MeshError, inspect_mesh
 from tasp_cli.manifest.messages import did_you_mean, plural
 from tasp_cli.manifest.model import PlanarBase
 from tasp_cli.manifest.names import RESERVED, is_subtype
@@ -139,6 +140,13 @@ def _mesh(r: Reporter, lp: LoadedProblem, sp: tuple[Any, ...], mesh: str) -> Non
     bad = file_problem("mesh file", mesh, lp.base_dir)
     if bad is not None:
         r.error((*sp, "mesh"), *bad)
+        return
+    try:
+        inspect_mesh(lp.base_dir / mesh)
+    except MeshError as exc:
+        r.error((*sp, "mesh"), "bad-mesh", f"mesh file '{mesh}': {exc}")
+    except OSError as exc:
+        r.error((*sp, "mesh"), "unreadable", f"mesh file '{mesh}': {exc.strerror}")
 
 
 def _sim_model(r: Reporter, lp: LoadedProblem, op: tuple[Any, ...], obj: Any) -> None:

@@ -3,7 +3,8 @@
 Why one body per object (or per static model), each shape a fixed link: a contact
 then names the object *and* the shape that was hit (``open.shape0``), which is what
 blame reports, and every shape keeps its own collision frame. Meshes go through
-trimesh (imported only when a mesh is used: it costs 0.6 s) and become a convex
+the guarded loader (``meshload.py``; trimesh, imported only when a mesh is used: it
+costs 0.6 s) and become a convex
 ``GEOM_MESH`` from vertices, as PyBullet would hull them anyway. Padding grows the
 primitive sizes (and pushes hull vertices outward for meshes), so a padded check is
 an ordinary contact query at no cost per check.
@@ -46,11 +47,9 @@ class _Meshes:
         scale = shape.scale if isinstance(shape.scale, tuple) else (shape.scale,) * 3
         key = (shape.mesh, tuple(float(s) for s in scale))
         if key not in self._cache:
-            import trimesh
+            from tasp_cli.world.meshload import load_mesh
 
-            mesh = trimesh.load(self._resolve(shape.mesh), force="mesh")
-            mesh.apply_scale(np.asarray(key[1]))
-            self._cache[key] = mesh
+            self._cache[key] = load_mesh(self._resolve(shape.mesh), key[1])
         return self._cache[key]
 
 

@@ -352,6 +352,8 @@ def simulate_(
             extra = f" [re-planned: {', '.join(st.replanned)}]" if st.replanned else ""
             console.print(f"  {st.index + 1:>2}. {st.skill}({', '.join(st.args)}): {mark}"
                           f"{extra}{' - ' + st.reason if st.reason else ''}", markup=False)
+            if st.traceback and _state["debug"]:   # skill code raised (skills/boundary.py)
+                console.print(st.traceback.rstrip(), markup=False)
         for lit, ok in report.goal.items():
             console.print(f"  goal {lit}: {'holds' if ok else 'does not hold'}", markup=False)
         for path in report.records[-1:]:

@@ -21,6 +21,7 @@ from tasp_cli.simulate.context import RunState, SimContext
 from tasp_cli.simulate.mirror import sync
 from tasp_cli.simulate.observation import Observation, observe
 from tasp_cli.simulate.settings import Perturbation
+from tasp_cli.skills.boundary import guarded
 from tasp_cli.skills.protocol import Motion, SkillOutcome, Status
 
 EXACT = Perturbation()
@@ -154,14 +155,13 @@ class SimExecutor:
                 if name not in self.run.sim.holds and name in self.run.sim.objects:
                     self.run.sim.set_compliance(name, PAD_STIFFNESS, PAD_DAMPING)
         ctx = self.context(call)
-        try:
-            result = fn(ctx)
-        except Exception as exc:  # a black box that crashes is a failed execution
-            return SkillOutcome.failure(f"{call.entry} raised {type(exc).__name__}: {exc}")
-        return as_outcome(result)
+        # a black box that raises anything (SystemExit too) is a failed step: SkillCrash,
+        # reported with its traceback by the runner
+        return guarded(call.entry, lambda: as_outcome(fn(ctx)))
 
     def classify(self, predicate: str, entry: str, args: list[str]) -> bool:
-        return bool(self.loaded[entry](WorldView(self.run, self.manifest), *args))
+        view = WorldView(self.run, self.manifest)
+        return guarded(entry, lambda: bool(self.loaded[entry](view, *args)))
 
     def resting(self, obj: str, on: str) -> bool:
         sim = self.run.sim

@@ -29,6 +29,8 @@ class StepReport:
     data: dict[str, Any] = field(default_factory=dict)
     sim_time_s: float = 0.0
     wall_s: float = 0.0
+    #: the traceback when skill or classifier code raised (skills/boundary.py)
+    traceback: str = ""
 
     @property
     def ok(self) -> bool:
@@ -41,7 +43,8 @@ class StepReport:
         return {"index": self.index, "skill": self.skill, "args": self.args,
                 "status": str(self.status), "reason": self.reason,
                 "replanned": self.replanned, "checks": self.checks, "data": self.data,
-                "sim_time_s": round(self.sim_time_s, 3), "wall_s": round(self.wall_s, 3)}
+                "sim_time_s": round(self.sim_time_s, 3), "wall_s": round(self.wall_s, 3),
+                **({"traceback": self.traceback} if self.traceback else {})}
 
 
 @dataclass

@@ -28,6 +28,7 @@ from tasp_cli.simulate.executor import Executor, SkillCall
 from tasp_cli.simulate.mirror import sync
 from tasp_cli.simulate.replay import PlanReplay, reference
 from tasp_cli.simulate.report import RunReport, StepReport
+from tasp_cli.skills.boundary import SkillCrash
 from tasp_cli.skills.protocol import Status
 from tasp_cli.world.scene import World
 from tasp_cli.world.transforms import PoseT, as_pose, compose, invert, planar, pose_from, yaw_quat
@@ -58,10 +59,14 @@ class Runner:
             self.ex.keyframe(f"step {step.index + 1} before")
             skill = self.m.skills[step.skill]
             nxt = self.steps[i + 1] if i + 1 < len(self.steps) else None
-            if skill.navigate is not None:
-                self._navigation(step, nxt, rep)
-            else:
-                self._manipulation(step, skill, rep)
+            try:
+                if skill.navigate is not None:
+                    self._navigation(step, nxt, rep)
+                else:
+                    self._manipulation(step, skill, rep)
+            except SkillCrash as crash:   # skill or classifier code raised: the step failed
+                _fail(rep, Status.EXECUTION_FAILURE, f"{step.skill} failed: {crash}")
+                rep.traceback = crash.trace
             self.replay.advance(step)
             rep.wall_s = time.perf_counter() - t0
             rep.sim_time_s = self.clock() - s0

@@ -91,12 +91,14 @@ def load(target: str, where: str = "<bundle>") -> Callable[..., Any]:
     if not module or not attr:
         raise InputError([Diagnostic(Location(where), "bad-entry-point",
                                      f"'{target}' is not of the form module:callable")])
-    try:
-        obj: Any = importlib.import_module(module)
-    except Exception as exc:  # a plugin that fails to import must say why
+    from tasp_cli.skills.boundary import SkillCrash, guarded
+
+    try:  # importing runs the module: SystemExit or an interrupt from it is its failure
+        obj: Any = guarded(target, importlib.import_module, module)
+    except SkillCrash as crash:  # a plugin that fails to import must say why
         raise InputError([Diagnostic(Location(where), "entry-point-import",
                                      f"cannot import '{module}' for '{target}': "
-                                     f"{type(exc).__name__}: {exc}")]) from None
+                                     f"{crash.kind}: {crash.detail}")]) from None
     for part in attr.split("."):
         if not hasattr(obj, part):
             raise InputError([Diagnostic(Location(where), "entry-point-missing",

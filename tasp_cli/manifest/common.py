@@ -87,9 +87,18 @@ def old_param_message(ref: str) -> str:
             "is not plain YAML inside a flow mapping)")
 
 
-Vec2 = tuple[float, float]
-Vec3 = tuple[float, float, float]
-Quat = tuple[float, float, float, float]
+#: The bound on every length, size, coordinate and joint value of the language (metres
+#: or radians): 1 km. Why: a robot's workspace is far smaller, and a value like 1e308
+#: would otherwise pass validation and reach the planners' arithmetic (overflowing to
+#: inf) or the navigation grid (cells per metre times the extent); refused where written.
+MAX_EXTENT = 1000.0
+#: The bound on masses, kg, and on action costs.
+MAX_MASS = 1.0e5
+
+Num = Annotated[float, Field(ge=-MAX_EXTENT, le=MAX_EXTENT)]
+Vec2 = tuple[Num, Num]
+Vec3 = tuple[Num, Num, Num]
+Quat = tuple[Num, Num, Num, Num]
 
 
 def _ordered(v: tuple[float, float]) -> tuple[float, float]:
@@ -100,9 +109,11 @@ def _ordered(v: tuple[float, float]) -> tuple[float, float]:
 
 
 #: A closed interval [low, high].
-Range = Annotated[tuple[float, float], AfterValidator(_ordered)]
-Positive = Annotated[float, Field(gt=0)]
-NonNegative = Annotated[float, Field(ge=0)]
+Range = Annotated[tuple[Num, Num], AfterValidator(_ordered)]
+Positive = Annotated[float, Field(gt=0, le=MAX_EXTENT)]
+NonNegative = Annotated[float, Field(ge=0, le=MAX_EXTENT)]
+Mass = Annotated[float, Field(ge=0, le=MAX_MASS)]
+Cost = Annotated[float, Field(gt=0, le=MAX_MASS)]
 
 
 class Pose(Strict):
@@ -189,7 +200,7 @@ class MeshShape(_ShapeBase):
     """A mesh file (OBJ, STL, ...) loaded with trimesh, relative to the YAML file."""
 
     mesh: RelPath = Field(description="mesh file, relative to the YAML file")
-    scale: Vec3 | float = Field(default=1.0, description="scale factor, or one per axis")
+    scale: Vec3 | Positive = Field(default=1.0, description="scale factor, or one per axis")
 
 
 def _shape_tag(v: Any) -> str | None:

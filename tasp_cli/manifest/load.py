@@ -7,6 +7,7 @@ or any code named in a manifest.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -35,7 +36,9 @@ class _FromFile:
         return self.doc.path.parent
 
     def resolve(self, rel: str) -> Path:
-        return (self.base_dir / rel).resolve()
+        # realpath, not Path.resolve: a loop of links is reported by the checks, while
+        # Path.resolve would raise RuntimeError here
+        return Path(os.path.realpath(self.base_dir / rel))
 
 
 @dataclass

@@ -15,6 +15,8 @@ from tasp_cli.errors import did_you_mean as _base_did_you_mean
 from tasp_cli.manifest.common import (
     ENTRY_POINT_PATTERN,
     IDENT_PATTERN,
+    MAX_EXTENT,
+    MAX_MASS,
     REF_PATTERN,
     old_param_message,
 )
@@ -167,8 +169,12 @@ def message_for(err: dict[str, Any], w: Any, doc: Document,
         return "bad-length", _length_message(kind, ctx), None
     bound = next((b for b in _BOUNDS if b in ctx), None)
     if kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal") and bound:
+        why = ""
+        if abs(float(ctx[bound])) in (MAX_EXTENT, MAX_MASS):
+            why = (" (tasp's bound on every length, coordinate and joint value is 1000 m or "
+                   "rad, on masses and costs 1e5: see docs/manifest.md)")
         return "out-of-range", (f"expected a number {_BOUNDS[bound]} {ctx[bound]:g}, got "
-                                f"{describe(value)}"), None
+                                f"{describe(value)}{why}"), None
     if kind in _OWN_CODES:
         return _OWN_CODES[kind], str(ctx.get("msg", err["msg"])), ctx.get("at")
     if kind == "range_order":

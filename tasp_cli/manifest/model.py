@@ -13,10 +13,10 @@ from typing import Annotated, Any, Literal
 from pydantic import Discriminator, Field, Tag, model_validator
 
 from tasp_cli.manifest.common import (
+    Cost,
     EntryPoint,
     Ident,
     NonNegative,
-    Positive,
     Range,
     Ref,
     RelPath,
@@ -341,7 +341,7 @@ class Skill(Strict):
     head: Head | None = Field(default=None, description="how the head motion ends")
     tail: Tail | None = Field(default=None, description="the tail motion after it")
     implementation: Implementation = Field(description="how the black box is realised")
-    cost: Positive = Field(default=1.0, description="action cost for plan quality")
+    cost: Cost = Field(default=1.0, description="action cost for plan quality")
 
 
 class Manifest(Strict):

@@ -13,7 +13,9 @@ from pydantic import Field, model_validator
 
 from tasp_cli.manifest.common import (
     Ident,
+    Mass,
     NonNegative,
+    Num,
     Pose,
     Range,
     RelPath,
@@ -52,7 +54,7 @@ class SimModel(Strict):
 
     urdf: RelPath = Field(description="articulated URDF, relative to the problem")
     joint: str = Field(description="the URDF joint that moves between the states")
-    states: dict[Ident, float] = Field(min_length=1, description="static model -> joint value "
+    states: dict[Ident, Num] = Field(min_length=1, description="static model -> joint value "
                                        "(within the joint's limits)")
 
 
@@ -84,7 +86,7 @@ class WorldObject(Strict):
     sim_model: SimModel | None = Field(default=None, description="articulated URDF for "
                                        "simulation, agreeing with the static models")
     movable: bool = Field(default=False, description="a skill may pick it up and move it")
-    mass: NonNegative = Field(default=0.0, description="kg, for simulation. Movable objects "
+    mass: Mass = Field(default=0.0, description="kg, for simulation. Movable objects "
                               f"default to {DEFAULT_MOVABLE_MASS} kg and need a mass > 0; fixed "
                               "objects are static (mass 0) and take no mass")
     padding: NonNegative = Field(default=0.0, description="collision padding, m")
@@ -182,7 +184,7 @@ class RobotStart(Strict):
 
     base: Vec3 | None = Field(default=None, description="x, y, yaw (planar bases)")
     pose: Pose | None = Field(default=None, description="fixed bases: robot pose in world")
-    configuration: Ident | dict[Ident, list[float] | Ident] | None = Field(
+    configuration: Ident | dict[Ident, list[Num] | Ident] | None = Field(
         default=None, description="a named configuration, or group -> values or name")
     place: Ident | None = Field(default=None, description="the place the robot starts at")
     holding: dict[Ident, Held] = Field(default_factory=dict, description="object -> how it is "
@@ -210,5 +212,5 @@ class Problem(Strict):
     derive: list[Ident] = Field(default_factory=list,
                                 description="predicates whose initial facts come from geometry")
     goal: list[LiteralExpr] = Field(default_factory=list, description="facts to reach")
-    goal_configuration: dict[Ident, list[float] | Ident] | None = Field(
+    goal_configuration: dict[Ident, list[Num] | Ident] | None = Field(
         default=None, description="group -> values or named configuration to end in")

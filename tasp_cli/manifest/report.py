@@ -64,7 +64,7 @@ def file_problem(what: str, rel: str, base: Path) -> tuple[str, str] | None:
     if bad is None:
         return None
     code, words = bad
-    if code == "file-not-found":
+    if code == "file-not-found" and not words:
         return code, missing_file(what, rel, base)
     return code, f"{what} '{rel}' {words}"
 

@@ -11,7 +11,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from tasp_cli.manifest.common import Ident, NonNegative, RelPath, Strict, Vec2, rule
+from tasp_cli.manifest.common import Ident, NonNegative, Num, RelPath, Strict, Vec2, rule
 
 
 class Footprint(Strict):
@@ -54,8 +54,8 @@ class Gripper(Strict):
     """Gripper joints with their open and closed values (same order as ``joints``)."""
 
     joints: list[str] = Field(min_length=1, description="URDF joints of the fingers")
-    open: list[float] = Field(description="joint values when open, one per joint, within limits")
-    closed: list[float] = Field(description="joint values when closed, one per joint")
+    open: list[Num] = Field(description="joint values when open, one per joint, within limits")
+    closed: list[Num] = Field(description="joint values when closed, one per joint")
 
     @model_validator(mode="after")
     def _lengths(self) -> Gripper:
@@ -88,7 +88,7 @@ class Robot(Strict):
     urdf: RelPath = Field(description="URDF file, relative to the manifest")
     base: Base = Field(description="{kind: planar, ...} or {kind: fixed}")
     groups: dict[Ident, Group] = Field(min_length=1, description="joint groups by name (arms)")
-    configurations: dict[Ident, dict[Ident, list[float]]] = Field(
+    configurations: dict[Ident, dict[Ident, list[Num]]] = Field(
         default_factory=dict, description="named configurations: group -> joint values, "
         "within the URDF limits")
     allowed_contacts: list[tuple[str, str]] = Field(

@@ -224,9 +224,14 @@ def plan(
     from tasp_cli.symbolic.results import SolveStatus
     from tasp_cli.symbolic.task import TaskProblem
 
-    start = time.perf_counter()
+    start = _state.get("started") or time.perf_counter()   # main(): the process start
+    if time_limit is not None and time_limit != time_limit:
+        raise typer.BadParameter("--time-limit must be a number of seconds, not nan")
+    if time_limit == float("inf"):
+        time_limit = None
     if not task_only:
-        _refine(problem, out, seed, time_limit, anytime, no_learning, fmt, storyboard, force)
+        _refine(problem, out, seed, time_limit, anytime, no_learning, fmt, storyboard, force,
+                start)
         return
     tp = TaskProblem.from_file(problem)
     left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.0)
@@ -238,6 +243,9 @@ def plan(
         raise TimeLimitError(f"time limit{limit} reached ({result.reason})")
     if result.status is not SolveStatus.SOLVED:
         raise InternalError(f"planner '{planner}' failed: {result.reason}")
+    from tasp_cli import hardstop
+
+    hardstop.disarm()   # solved: printing the plan is not cut short by the hard stop
     if fmt is Format.json:
         _emit_json(result.to_json())
     else:
@@ -368,14 +376,14 @@ def simulate_(
 
 def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None,
             anytime: bool, no_learning: bool, fmt: Format, storyboard: bool,
-            force: bool = False) -> None:
+            force: bool = False, start: float | None = None) -> None:
     """The full TASP pipeline: one request, one library call, the bundle path out."""
     from tasp_cli.refine.run import PlanRequest, run
     from tasp_cli.refine.settings import RefineSettings
 
     console = _stderr()
     settings = RefineSettings(seed=seed, time_limit=time_limit, learning=not no_learning,
-                              anytime_plans=4 if anytime else 0)
+                              anytime_plans=4 if anytime else 0, clock_start=start)
     req = PlanRequest(problem=problem, out=out, settings=settings, storyboard=storyboard,
                       force=force)
     with console.status("planning...") as status:
@@ -435,6 +443,23 @@ def _run(argv: list[str] | None = None) -> int:
     return int(code) if isinstance(code, int) else 0
 
 
+def _time_limit_arg(argv: list[str]) -> float | None:
+    """``--time-limit S`` of a ``plan`` command, read before typer parses it (the
+    watchdog must start first); a malformed value is left for typer to report."""
+    if "plan" not in argv:
+        return None
+    for i, arg in enumerate(argv):
+        value = argv[i + 1] if arg == "--time-limit" and i + 1 < len(argv) else (
+            arg.split("=", 1)[1] if arg.startswith("--time-limit=") else None)
+        if value is not None:
+            try:
+                limit = float(value)
+            except ValueError:
+                return None
+            return limit if limit == limit and limit != float("inf") else None
+    return None
+
+
 def main() -> None:
     """The console entry point: run, flush, and leave without the interpreter's teardown.
 
@@ -444,6 +469,12 @@ def main() -> None:
     temporary folders are closed by their context managers, and tasp registers no
     atexit handlers. Library callers use `_run` (or the app) and keep a normal exit.
     """
+    from tasp_cli import hardstop
+
+    _state["started"] = hardstop.process_start()
+    limit = _time_limit_arg(sys.argv[1:])
+    if limit is not None and limit >= 0:   # a hard stop, start-up included (hardstop.py)
+        hardstop.arm(limit, _state["started"])
     code = _run()
     for stream in (sys.stdout, sys.stderr):
         with contextlib.suppress(OSError, ValueError):  # a closed pipe: nothing to say

@@ -72,8 +72,8 @@ class Outcome:
 
 
 class _Clock:
-    def __init__(self, limit: float | None) -> None:
-        self.t0 = time.perf_counter()
+    def __init__(self, limit: float | None, start: float | None = None) -> None:
+        self.t0 = time.perf_counter() if start is None else start
         self.limit = limit
         self.phases: dict[str, float] = {}
         self._open = 0
@@ -111,7 +111,7 @@ class Refiner:
         self.ctx = StepContext(world, lp, settings)
         self.progress = progress or (lambda _msg: None)
         self.cache: dict[tuple[Any, ...], tuple[StepRefinement, Any]] = {}
-        self.clock = _Clock(settings.time_limit)
+        self.clock = _Clock(settings.time_limit, settings.clock_start)
         self.steps_refined = 0
         #: seconds and refinement attempts per plan prefix (the last step is the step)
         self.step_time: dict[tuple[str, ...], float] = {}
@@ -330,7 +330,7 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
     from tasp_cli.world.scene import World
 
     say = progress or (lambda _m: None)
-    clock = _Clock(settings.time_limit)
+    clock = _Clock(settings.time_limit, settings.clock_start)
     if first is None:
         t0 = time.perf_counter()
         tp = TaskProblem.from_loaded(lp, initial_poses=settings.learning)

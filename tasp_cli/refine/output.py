@@ -102,7 +102,8 @@ def write(lp: LoadedProblem, outcome: Outcome, settings: RefineSettings, out: Pa
     files.update(extra_files or {})
     info = BundleInfo(
         tasp_version=__version__, problem=lp.model.name, status="solved", seed=settings.seed,
-        settings=json.loads(json.dumps({k: v for k, v in vars(settings).items()})),
+        settings=json.loads(json.dumps({k: v for k, v in vars(settings).items()
+                                        if k != "clock_start"})),
         statistics={**outcome.stats, "wall_s": round(wall_s, 3),
                     "cost_curve": outcome.cost_curve},
         inputs=records)

@@ -50,7 +50,10 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
     lp = load_problem(req.problem)
     # The first task plan is searched (Fast Downward, in subprocesses) while the
     # geometric stack is imported and the world built: see refine/prefetch.py.
-    first = prefetch.start(lp, req.settings.time_limit, initial_poses=req.settings.learning)
+    limit, since = req.settings.time_limit, req.settings.clock_start
+    if limit is not None and since is not None:
+        limit = max(limit - (time.perf_counter() - since), 1e-3)
+    first = prefetch.start(lp, limit, initial_poses=req.settings.learning)
     from tasp_cli.refine import output
     from tasp_cli.refine.atam import refine_problem
 
@@ -72,9 +75,14 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
         extra["storyboard.png"] = storyboard_png(lp, build_plan(lp, outcome,
                                                                 req.settings.seed))
         outcome.stats["storyboard_s"] = round(time.perf_counter() - t1, 3)
+    from tasp_cli import hardstop
+
     try:
-        bundle = output.write(lp, outcome, req.settings, out, wall_s=time.perf_counter() - t0,
-                              extra_files=extra, force=req.force)
+        with hardstop.critical():   # the time limit's hard stop waits for the bundle
+            bundle = output.write(lp, outcome, req.settings, out,
+                                  wall_s=time.perf_counter() - t0, extra_files=extra,
+                                  force=req.force)
+            hardstop.disarm()       # written: the run succeeded, whatever the clock says
     except OSError as exc:  # the parent vanished, the disk is full...
         raise UserError(f"cannot write the bundle to {out}: {exc}") from None
     summary = {

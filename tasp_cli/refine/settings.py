@@ -29,3 +29,7 @@ class RefineSettings:
     learning: bool = True
     #: the wall-clock failsafe in seconds (None: none)
     time_limit: float | None = None
+    #: the ``time.perf_counter()`` the limit counts from (None: when refinement starts);
+    #: the CLI passes its process's start, so the limit covers start-up too. Not stored
+    #: in the bundle (it is no setting of the plan)
+    clock_start: float | None = None

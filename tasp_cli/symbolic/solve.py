@@ -158,7 +158,9 @@ def run_driver(domain: str, problem: str, planner: str, *, deadline: Deadline,
     if left is not None and left <= 0:
         return EngineRun(Outcome.TIMEOUT, [], message="time limit reached before the search")
     comp = components()
-    with tempfile.TemporaryDirectory(prefix="tasp-fd-") as tmp:
+    from tasp_cli import hardstop
+
+    with tempfile.TemporaryDirectory(prefix="tasp-fd-") as tmp, hardstop.scratch(tmp):
         Path(tmp, "domain.pddl").write_text(domain)
         Path(tmp, "problem.pddl").write_text(problem)
         if comp is None:
@@ -198,22 +200,31 @@ def _run(cmd: list[str], cwd: str, deadline: Deadline, stdin: Path | None,
     left = deadline.remaining()
     if left is not None and left <= 0:
         return None, ""
-    with open(stdin or os.devnull, "rb") as fin:
-        proc = subprocess.Popen(cmd, cwd=cwd, stdin=fin, stdout=subprocess.PIPE,
-                                stderr=subprocess.STDOUT, start_new_session=True)
-        if cpu_budget is not None:
-            import resource
+    from tasp_cli import hardstop
 
-            secs = max(1, math.ceil(cpu_budget))
-            with contextlib.suppress(OSError, ValueError):
-                resource.prlimit(proc.pid, resource.RLIMIT_CPU, (secs, secs + 1))
-        try:
-            out, _ = proc.communicate(timeout=left)
-        except subprocess.TimeoutExpired:
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(proc.pid, signal.SIGKILL)
-            proc.communicate()
-            return None, ""
+    with open(stdin or os.devnull, "rb") as fin, contextlib.ExitStack() as stack:
+        with hardstop.critical():  # started and registered for the hard stop at once
+            proc = subprocess.Popen(cmd, cwd=cwd, stdin=fin, stdout=subprocess.PIPE,
+                                    stderr=subprocess.STDOUT, start_new_session=True)
+            stack.enter_context(hardstop.child(proc.pid))
+        return _wait(proc, left, cpu_budget)
+
+
+def _wait(proc: subprocess.Popen[bytes], left: float | None, cpu_budget: float | None
+          ) -> tuple[int | None, str]:
+    if cpu_budget is not None:
+        import resource
+
+        secs = max(1, math.ceil(cpu_budget))
+        with contextlib.suppress(OSError, ValueError):
+            resource.prlimit(proc.pid, resource.RLIMIT_CPU, (secs, secs + 1))
+    try:
+        out, _ = proc.communicate(timeout=left)
+    except subprocess.TimeoutExpired:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        return None, ""
     return proc.returncode, out.decode(errors="replace")
 
 

@@ -19,7 +19,6 @@ equality with ruamel on every YAML file in the repository and on generated docum
 from __future__ import annotations
 
 import re
-from bisect import bisect_right
 from typing import Any
 
 from tasp_cli.manifest.yamlio import MAX_DEPTH
@@ -67,8 +66,16 @@ class _Mark:
         self.name = "<unicode string>"
 
 
+class TooLarge(Exception):
+    """More values than the document may have (``mark``: where the cap was reached)."""
+
+    def __init__(self, mark: _Mark) -> None:
+        super().__init__("too many values")
+        self.mark = mark
+
+
 class _Composer:
-    def __init__(self, text: str, resolver: Any) -> None:
+    def __init__(self, text: str, resolver: Any, limit: int) -> None:
         from ruamel.yaml.nodes import MappingNode, ScalarNode, SequenceNode
 
         self.text = text
@@ -78,15 +85,25 @@ class _Composer:
         self.map_tag = resolver.resolve(MappingNode, None, (True, False))
         self.seq_tag = resolver.resolve(SequenceNode, None, (True, False))
         self.str_tag = resolver.resolve(ScalarNode, "", (False, True))
-        self.starts = [0] + [m.end() for m in re.finditer("\n", text)]
+        # line numbers counted from the last mark asked for (composition moves forward),
+        # not from a table of every line start: that table costs seconds and hundreds of
+        # MB on a huge file before the value count below can refuse it
+        self._last = (0, 0)
+        self.count = 0
+        self.limit = limit
 
     # -- positions ----------------------------------------------------------------
     def mark(self, pos: int) -> _Mark:
-        line = bisect_right(self.starts, pos) - 1
-        return _Mark(line, pos - self.starts[line], pos)
+        last, line = self._last
+        if pos >= last:
+            line += self.text.count("\n", last, pos)
+        else:
+            line -= self.text.count("\n", pos, last)
+        self._last = (pos, line)
+        return _Mark(line, self.col(pos), pos)
 
     def col(self, pos: int) -> int:
-        return pos - self.starts[bisect_right(self.starts, pos) - 1]
+        return pos - (self.text.rfind("\n", 0, pos) + 1)
 
     def dash(self, pos: int) -> bool:
         """A block sequence entry starts at `pos`: '-' followed by a blank."""
@@ -238,6 +255,9 @@ class _Composer:
 
     # -- scalars --------------------------------------------------------------------
     def scalar(self, value: str, pos: int, style: str | None) -> Any:
+        self.count += 1
+        if self.count > self.limit:
+            raise TooLarge(self.mark(pos))
         implicit = (style is None, style is not None)
         tag = self.resolver.resolve(self.Scalar, value, implicit) if style is None \
             else self.str_tag
@@ -367,9 +387,10 @@ class _Composer:
         return node, end
 
 
-def compose(text: str, resolver: Any) -> Any:
+def compose(text: str, resolver: Any, limit: int = 1 << 62) -> Any:
     """The root node of `text` (None for an empty document); `Unsupported` when the
-    text needs more of YAML than this subset, so ruamel must compose it."""
+    text needs more of YAML than this subset, so ruamel must compose it; `TooLarge`
+    at the scalar past `limit`."""
     if not text.isascii() or _REFUSED_CHARS.search(text) or _DOC_MARKER.search(text):
         raise Unsupported("characters or markers left to ruamel")
-    return _Composer(text, resolver).document()
+    return _Composer(text, resolver, limit).document()

@@ -24,7 +24,9 @@ from tasp_cli.manifest.files import file_error as _fail
 
 #: Nesting deeper than this is refused (real manifests nest fewer than 10 levels).
 MAX_DEPTH = 64
-#: Nodes after alias expansion; a billion-laughs document exceeds it quickly.
+#: Values in a document, counted while parsing (so a huge list is refused after its
+#: first MAX_NODES values, whatever the size cap) and again after alias expansion (a
+#: billion-laughs document exceeds it quickly).
 MAX_NODES = 200_000
 
 _STD = "tag:yaml.org,2002:"
@@ -98,6 +100,14 @@ class _TooDeep(Exception):
         self.mark = mark
 
 
+class _TooLarge(Exception):
+    """Raised by the scanner at the value past MAX_NODES (carries the mark)."""
+
+    def __init__(self, mark: Any) -> None:
+        super().__init__("too many values")
+        self.mark = mark
+
+
 def _scanner_class() -> Any:
     """ruamel's scanner, refusing deep nesting while it scans.
 
@@ -119,6 +129,23 @@ def _scanner_class() -> Any:
             if len(self.indents) >= MAX_DEPTH:
                 raise _TooDeep(self.reader.get_mark())
             return bool(super().add_indent(column))
+
+        def _one_more(self) -> None:
+            self.tasp_values = getattr(self, "tasp_values", 0) + 1
+            if self.tasp_values > MAX_NODES:
+                raise _TooLarge(self.reader.get_mark())
+
+        def fetch_plain(self) -> None:
+            self._one_more()
+            super().fetch_plain()
+
+        def fetch_flow_scalar(self, style: Any) -> None:
+            self._one_more()
+            super().fetch_flow_scalar(style)
+
+        def fetch_block_scalar(self, style: Any) -> None:
+            self._one_more()
+            super().fetch_block_scalar(style)
 
     return BoundedScanner
 
@@ -163,6 +190,8 @@ def loads(text: str, path: Path) -> Document:
     from ruamel.yaml.error import MarkedYAMLError, YAMLError
     from ruamel.yaml.reader import ReaderError
 
+    from tasp_cli.manifest import yamlfast
+
     yaml = YAML(typ="safe", pure=True)
     yaml.Scanner = _scanner_class()
     try:
@@ -172,6 +201,11 @@ def loads(text: str, path: Path) -> Document:
     except _TooDeep as exc:
         raise _fail(path, "too-deep", f"nesting is deeper than {MAX_DEPTH} levels",
                     exc.mark.line + 1, exc.mark.column + 1) from None
+    except (_TooLarge, yamlfast.TooLarge) as exc:
+        raise _fail(path, "too-large", f"the document has more than {MAX_NODES} values "
+                    "(tasp documents hold far fewer: refused while parsing, so a huge file "
+                    "costs no more than its first values)", exc.mark.line + 1,
+                    exc.mark.column + 1) from None
     except MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
@@ -210,7 +244,7 @@ def _compose_fast(yaml: Any, text: str) -> list[Any] | None:
     from tasp_cli.manifest import yamlfast
 
     try:
-        root = yamlfast.compose(text, yaml.resolver)
+        root = yamlfast.compose(text, yaml.resolver, MAX_NODES)
     except yamlfast.Unsupported:
         return None
     return [] if root is None else [root]

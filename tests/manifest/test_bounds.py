@@ -106,3 +106,41 @@ def test_paths_say_what_they_are(tmp_path: Path, kind: str, where: str) -> None:
     messages = [d.message for d in exc.value.diagnostics]
     assert any(words in m for m in messages), messages
     assert not any("not found" in m or "did you mean" in m for m in messages), messages
+
+
+@pytest.mark.parametrize("style", ["block", "flow", "ruamel"])
+def test_values_are_counted_while_parsing(tmp_path: Path, style: str,
+                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    """The value cap fires while the file is parsed, at the value past it (so a huge
+    file costs what its first values cost), on the fast path and on ruamel's."""
+    from tasp_cli.manifest import yamlio
+
+    monkeypatch.setattr(yamlio, "MAX_NODES", 2000)
+    items = [f"{i:05d}" for i in range(10_000)]
+    head = "tasp: 1\nname: x\nitems:"
+    if style == "block":
+        text = head + "\n" + "".join(f"- {v}\n" for v in items)
+    elif style == "flow":
+        text = head + " [" + ", ".join(items) + "]\n"
+    else:   # a tag-free construct the fast path leaves to ruamel: a quoted flow list
+        text = head + " [" + ", ".join(f'"{v}\\t"' for v in items) + "]\n"
+    path = tmp_path / "big.yaml"
+    path.write_text(text)
+    with pytest.raises(InputError) as exc:
+        yamlio.load(path)
+    d = exc.value.diagnostics[0]
+    assert d.code == "too-large" and "more than 2000 values" in d.message
+    assert d.location is not None and d.location.line >= 3
+
+
+@pytest.mark.slow
+def test_a_60_mb_list_with_the_cap_raised_is_refused(tmp_path: Path,
+                                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    path = tmp_path / "huge.yaml"
+    with open(path, "w") as fh:
+        fh.write("tasp: 1\nname: x\nitems:\n")
+        for start in range(0, 8_000_000, 100_000):
+            fh.write("".join(f"- {i:05d}\n" for i in range(start, start + 100_000)))
+    assert path.stat().st_size > 60_000_000
+    monkeypatch.setenv("TASP_MAX_FILE_BYTES", "100000000")
+    assert _run(["validate", str(path)]) == 2

@@ -143,12 +143,14 @@ def load_problem(path: str | Path | Document, *, check: bool = True) -> LoadedPr
 
 #: Validated manifests by (resolved path, mtime, size): problems that share a manifest
 #: (and a manifest given beside its problems) are parsed and checked once per run.
-_MANIFESTS: dict[tuple[str, int, int], LoadedManifest] = {}
+_MANIFESTS: dict[tuple[str, str, int, int], LoadedManifest] = {}
 
 
 def _manifest_of(doc: Document, rel: str, mpath: Path) -> LoadedManifest:
     st = mpath.stat()
-    key = (str(mpath.resolve()), st.st_mtime_ns, st.st_size)
+    # keyed by the path as reached too: a manifest reached through another folder (a
+    # link) resolves its relative paths from there, and that folder may be gone later
+    key = (os.path.abspath(mpath), os.path.realpath(mpath), st.st_mtime_ns, st.st_size)
     cached = _MANIFESTS.get(key)
     if cached is not None:
         return cached

@@ -144,3 +144,23 @@ def test_a_60_mb_list_with_the_cap_raised_is_refused(tmp_path: Path,
     assert path.stat().st_size > 60_000_000
     monkeypatch.setenv("TASP_MAX_FILE_BYTES", "100000000")
     assert _run(["validate", str(path)]) == 2
+
+
+def test_a_manifest_reached_through_a_link_keeps_its_own_folder(tmp_path: Path) -> None:
+    """The manifest cache must not hand a problem reached through folder B the manifest
+    as first reached through folder A (its relative paths resolve from A, maybe gone)."""
+    import shutil
+
+    problem = REPO / "problems" / "bench" / "kuka_cook.yaml"
+    found = []
+    for name in ("a", "b"):
+        root = tmp_path / name
+        (root / "problems" / "bench").mkdir(parents=True)
+        for folder in ("manifests", "robots"):
+            (root / folder).symlink_to(REPO / folder)
+        shutil.copy(problem, root / "problems" / "bench" / problem.name)
+        lp = load_problem(root / "problems" / "bench" / problem.name)
+        found.append(lp.manifest.path)
+        if name == "a":
+            shutil.rmtree(root)
+    assert found[1] == tmp_path / "b" / "manifests" / "bench" / "kuka_cook.yaml"

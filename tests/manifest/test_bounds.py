@@ -163,4 +163,5 @@ def test_a_manifest_reached_through_a_link_keeps_its_own_folder(tmp_path: Path) 
         found.append(lp.manifest.path)
         if name == "a":
             shutil.rmtree(root)
-    assert found[1] == tmp_path / "b" / "manifests" / "bench" / "kuka_cook.yaml"
+    assert os.path.normpath(found[1]) == str(tmp_path / "b" / "manifests" / "bench" /
+                                             "kuka_cook.yaml")

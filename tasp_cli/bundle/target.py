@@ -214,3 +214,33 @@ def _check_parent(out: Path, path: Path) -> None:
         if not os.access(parent, os.W_OK | os.X_OK):
             raise refused(out, f"cannot create files in {parent}: permission denied")
         return
+
+
+#: What ``tasp simulate --record`` writes (simulate/record.py): numbered keyframes, run.gif.
+RECORDING = re.compile(r"\d{3}_[a-z0-9_]*\.png|run\.gif")
+
+
+def check_record_folder(out: Path) -> None:
+    """``--record DIR`` may be absent, empty, or hold only an earlier recording's files
+    (which it overwrites); anything else is refused (exit 2) before the run starts."""
+    path = Path(os.path.abspath(out))
+    try:
+        st = path.lstat()
+    except (FileNotFoundError, NotADirectoryError):
+        _check_parent(out, path)
+        return
+    except OSError as exc:
+        raise refused(out, f"cannot use {out}: {exc.strerror}") from None
+    if stat.S_ISLNK(st.st_mode) or not stat.S_ISDIR(st.st_mode):
+        raise refused(out, f"{describe_mode(st.st_mode)}, not a folder for the recording")
+    try:
+        others = [r for r, s in _walk(path) if not (stat.S_ISREG(s.st_mode)
+                                                    and RECORDING.fullmatch(r))]
+    except OSError as exc:
+        raise refused(out, f"cannot read {out}: {exc.strerror}") from None
+    if others:
+        raise InputError([Diagnostic(Location(str(out)), "output-refused",
+                                     "refusing to write the recording here: the folder holds "
+                                     f"{len(others)} file(s) that are not an earlier "
+                                     f"recording: {_listing(others)}. Choose a new or empty "
+                                     "folder")])

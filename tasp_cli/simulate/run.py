@@ -73,6 +73,10 @@ def code_refs(b: Bundle, lp: Any) -> list[registry.CodeRef]:
 def simulate(req: SimulateRequest, progress: Progress | None = None) -> RunReport:
     """Run a bundle in simulation; the report says how every step went."""
     t0 = time.perf_counter()
+    if req.record is not None:   # before any work: the recording may not replace files
+        from tasp_cli.bundle.target import check_record_folder
+
+        check_record_folder(req.record)
     b = read_bundle(req.bundle, verify=req.verify)
     lp = load_inputs(b)
     refs = code_refs(b, lp)

@@ -174,3 +174,21 @@ def test_describe_mode_names_what_a_path_is(tmp_path: Path) -> None:
     os.mkfifo(tmp_path / "p")
     assert target.describe_mode((tmp_path / "p").lstat().st_mode) == "a FIFO (named pipe)"
     assert target.describe_mode(os.lstat("/dev/null").st_mode) == "a character device"
+
+
+def test_record_folder_never_replaces_user_files(tmp_path: Path) -> None:
+    rec = tmp_path / "rec"
+    target.check_record_folder(rec)                       # absent: fine
+    rec.mkdir()
+    (rec / "000_step_1_before.png").write_bytes(b"old")
+    (rec / "run.gif").write_bytes(b"old")
+    target.check_record_folder(rec)                       # an earlier recording: fine
+    (rec / "holiday.png").write_bytes(b"mine")
+    with pytest.raises(InputError, match="holiday"):
+        target.check_record_folder(rec)
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(InputError):
+        target.check_record_folder(tmp_path / "file")
+    (tmp_path / "link").symlink_to(rec)
+    with pytest.raises(InputError):
+        target.check_record_folder(tmp_path / "link")

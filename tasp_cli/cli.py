@@ -443,23 +443,6 @@ def _run(argv: list[str] | None = None) -> int:
     return int(code) if isinstance(code, int) else 0
 
 
-def _time_limit_arg(argv: list[str]) -> float | None:
-    """``--time-limit S`` of a ``plan`` command, read before typer parses it (the
-    watchdog must start first); a malformed value is left for typer to report."""
-    if "plan" not in argv:
-        return None
-    for i, arg in enumerate(argv):
-        value = argv[i + 1] if arg == "--time-limit" and i + 1 < len(argv) else (
-            arg.split("=", 1)[1] if arg.startswith("--time-limit=") else None)
-        if value is not None:
-            try:
-                limit = float(value)
-            except ValueError:
-                return None
-            return limit if limit == limit and limit != float("inf") else None
-    return None
-
-
 def main() -> None:
     """The console entry point: run, flush, and leave without the interpreter's teardown.
 
@@ -472,7 +455,7 @@ def main() -> None:
     from tasp_cli import hardstop
 
     _state["started"] = hardstop.process_start()
-    limit = _time_limit_arg(sys.argv[1:])
+    limit = hardstop.limit_from_argv(sys.argv[1:])
     if limit is not None and limit >= 0:   # a hard stop, start-up included (hardstop.py)
         hardstop.arm(limit, _state["started"])
     code = _run()

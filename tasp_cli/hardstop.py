@@ -110,3 +110,20 @@ def scratch(path: str) -> Iterator[None]:
         yield
     finally:
         _scratch.discard(path)
+
+
+def limit_from_argv(argv: list[str]) -> float | None:
+    """``--time-limit S`` of a ``plan`` command, read before typer parses it (the
+    watchdog must start first); a malformed value is left for typer to report."""
+    if "plan" not in argv:
+        return None
+    for i, arg in enumerate(argv):
+        value = argv[i + 1] if arg == "--time-limit" and i + 1 < len(argv) else (
+            arg.split("=", 1)[1] if arg.startswith("--time-limit=") else None)
+        if value is not None:
+            try:
+                limit = float(value)
+            except ValueError:
+                return None
+            return limit if limit == limit and limit != float("inf") else None
+    return None

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from tasp_cli.cli import _time_limit_arg
+from tasp_cli.hardstop import limit_from_argv as _time_limit_arg
 
 REPO = Path(__file__).resolve().parents[2]
 

@@ -149,6 +149,16 @@ def test_good_meshes_load_and_validate(tmp_path: Path, name: str) -> None:
     assert abs(mesh.convex_hull.volume - 0.05 * 0.05 * 0.1) < 1e-9
 
 
+@pytest.mark.parametrize("suffix", [".ply", ".off"])
+def test_ply_and_off_load(tmp_path: Path, suffix: str) -> None:
+    import trimesh
+
+    path = tmp_path / f"cube{suffix}"
+    trimesh.Trimesh(vertices=CUBE_V, faces=[[i - 1 for i in f] for f in CUBE_F]).export(path)
+    assert inspect_mesh(path).faces == 12
+    assert abs(load_mesh(path).convex_hull.volume - 0.05 * 0.05 * 0.1) < 1e-9
+
+
 def test_binary_stl_counts_and_scale(tmp_path: Path) -> None:
     path = tmp_path / "cube.stl"
     import trimesh

@@ -78,6 +78,8 @@ def _stop(limit: float, elapsed: float) -> None:
     for path in list(_scratch):
         shutil.rmtree(path, ignore_errors=True)
     with contextlib.suppress(OSError, ValueError):
+        if sys.stderr.isatty():   # the progress spinner hid the cursor: show it again
+            sys.stderr.write("\r\x1b[2K\x1b[?25h")
         sys.stderr.write(f"error: time limit of {limit:g} s reached (stopped after "
                          f"{elapsed:.2f} s)\n")
         sys.stderr.flush()

@@ -129,3 +129,15 @@ def did_you_mean(name: str, candidates: Any, *, n: int = 1) -> str:
     if not close:
         return ""
     return " (did you mean " + " or ".join(f"'{c}'" for c in close) + "?)"
+
+
+def describe_mode(mode: int) -> str:
+    """What a file system entry is, in words ('a directory', 'a FIFO (named pipe)'...),
+    for messages that say what a path is instead of "not found"."""
+    import stat
+
+    kinds = [(stat.S_ISREG, "a regular file"), (stat.S_ISDIR, "a directory"),
+             (stat.S_ISLNK, "a symbolic link"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
+             (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+             (stat.S_ISSOCK, "a socket")]
+    return next((text for test, text in kinds if test(mode)), "not a regular file")

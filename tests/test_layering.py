@@ -11,8 +11,9 @@ import ast
 from pathlib import Path
 
 PKG = Path(__file__).resolve().parents[1] / "tasp_cli"
-#: Top-level modules any package may use (errors, atomic writes, stderr output).
-BASE = {"errors", "atomic", "console", "__init__"}
+#: Top-level modules any package may use (errors, atomic writes, stderr output, the time
+#: limit's hard stop).
+BASE = {"errors", "atomic", "console", "hardstop", "__init__"}
 #: package -> the tasp_cli packages it may import (docs/architecture.md, "Dependency rules").
 ALLOWED: dict[str, set[str]] = {
     "cli": {"refine", "simulate", "symbolic", "manifest"},

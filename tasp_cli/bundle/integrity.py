@@ -23,8 +23,7 @@ from collections.abc import Iterator
 from pathlib import Path, PurePosixPath, PureWindowsPath
 from typing import Any
 
-from tasp_cli.errors import Diagnostic, InputError, Location
-from tasp_cli.manifest.files import describe_mode
+from tasp_cli.errors import Diagnostic, InputError, Location, describe_mode
 
 _DRIVE = re.compile(r"^[A-Za-z]:[\\/]")
 

@@ -3,9 +3,10 @@
 Why so careful: bundles travel. A bundle is untrusted input: every check of
 ``integrity.py`` (no escaping path string in its JSON, no link or unlisted file, every
 input reference inside it) and of the hashes in ``bundle.json`` passes before anything
-else reads it, its JSON is validated by the format models, and its problem is loaded
-confined to the bundle folder, so a reference out of it is refused before the file
-is opened. Every problem is an InputError (exit 2) naming the file.
+else reads it, and its JSON is validated by the format models. Its problem is loaded
+confined to the bundle folder (``manifest/references.py`` ``load_confined``), so a
+reference out of it is refused before the file is opened, and ``check_references``
+checks what it names. Every problem is an InputError (exit 2) naming the file.
 """
 
 from __future__ import annotations
@@ -45,23 +46,9 @@ class Bundle:
                        f"bundle.json lists no {role} input")
         return rel
 
-    def load_problem(self) -> Any:
-        """The bundle's copy of the problem and its manifest, loaded confined to the
-        bundle: a reference out of it (a manifest, URDF, mesh, trajectory, a mesh a URDF
-        names, a weights file) is refused before it is opened."""
-        from tasp_cli.manifest.files import confined_to
-        from tasp_cli.manifest.load import load_problem
-        from tasp_cli.manifest.references import input_files, param_files
-
-        with confined_to(self.root):
-            lp = load_problem(self.path(self.input_path("problem")))
-            refs = [(f"{role} {p.name}", p) for role, p in input_files(lp)]
-            base = lp.manifest.base_dir
-            for st in self.plan.steps:
-                refs += [(f"step {st.index + 1} ({st.skill}) parameter file", p)
-                         for p in param_files(st.implementation.params, base)]
+    def check_references(self, refs: list[tuple[str, Path]]) -> None:
+        """Every (what, path) the bundle's inputs name is inside it and listed."""
         integrity.check_references(self.root, set(self.info.files), refs)
-        return lp
 
 
 def _err(root: Path, rel: str, code: str, message: str) -> InputError:

@@ -26,8 +26,7 @@ import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from tasp_cli.errors import Diagnostic, InputError, Location
-from tasp_cli.manifest.files import describe_mode
+from tasp_cli.errors import Diagnostic, InputError, Location, describe_mode
 
 #: bundle.json larger than this is not one tasp wrote (it lists files, not data).
 MAX_MANIFEST_BYTES = 16 * 1024 * 1024

@@ -15,7 +15,7 @@ from collections.abc import Iterator
 from contextvars import ContextVar
 from pathlib import Path
 
-from tasp_cli.errors import Diagnostic, InputError, Location
+from tasp_cli.errors import Diagnostic, InputError, Location, describe_mode
 
 #: Files larger than this are refused before parsing (override with TASP_MAX_FILE_BYTES).
 DEFAULT_MAX_BYTES = 4 * 1024 * 1024
@@ -45,15 +45,6 @@ def outside_confinement(path: Path) -> Path | None:
         return None
     p = Path(os.path.normpath(os.path.abspath(path)))
     return None if p == root or root in p.parents else root
-
-
-def describe_mode(mode: int) -> str:
-    """What a file system entry is, in words ('a directory', 'a FIFO (named pipe)'...)."""
-    kinds = [(stat.S_ISREG, "a regular file"), (stat.S_ISDIR, "a directory"),
-             (stat.S_ISLNK, "a symbolic link"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
-             (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
-             (stat.S_ISSOCK, "a socket")]
-    return next((text for test, text in kinds if test(mode)), "not a regular file")
 
 
 def what_is(path: Path) -> tuple[str, str] | None:

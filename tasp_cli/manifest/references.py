@@ -82,3 +82,21 @@ def input_files(lp: LoadedProblem) -> list[tuple[str, Path]]:
             seen.add(path)
             out.append((role, path))
     return out
+
+
+def load_confined(problem: Path, root: Path, step_params: list[dict[str, Any]]
+                  ) -> tuple[LoadedProblem, list[tuple[str, Path]]]:
+    """A bundle's copy of a problem and its manifest, loaded confined to the bundle
+    folder ``root``: a reference out of it (a manifest, URDF, mesh, trajectory) is
+    refused before it is opened. Returns the problem and every (what, path) it and the
+    plan's step parameters name, for the bundle to check against what it lists."""
+    from tasp_cli.manifest.files import confined_to
+    from tasp_cli.manifest.load import load_problem
+
+    with confined_to(root):
+        lp = load_problem(problem)
+        refs = [(f"{role} {p.name}", p) for role, p in input_files(lp)]
+        for i, params in enumerate(step_params):
+            refs += [(f"step {i + 1} parameter file", p)
+                     for p in param_files(params, lp.manifest.base_dir)]
+    return lp, refs

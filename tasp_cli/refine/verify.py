@@ -96,7 +96,7 @@ def check_trajectories(b: Bundle, *, step: float = 0.01, lp: Any = None) -> list
     """Replay every segment in a fresh world from the bundle's inputs; report collisions."""
     from tasp_cli.world.scene import World
 
-    lp = lp if lp is not None else b.load_problem()
+    lp = lp if lp is not None else load_inputs(b)
     out: list[str] = []
     with World.from_problem(lp) as w:
         names = set(w.object_names())
@@ -136,10 +136,20 @@ def _apply(w: Any, ev: Any) -> None:
             w.set_object_pose(ev.object, ev.pose_xyz, ev.pose_quat)
 
 
+def load_inputs(b: Bundle) -> Any:
+    """The bundle's problem, loaded confined to it, its references checked."""
+    from tasp_cli.manifest.references import load_confined
+
+    lp, refs = load_confined(b.path(b.input_path("problem")), b.root,
+                             [st.implementation.params for st in b.plan.steps])
+    b.check_references(refs)
+    return lp
+
+
 def inspect(path: str | Path, *, geometry: bool = True) -> Report:
     """Read (hashes verified: a mismatch raises InputError), summarise and re-check."""
     b = read_bundle(path)
-    lp = b.load_problem()   # every input reference inside the bundle, before any check
+    lp = load_inputs(b)   # every input reference inside the bundle, before any check
     report = Report(summarize(b))
     report.problems += check_task_plan(b)
     if geometry:

@@ -32,7 +32,11 @@ def _err(b: Bundle, rel: str, code: str, msg: str) -> InputError:
 
 def load_inputs(b: Bundle) -> Any:
     """The problem (and its manifest) from the bundle's own copy of the inputs."""
-    lp = b.load_problem()
+    from tasp_cli.manifest.references import load_confined
+
+    lp, refs = load_confined(b.path(b.input_path("problem")), b.root,
+                             [st.implementation.params for st in b.plan.steps])
+    b.check_references(refs)
     skills = lp.manifest.model.skills
     for st in b.plan.steps:
         if st.skill not in skills:

@@ -13,7 +13,7 @@ from tasp_cli.bundle import target, writer
 from tasp_cli.bundle.format import BundleInfo, Plan
 from tasp_cli.bundle.reader import read_bundle
 from tasp_cli.cli import _run
-from tasp_cli.errors import InputError
+from tasp_cli.errors import InputError, describe_mode
 
 REPO = Path(__file__).resolve().parents[2]
 KUKA = REPO / "problems" / "bench" / "kuka_cook.yaml"
@@ -172,8 +172,8 @@ def test_replanning_into_a_real_bundle_through_the_cli(tmp_path: Path) -> None:
 
 def test_describe_mode_names_what_a_path_is(tmp_path: Path) -> None:
     os.mkfifo(tmp_path / "p")
-    assert target.describe_mode((tmp_path / "p").lstat().st_mode) == "a FIFO (named pipe)"
-    assert target.describe_mode(os.lstat("/dev/null").st_mode) == "a character device"
+    assert describe_mode((tmp_path / "p").lstat().st_mode) == "a FIFO (named pipe)"
+    assert describe_mode(os.lstat("/dev/null").st_mode) == "a character device"
 
 
 def test_record_folder_never_replaces_user_files(tmp_path: Path) -> None:

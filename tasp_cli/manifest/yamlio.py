@@ -24,10 +24,12 @@ from tasp_cli.manifest.files import file_error as _fail
 
 #: Nesting deeper than this is refused (real manifests nest fewer than 10 levels).
 MAX_DEPTH = 64
-#: Values in a document, counted while parsing (so a huge list is refused after its
-#: first MAX_NODES values, whatever the size cap) and again after alias expansion (a
-#: billion-laughs document exceeds it quickly).
+#: Nodes after alias expansion; a billion-laughs document exceeds it quickly.
 MAX_NODES = 200_000
+#: Values written in a document, counted while parsing, so a huge list is refused after
+#: its first MAX_VALUES values whatever the size cap (the largest shipped or generated
+#: document has about 1,000; a problem of 1,000 objects about 20,000).
+MAX_VALUES = 50_000
 
 _STD = "tag:yaml.org,2002:"
 _SCALAR_TAGS = {f"{_STD}{t}" for t in ("null", "bool", "int", "float", "str", "timestamp")}
@@ -132,7 +134,7 @@ def _scanner_class() -> Any:
 
         def _one_more(self) -> None:
             self.tasp_values = getattr(self, "tasp_values", 0) + 1
-            if self.tasp_values > MAX_NODES:
+            if self.tasp_values > MAX_VALUES:
                 raise _TooLarge(self.reader.get_mark())
 
         def fetch_plain(self) -> None:
@@ -202,7 +204,7 @@ def loads(text: str, path: Path) -> Document:
         raise _fail(path, "too-deep", f"nesting is deeper than {MAX_DEPTH} levels",
                     exc.mark.line + 1, exc.mark.column + 1) from None
     except (_TooLarge, yamlfast.TooLarge) as exc:
-        raise _fail(path, "too-large", f"the document has more than {MAX_NODES} values "
+        raise _fail(path, "too-large", f"the document has more than {MAX_VALUES} values "
                     "(tasp documents hold far fewer: refused while parsing, so a huge file "
                     "costs no more than its first values)", exc.mark.line + 1,
                     exc.mark.column + 1) from None
@@ -244,7 +246,7 @@ def _compose_fast(yaml: Any, text: str) -> list[Any] | None:
     from tasp_cli.manifest import yamlfast
 
     try:
-        root = yamlfast.compose(text, yaml.resolver, MAX_NODES)
+        root = yamlfast.compose(text, yaml.resolver, MAX_VALUES)
     except yamlfast.Unsupported:
         return None
     return [] if root is None else [root]

@@ -115,7 +115,7 @@ def test_values_are_counted_while_parsing(tmp_path: Path, style: str,
     file costs what its first values cost), on the fast path and on ruamel's."""
     from tasp_cli.manifest import yamlio
 
-    monkeypatch.setattr(yamlio, "MAX_NODES", 2000)
+    monkeypatch.setattr(yamlio, "MAX_VALUES", 2000)
     items = [f"{i:05d}" for i in range(10_000)]
     head = "tasp: 1\nname: x\nitems:"
     if style == "block":

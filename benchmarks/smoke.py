@@ -33,6 +33,8 @@ SMOKE: dict[str, tuple[list[list[str]], set[int]]] = {
     "plan.py": ([["--seeds", "1"]], {0}),
     "simulate.py": ([["--seeds", "1", "--jobs", "1"]], {0, 1}),
     "task_level.py": ([["--repeat", "1"]], {0}),
+    "batch.py": ([["--quick", "--out", "{tmp}/batch.json"]], {0}),
+    "time_limit.py": ([["--smoke", "--out", "{tmp}/time_limit.json"]], {0}),
 }
 #: run by .ci/run itself, as `run_all.py --quick` (its smoke mode), and this file
 ELSEWHERE = {"run_all.py", "smoke.py"}

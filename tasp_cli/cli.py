@@ -14,6 +14,7 @@ import json
 import os
 import signal
 import sys
+import time
 from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any
@@ -243,6 +244,9 @@ def plan(
     storyboard: Annotated[bool, typer.Option("--storyboard", help="Add storyboard.png: a "
                                              "picture of the world after each step.")]
     = False,
+    force: Annotated[bool, typer.Option("--force", help="Replace the bundle at -o even if "
+                                        "it holds files it does not list (never a folder "
+                                        "that is not a bundle).")] = False,
 ) -> None:
     """Plan a problem: a task plan refined into an executable plan bundle.
 
@@ -267,11 +271,19 @@ def plan(
     from tasp_cli.symbolic.task import solve_file
 
     reply = _reply("plan", fmt)
+    start = _state.get("started") or time.perf_counter()   # main(): the process start
+    if time_limit is not None and time_limit != time_limit:
+        raise typer.BadParameter("--time-limit must be a number of seconds, not nan")
+    if time_limit == float("inf"):
+        time_limit = None
     if not task_only:
         _refine(reply, problem, out, planner, seed, time_limit, anytime, no_learning, fmt,
-                storyboard)
+                storyboard, force, start)
         return
-    result = solve_file(problem, planner, time_limit)
+    result = solve_file(problem, planner, time_limit, since=start)
+    from tasp_cli import hardstop
+
+    hardstop.disarm()   # solved: printing the plan is not cut short by the hard stop
     reply.data = {"task_only": True, **result.to_json()}
     if fmt is Format.text:
         sys.stdout.write("".join(f"{step}\n" for step in result.plan))
@@ -388,6 +400,8 @@ def simulate_(
             extra = f" [re-planned: {', '.join(st.replanned)}]" if st.replanned else ""
             console.print(f"  {st.index + 1:>2}. {st.skill}({', '.join(st.args)}): {mark}"
                           f"{extra}{' - ' + st.reason if st.reason else ''}", markup=False)
+            if st.traceback and _state["debug"]:   # skill code raised (skills/boundary.py)
+                console.print(st.traceback.rstrip(), markup=False)
         for lit, ok in report.goal.items():
             console.print(f"  goal {lit}: {'holds' if ok else 'does not hold'}", markup=False)
         for path in report.records[-1:]:
@@ -495,15 +509,17 @@ def _interrupt(signum: int, frame: Any) -> None:
 
 def _refine(reply: Any, problem: Path, out: Path | None, planner: str, seed: int,
             time_limit: float | None, anytime: bool, no_learning: bool, fmt: Format,
-            storyboard: bool) -> None:
+            storyboard: bool, force: bool = False, start: float | None = None) -> None:
     """The full TASP pipeline: one request, one library call, the bundle path out."""
     from tasp_cli.refine.run import PlanRequest, run
     from tasp_cli.refine.settings import RefineSettings
 
     console = _stderr()
     settings = RefineSettings(seed=seed, time_limit=time_limit, learning=not no_learning,
-                              anytime_plans=4 if anytime else 0, planner=planner)
-    req = PlanRequest(problem=problem, out=out, settings=settings, storyboard=storyboard)
+                              anytime_plans=4 if anytime else 0, planner=planner,
+                              clock_start=start)
+    req = PlanRequest(problem=problem, out=out, settings=settings, storyboard=storyboard,
+                      force=force)
     with console.status("planning...") as status:
         def progress(msg: str) -> None:
             status.update(msg)
@@ -594,6 +610,12 @@ def main() -> None:
     temporary folders are closed by their context managers, and tasp registers no
     atexit handlers. Library callers use `_run` (or the app) and keep a normal exit.
     """
+    from tasp_cli import hardstop
+
+    _state["started"] = hardstop.process_start()
+    limit = hardstop.limit_from_argv(sys.argv[1:])
+    if limit is not None and limit >= 0:   # a hard stop, start-up included (hardstop.py)
+        hardstop.arm(limit, _state["started"])
     code = _run()
     for stream in (sys.stdout, sys.stderr):
         with contextlib.suppress(OSError, ValueError):  # a closed pipe: nothing to say

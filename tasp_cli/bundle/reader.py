@@ -1,10 +1,12 @@
 """Read and verify a bundle without ever following a path out of its directory.
 
-Why so careful: bundles travel. A bundle is untrusted input: its files are read only
-by relative paths checked to stay inside the bundle (no ``..``, no absolute paths, no
-symbolic links anywhere), its JSON is validated by the format models, and the hashes
-in ``bundle.json`` are checked against the bytes, so an edited trajectory or input is
-detected. Every problem is an InputError (exit 2) naming the file.
+Why so careful: bundles travel. A bundle is untrusted input: every check of
+``integrity.py`` (no escaping path string in its JSON, no link or unlisted file, every
+input reference inside it) and of the hashes in ``bundle.json`` passes before anything
+else reads it, and its JSON is validated by the format models. Its problem is loaded
+confined to the bundle folder (``manifest/references.py`` ``load_confined``), so a
+reference out of it is refused before the file is opened, and ``check_references``
+checks what it names. Every problem is an InputError (exit 2) naming the file.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
+from tasp_cli.bundle import integrity
 from tasp_cli.bundle.format import FORMAT_VERSION, BundleInfo, Plan
 from tasp_cli.bundle.writer import sha256
 from tasp_cli.errors import Diagnostic, InputError, Location
@@ -35,6 +38,17 @@ class Bundle:
 
     def read_bytes(self, rel: str) -> bytes:
         return read_inside(self.root, rel)
+
+    def input_path(self, role: str) -> str:
+        rel = next((i.path for i in self.info.inputs if i.role == role), None)
+        if rel is None:
+            raise _err(self.root, "bundle.json", "bundle-incomplete",
+                       f"bundle.json lists no {role} input")
+        return rel
+
+    def check_references(self, refs: list[tuple[str, Path]]) -> None:
+        """Every (what, path) the bundle's inputs name is inside it and listed."""
+        integrity.check_references(self.root, set(self.info.files), refs)
 
 
 def _err(root: Path, rel: str, code: str, message: str) -> InputError:
@@ -99,6 +113,7 @@ def read_bundle(path: str | Path, *, verify: bool = True) -> Bundle:
         raise _err(root, "bundle.json", "not-a-bundle",
                    "missing bundle.json: not a tasp bundle, or an incomplete one")
     meta = _json(root, "bundle.json")
+    integrity.check_json_paths(root, "bundle.json", meta)
     if isinstance(meta, dict) and meta.get("format_version") not in (None, FORMAT_VERSION):
         raise _err(root, "bundle.json", "bundle-version",
                    f"bundle format version {meta.get('format_version')!r} is not supported "
@@ -106,6 +121,13 @@ def read_bundle(path: str | Path, *, verify: bool = True) -> Bundle:
     info: BundleInfo = _validate(root, "bundle.json", BundleInfo, meta)
     if "plan.json" not in info.files:
         raise _err(root, "bundle.json", "bundle-corrupt", "bundle.json does not list plan.json")
+    integrity.check_tree(root, set(info.files))
+    for rel in info.files:
+        safe_path(root, rel)
+    for i, inp in enumerate(info.inputs):
+        if info.files.get(inp.path) != inp.sha256:
+            raise _err(root, "bundle.json", "bundle-corrupt", f"inputs.{i}: {inp.path!r} is "
+                       "not listed in files with the same SHA-256")
     if verify:
         bad = []
         for rel, digest in sorted(info.files.items()):
@@ -116,5 +138,7 @@ def read_bundle(path: str | Path, *, verify: bool = True) -> Bundle:
                                          "contents do not match the hash in bundle.json "
                                          "(the file was changed after planning)")
                               for rel in bad])
-    plan: Plan = _validate(root, "plan.json", Plan, _json(root, "plan.json"))
+    raw_plan = _json(root, "plan.json")
+    integrity.check_json_paths(root, "plan.json", raw_plan)
+    plan: Plan = _validate(root, "plan.json", Plan, raw_plan)
     return Bundle(root, info, plan)

@@ -7,6 +7,7 @@ or any code named in a manifest.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TypeVar
@@ -16,7 +17,6 @@ from pydantic import BaseModel, ValidationError
 from tasp_cli.errors import Diagnostic, InputError
 from tasp_cli.manifest.common import SUPPORTED_VERSIONS
 from tasp_cli.manifest.diagnose import diagnostics
-from tasp_cli.manifest.files import is_file
 from tasp_cli.manifest.model import Manifest
 from tasp_cli.manifest.partial import Partial, validate_parts
 from tasp_cli.manifest.problem import Problem
@@ -37,7 +37,9 @@ class _FromFile:
         return self.doc.path.parent
 
     def resolve(self, rel: str) -> Path:
-        return (self.base_dir / rel).resolve()
+        # realpath, not Path.resolve: a loop of links is reported by the checks, while
+        # Path.resolve would raise RuntimeError here
+        return Path(os.path.realpath(self.base_dir / rel))
 
 
 @dataclass
@@ -159,12 +161,11 @@ def load_problem(path: str | Path | Document, *, check: bool = True) -> LoadedPr
         raise InputError(sorted_diagnostics([*part.errors, *doc.warnings]))
     problem = part.model
     mpath = (doc.path.parent / problem.manifest)
-    if not is_file(mpath):
-        from tasp_cli.manifest.report import missing_file
+    from tasp_cli.manifest.report import file_problem
 
-        raise InputError([Diagnostic(doc.location(("manifest",)), "file-not-found",
-                                     missing_file("manifest", problem.manifest,
-                                                  doc.path.parent))])
+    bad = file_problem("manifest", problem.manifest, doc.path.parent)
+    if bad is not None:
+        raise InputError([Diagnostic(doc.location(("manifest",)), *bad)])
     manifest = _manifest_of(doc, problem.manifest, mpath)
     loaded = LoadedProblem(problem, doc, manifest)
     diags = list(part.errors)
@@ -177,12 +178,14 @@ def load_problem(path: str | Path | Document, *, check: bool = True) -> LoadedPr
 
 #: Validated manifests by (resolved path, mtime, size): problems that share a manifest
 #: (and a manifest given beside its problems) are parsed and checked once per run.
-_MANIFESTS: dict[tuple[str, int, int], LoadedManifest] = {}
+_MANIFESTS: dict[tuple[str, str, int, int], LoadedManifest] = {}
 
 
 def _manifest_of(doc: Document, rel: str, mpath: Path) -> LoadedManifest:
     st = mpath.stat()
-    key = (str(mpath.resolve()), st.st_mtime_ns, st.st_size)
+    # keyed by the path as reached too: a manifest reached through another folder (a
+    # link) resolves its relative paths from there, and that folder may be gone later
+    key = (os.path.abspath(mpath), os.path.realpath(mpath), st.st_mtime_ns, st.st_size)
     cached = _MANIFESTS.get(key)
     if cached is not None:
         return cached

@@ -22,6 +22,8 @@ class PlanRequest:
     out: Path | None
     settings: RefineSettings
     storyboard: bool = False
+    #: replace a bundle at ``out`` even if it holds files it does not list
+    force: bool = False
 
 
 @dataclass
@@ -36,16 +38,24 @@ def default_out(problem: Path) -> Path:
 
 def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> PlanReport:
     """Plan and write the bundle; raise the UserError that maps to the exit code."""
+    from tasp_cli.bundle.target import check_target
     from tasp_cli.manifest.load import load_problem
     from tasp_cli.refine import prefetch
     from tasp_cli.symbolic.solve import check_planner
 
     t0 = time.perf_counter()
     check_planner(req.settings.planner)         # before any work: a typo is exit 2
+    # Before any work: an output that may not be replaced is refused now, not after
+    # seconds of planning (and is checked again when the bundle is swapped in).
+    out = req.out or default_out(req.problem)
+    check_target(out, force=req.force)
     lp = load_problem(req.problem)
     # The first task plan is searched (Fast Downward, in subprocesses) while the
     # geometric stack is imported and the world built: see refine/prefetch.py.
-    first = prefetch.start(lp, req.settings.time_limit, initial_poses=req.settings.learning,
+    limit, since = req.settings.time_limit, req.settings.clock_start
+    if limit is not None and since is not None:
+        limit = max(limit - (time.perf_counter() - since), 1e-3)
+    first = prefetch.start(lp, limit, initial_poses=req.settings.learning,
                            planner=req.settings.planner)
     from tasp_cli.refine import output
     from tasp_cli.refine.atam import refine_problem
@@ -75,12 +85,16 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
         extra["storyboard.png"] = storyboard_png(lp, build_plan(lp, outcome,
                                                                 req.settings.seed))
         outcome.stats["storyboard_s"] = round(time.perf_counter() - t1, 3)
-    out = req.out or default_out(req.problem)
+    from tasp_cli import hardstop
+
     try:
-        bundle = output.write(lp, outcome, req.settings, out, wall_s=time.perf_counter() - t0,
-                              extra_files=extra)
-    except FileExistsError as exc:
-        raise UserError(f"refusing to write the bundle: {exc}") from None
+        with hardstop.critical():   # the time limit's hard stop waits for the bundle
+            bundle = output.write(lp, outcome, req.settings, out,
+                                  wall_s=time.perf_counter() - t0, extra_files=extra,
+                                  force=req.force)
+            hardstop.disarm()       # written: the run succeeded, whatever the clock says
+    except OSError as exc:  # the parent vanished, the disk is full...
+        raise UserError(f"cannot write the bundle to {out}: {exc}") from None
     summary = {
         "task_only": False, "bundle": str(bundle), "problem": lp.model.name,
         "seed": req.settings.seed,

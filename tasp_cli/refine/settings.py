@@ -31,3 +31,7 @@ class RefineSettings:
     time_limit: float | None = None
     #: the task planner of every task-level search (``tasp plan --planner``)
     planner: str = "auto"
+    #: the ``time.perf_counter()`` the limit counts from (None: when refinement starts);
+    #: the CLI passes its process's start, so the limit covers start-up too. Not stored
+    #: in the bundle (it is no setting of the plan)
+    clock_start: float | None = None

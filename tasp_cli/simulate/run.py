@@ -32,12 +32,11 @@ def _err(b: Bundle, rel: str, code: str, msg: str) -> InputError:
 
 def load_inputs(b: Bundle) -> Any:
     """The problem (and its manifest) from the bundle's own copy of the inputs."""
-    from tasp_cli.manifest.load import load_problem
+    from tasp_cli.manifest.references import load_confined
 
-    rel = next((i.path for i in b.info.inputs if i.role == "problem"), None)
-    if rel is None:
-        raise _err(b, "bundle.json", "bundle-incomplete", "bundle.json lists no problem input")
-    lp = load_problem(b.path(rel))
+    lp, refs = load_confined(b.path(b.input_path("problem")), b.root,
+                             [st.implementation.params for st in b.plan.steps])
+    b.check_references(refs)
     skills = lp.manifest.model.skills
     for st in b.plan.steps:
         if st.skill not in skills:
@@ -78,6 +77,10 @@ def code_refs(b: Bundle, lp: Any) -> list[registry.CodeRef]:
 def simulate(req: SimulateRequest, progress: Progress | None = None) -> RunReport:
     """Run a bundle in simulation; the report says how every step went."""
     t0 = time.perf_counter()
+    if req.record is not None:   # before any work: the recording may not replace files
+        from tasp_cli.bundle.target import check_record_folder
+
+        check_record_folder(req.record)
     b = read_bundle(req.bundle, verify=req.verify)
     lp = load_inputs(b)
     refs = code_refs(b, lp)

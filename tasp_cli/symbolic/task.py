@@ -246,13 +246,14 @@ class TaskProblem:
 
 
 def solve_file(problem: str | Path, planner: str = solve.AUTO,
-               time_limit: float | None = None) -> SolveResult:
+               time_limit: float | None = None, since: float | None = None) -> SolveResult:
     """``tasp plan --task-only``: the solved result, or the error of its exit code (3 no
     task plan, with the unreachable goal literals explained; 5 time limit; 1 a planner
-    that failed). The time limit counts from the call, loading included."""
+    that failed). The time limit counts from ``since`` (a ``time.perf_counter()``; the
+    CLI passes its process's start), else from the call, loading included."""
     from tasp_cli.errors import InternalError, TimeLimitError
 
-    start = time.perf_counter()
+    start = time.perf_counter() if since is None else since
     tp = TaskProblem.from_file(problem)
     left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.0)
     result = tp.solve(planner, time_limit=left)

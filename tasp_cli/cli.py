@@ -310,6 +310,14 @@ def simulate_(
     record: Annotated[Path | None, typer.Option("--record", metavar="DIR",
                                                 help="Write keyframes (PNG) before and after "
                                                 "each step and a GIF of the run.")] = None,
+    record_demos: Annotated[Path | None, typer.Option(
+        "--record-demos", metavar="FILE", help="Append a demonstration of every executed "
+        "skill to FILE (.jsonl, or .parquet with tasp[parquet]): docs/demonstrations.md.")]
+    = None,
+    explore: Annotated[float, typer.Option("--explore", min=0.0, metavar="SIGMA",
+                                           help="Offset every tip target and base goal by "
+                                           "N(0, SIGMA) m, so recorded demonstrations cover "
+                                           "the envelope's surroundings.")] = 0.0,
     fmt: Annotated[Format, typer.Option("--format", help="text (stderr) or json (stdout).")]
     = Format.text,
 ) -> None:
@@ -333,7 +341,8 @@ def simulate_(
 
     console = _stderr()
     req = SimulateRequest(bundle=bundle, seed=seed, trust=trust, record=record,
-                          perturbation=Perturbation.from_sigma(perturb, obs_noise))
+                          perturbation=Perturbation.from_sigma(perturb, obs_noise),
+                          record_demos=record_demos, explore=explore)
     with console.status("simulating...") as status:
         def progress(msg: str) -> None:
             status.update(msg)
@@ -351,6 +360,9 @@ def simulate_(
                           f"{extra}{' - ' + st.reason if st.reason else ''}", markup=False)
         for lit, ok in report.goal.items():
             console.print(f"  goal {lit}: {'holds' if ok else 'does not hold'}", markup=False)
+        if record_demos is not None:
+            console.print(f"  recorded {report.demos} demonstration(s) in {record_demos}",
+                          markup=False)
         for path in report.records[-1:]:
             console.print(f"  recorded {len(report.records)} files in {record} ({path})",
                           markup=False)

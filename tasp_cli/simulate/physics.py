@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import contextlib
 import weakref
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -54,6 +54,9 @@ PARK_Z = -1000.0
 
 class PhysicsWorld(ObjectsMixin, HandsMixin):
     """Robot and objects of one problem, with gravity, in a PyBullet DIRECT client."""
+
+    #: called after every physics step while set (the demonstration recorder's sweep)
+    on_step: Callable[[], None] | None = None
 
     def __init__(self, lp: LoadedProblem) -> None:
         with quiet():
@@ -268,6 +271,8 @@ class PhysicsWorld(ObjectsMixin, HandsMixin):
                 p.resetBasePositionAndOrientation(o.body, o.pose[0].tolist(), o.pose[1].tolist(),
                                                   physicsClientId=cid)
                 p.resetBaseVelocity(o.body, [0, 0, 0], [0, 0, 0], physicsClientId=cid)
+            if self.on_step is not None:
+                self.on_step()
 
     def speed(self, name: str) -> float:
         v, w = p.getBaseVelocity(self.body_of(name), physicsClientId=self.client)

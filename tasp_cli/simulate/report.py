@@ -55,6 +55,8 @@ class RunReport:
     untrusted: list[str] = field(default_factory=list)
     displaced: dict[str, list[float]] = field(default_factory=dict)
     records: list[str] = field(default_factory=list)
+    #: demonstrations recorded by this run (--record-demos)
+    demos: int = 0
     wall_s: float = 0.0
 
     @property
@@ -92,7 +94,7 @@ class RunReport:
                 "failed_step": f.index if f is not None else None,
                 "goal": self.goal, "steps": [s.to_json() for s in self.steps],
                 "untrusted_code_run": self.untrusted, "displaced": self.displaced,
-                "records": self.records,
+                "records": self.records, "demos": self.demos,
                 "wall_s": round(self.wall_s, 3)}
 
 

@@ -78,6 +78,10 @@ def code_refs(b: Bundle, lp: Any) -> list[registry.CodeRef]:
 def simulate(req: SimulateRequest, progress: Progress | None = None) -> RunReport:
     """Run a bundle in simulation; the report says how every step went."""
     t0 = time.perf_counter()
+    if req.record_demos is not None:   # a wrong suffix is said before the run, not after
+        from tasp_cli.demos.io import check_demo_path
+
+        check_demo_path(req.record_demos)
     b = read_bundle(req.bundle, verify=req.verify)
     lp = load_inputs(b)
     refs = code_refs(b, lp)
@@ -129,13 +133,31 @@ def _execute(b: Bundle, lp: Any, req: SimulateRequest, loaded: dict[str, Any],
     def files(rel: str) -> Any:
         return b.path(str(manifest_dir / rel))
 
+    demos = None
+    if req.record_demos is not None:
+        from tasp_cli.simulate.demorecord import DemoRecorder
+
+        demos = DemoRecorder(sim, lp.manifest.model, {
+            "problem": b.plan.problem, "seed": req.seed, "perturb": req.perturbation.sigma,
+            "explore": req.explore})
+    explore = None
+    if req.explore > 0:
+        from tasp_cli.simulate.explore import Exploration
+
+        explore = Exploration(req.explore, np.random.default_rng(derive_seed(req.seed,
+                                                                             "explore")))
     executor = SimExecutor(run, req.perturbation,
                            np.random.default_rng(derive_seed(req.seed, "observe")), loaded,
                            files, lp.manifest.model, recorder)
     runner = Runner(b.plan.steps, lp.manifest.model, executor, belief, replay,
                     Adjuster(belief, req.seed, plan_world=replay.world), lambda: run.sim_time,
-                    progress)
+                    progress, demos=demos, explore=explore)
     runner.run(report)
+    if demos is not None and req.record_demos is not None:
+        from tasp_cli.demos.io import write_demos
+
+        report.demos = len(demos.demos)
+        write_demos(req.record_demos, demos.demos, append=True)
     if report.failed is None:
         goal, _ = check_classifiers(executor, lp.manifest.model, lp.model.goal, {})
         report.goal.update(goal)

@@ -24,6 +24,7 @@ from tasp_cli.motion import envelope as env
 from tasp_cli.simulate import checks
 from tasp_cli.simulate.adjust import Adjuster, Goal, Path
 from tasp_cli.simulate.executor import Executor, SkillCall
+from tasp_cli.simulate.explore import Exploration
 from tasp_cli.simulate.mirror import sync
 from tasp_cli.simulate.replay import PlanReplay, reference
 from tasp_cli.simulate.report import RunReport, StepReport
@@ -37,7 +38,8 @@ Progress = Callable[[str], None]
 class Runner:
     def __init__(self, steps: list[Step], manifest: Any, executor: Executor, belief: World,
                  replay: PlanReplay, adjuster: Adjuster, sim_clock: Callable[[], float],
-                 progress: Progress | None = None) -> None:
+                 progress: Progress | None = None, *, demos: Any | None = None,
+                 explore: Exploration | None = None) -> None:
         self.steps = steps
         self.m = manifest
         self.ex = executor
@@ -46,6 +48,9 @@ class Runner:
         self.adjust = adjuster
         self.clock = sim_clock
         self.progress = progress or (lambda _msg: None)
+        #: a DemoRecorder (simulate --record-demos), told when each skill starts and ends
+        self.demos = demos
+        self.explore = explore
 
     # ------------------------------------------------------------------ plan
     def run(self, report: RunReport) -> None:
@@ -110,6 +115,8 @@ class Runner:
         call.observation = start_obs
         tips = [t for t in step.targets if t.kind == "tip" and t.relative_to != "initiation"]
         goal = self.goal_of(tips[0], call.group or "") if tips else None
+        if goal is not None and self.explore is not None:
+            goal = self.explore.tip(goal)
         call.goals = [goal] if goal else []
         if goal is not None:
             plan = self.adjust.head(step, skill, goal, call.named)
@@ -153,9 +160,12 @@ class Runner:
         call.trajectory = skill.implementation.trajectory
         segs = [Path.of(s) for s in step.segments if s.kind == "skill"]
         call.segment = segs[0] if segs else None
+        if self.demos is not None:
+            self.demos.started(call)
         out = self.ex.run_skill(call)
         rep.data.update(out.data)
         if not out.ok:
+            self._ended(False, out.message)
             return _fail(rep, out.status, f"{step.skill} failed: {out.message}")
         obs = self.ex.observe()
         self.belief.set_positions(list(obs.joints), list(obs.joints.values()))
@@ -163,9 +173,13 @@ class Runner:
         sync(self.belief, obs)
         contacts = {c["object"]: self.ex.resting(c["object"], c["onto"])
                     for c in call.changes if c["kind"] == "detach" and c.get("onto")}
-        why = why or checks.effects(call, obs, contacts)
+        effects_why = checks.effects(call, obs, contacts)
         post, post_why = checks.check_classifiers(self.ex, self.m, skill.effects, binding)
         rep.checks["effects"] = post
+        # a demonstration's label is the skill's own outcome and effects: the
+        # termination envelope is what learning from it is meant to find
+        self._ended(not (effects_why or post_why), effects_why or post_why)
+        why = why or effects_why
         if why or post_why:
             return _fail(rep, Status.POSTCONDITION_FAILURE, why or post_why)
         if out.message:
@@ -181,6 +195,10 @@ class Runner:
                 if not self._follow(path, call, rep):
                     return None
         return None
+
+    def _ended(self, success: bool, reason: str) -> None:
+        if self.demos is not None:
+            self.demos.ended(success, reason)
 
     def _alternatives(self, step: Step, skill: Skill, call: SkillCall, goal: Goal,
                       most: int = 4) -> list[Goal]:
@@ -251,6 +269,8 @@ class Runner:
                                reference(self.belief, obj, None))
             if float(np.linalg.norm(moved[:2] - goal[:2])) > 1e-6:
                 goals = [moved, goal]
+        if self.explore is not None:
+            goals = [self.explore.base(g) for g in goals]
         goal = goals[0]
         plan = self.adjust.navigation(step, np.array(goals))
         if not plan.ok:
@@ -259,15 +279,20 @@ class Runner:
         if plan.replanned:
             rep.replanned.append("navigate")
         call.segment = plan.paths[0]
+        if self.demos is not None:
+            self.demos.started(call)
         out = self.ex.run_skill(call)
         rep.data.update(out.data)
         if not out.ok:
+            self._ended(False, out.message)
             return _fail(rep, out.status, f"navigate segment of step {step.index + 1} "
                          f"({step.skill}) {out.message}")
         obs = self.observe()
         base = np.array([obs.joints[j] for j in self.belief.group_joints("base")])
         off = min(float(np.linalg.norm(base[:2] - g[:2])) for g in goals)
         rep.checks["base_error_m"] = round(off, 4)
+        self._ended(off <= 0.02, f"the base stopped {off:.2f} m from its goal"
+                    if off > 0.02 else "")
         if off > 0.02:
             return _fail(rep, Status.POSTCONDITION_FAILURE, f"the base stopped {off:.2f} m "
                          "from its goal")

@@ -42,5 +42,9 @@ class SimulateRequest:
     trust: bool = False
     record: Path | None = None
     record_size: tuple[int, int] = (320, 240)
+    #: append a demonstration of every executed skill to this file (.jsonl or .parquet)
+    record_demos: Path | None = None
+    #: offset every tip target and base goal by N(0, explore) m (simulate/explore.py)
+    explore: float = 0.0
     #: verify the bundle's hashes (off only for tests of the checks themselves)
     verify: bool = True

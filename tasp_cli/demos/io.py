@@ -1,0 +1,142 @@
+"""Read and write demonstration files: JSON Lines (``.jsonl``) or Parquet (``.parquet``).
+
+JSONL needs nothing beyond the standard library and is what ``tasp simulate
+--record-demos`` writes by default; Parquet needs pyarrow (``pip install
+'tasp[parquet]'``), imported only when a Parquet file is read or written. A bad record
+is reported at its file and line (JSONL) or row (Parquet), every bad record at once.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from tasp_cli.atomic import write_bytes_atomic, write_text_atomic
+from tasp_cli.demos.format import Demonstration
+from tasp_cli.errors import Diagnostic, InputError, Location, UserError
+
+SUFFIXES = (".jsonl", ".parquet")
+
+
+def _kind(path: Path) -> str:
+    suffix = path.suffix.lower()
+    if suffix not in SUFFIXES:
+        raise InputError([Diagnostic(Location(str(path)), "demo-format",
+                                     f"demonstrations are read from {' or '.join(SUFFIXES)} "
+                                     f"files, not '{suffix or path.name}'")])
+    return suffix[1:]
+
+
+def check_demo_path(path: str | Path) -> None:
+    """A file demonstrations can be written to: a known suffix (and pyarrow for Parquet)."""
+    if _kind(Path(path)) == "parquet":
+        pyarrow_modules()
+
+
+def pyarrow_modules() -> tuple[Any, Any]:
+    """pyarrow and pyarrow.parquet, or a clear message naming the extra."""
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError:
+        raise UserError("Parquet needs pyarrow: pip install 'tasp[parquet]' (or write "
+                        ".jsonl instead)") from None
+    return pa, pq
+
+
+def _errors(path: Path, where: int, exc: ValidationError, row: bool) -> list[Diagnostic]:
+    out = []
+    for e in exc.errors():
+        loc = ".".join(str(p) for p in e["loc"]) or "record"
+        label = f"row {where}: " if row else ""
+        out.append(Diagnostic(Location(str(path), 0 if row else where, 1), "demo-schema",
+                              f"{label}{loc}: {e['msg']}"))
+    return out
+
+
+def validate_records(path: Path, rows: Iterable[tuple[int, Any]], row: bool = False
+                     ) -> list[Demonstration]:
+    """Records (with their line or row numbers) as Demonstrations; all errors at once."""
+    out: list[Demonstration] = []
+    diags: list[Diagnostic] = []
+    for where, data in rows:
+        try:
+            out.append(Demonstration.model_validate(data))
+        except ValidationError as exc:
+            diags.extend(_errors(path, where, exc, row))
+    if diags:
+        raise InputError(diags[:50])
+    return out
+
+
+def _read_jsonl(path: Path) -> list[Demonstration]:
+    rows: list[tuple[int, Any]] = []
+    diags: list[Diagnostic] = []
+    for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+        if not line.strip():
+            continue
+        try:
+            rows.append((n, json.loads(line)))
+        except json.JSONDecodeError as exc:
+            diags.append(Diagnostic(Location(str(path), n, exc.colno), "demo-json",
+                                    f"not a JSON record: {exc.msg}"))
+    if diags:
+        raise InputError(diags[:50])
+    return validate_records(path, rows)
+
+
+def _prune(value: Any) -> Any:
+    """Parquet structs carry every field of every row; a field a row did not have
+    comes back as None and is dropped, so the strict model sees what was written."""
+    if isinstance(value, dict):
+        return {k: _prune(v) for k, v in value.items() if v is not None}
+    if isinstance(value, list):
+        return [_prune(v) for v in value]
+    return value
+
+
+def _read_parquet(path: Path) -> list[Demonstration]:
+    _, pq = pyarrow_modules()
+    try:
+        table = pq.read_table(path)
+    except Exception as exc:  # pyarrow raises its own error types for a bad file
+        raise InputError([Diagnostic(Location(str(path)), "demo-parquet",
+                                     f"not a readable Parquet file: {exc}")]) from None
+    return validate_records(path, ((i, _prune(r)) for i, r in enumerate(table.to_pylist())),
+                            row=True)
+
+
+def read_demos(path: str | Path) -> list[Demonstration]:
+    """Every demonstration in one file."""
+    p = Path(path)
+    kind = _kind(p)
+    if not p.is_file():
+        raise InputError([Diagnostic(Location(str(p)), "file-not-found",
+                                     "no such demonstration file")])
+    return _read_jsonl(p) if kind == "jsonl" else _read_parquet(p)
+
+
+def write_demos(path: str | Path, demos: Sequence[Demonstration], *, append: bool = True
+                ) -> int:
+    """Write demonstrations (after those already in the file when ``append``), atomically:
+    an interrupted run leaves the old file whole. Returns how many the file holds."""
+    p = Path(path)
+    kind = _kind(p)
+    old = read_demos(p) if append and p.is_file() else []
+    every = [*old, *demos]
+    rows = [d.model_dump(mode="json") for d in every]
+    if kind == "jsonl":
+        write_text_atomic(p, "".join(json.dumps(r, separators=(",", ":")) + "\n"
+                                     for r in rows))
+    else:
+        pa, pq = pyarrow_modules()
+        import io
+
+        buf = io.BytesIO()
+        pq.write_table(pa.Table.from_pylist(rows), buf)
+        write_bytes_atomic(p, buf.getvalue())
+    return len(every)

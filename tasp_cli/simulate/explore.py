@@ -1,0 +1,44 @@
+"""Exploration for recording demonstrations (``tasp simulate --explore``).
+
+Why: a run that goes exactly where the plan says teaches only that the skill works
+there. To learn where a skill's envelope ends, demonstrations must start around it,
+and some must fail; offsetting each target is the cheapest way to get both from the
+same simulated skills.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from tasp_cli.simulate.adjust import Goal
+from tasp_cli.world.transforms import quat_mul
+
+
+class Exploration:
+    """``--explore SIGMA``: every tip target and base goal offset by N(0, SIGMA) m per
+    axis (and N(0, SIGMA/0.4) rad per rotation axis, the same tie as --perturb), so that
+    recorded demonstrations start around the envelope, not only at its centre, and
+    include the failures that tell where it ends. The offset goal is held tightly (a
+    quarter of the offset's spread) so the motion really goes there."""
+
+    def __init__(self, sigma: float, rng: np.random.Generator) -> None:
+        self.sigma, self.rot = sigma, sigma / 0.4
+        self.rng = rng
+
+    def tip(self, goal: Goal) -> Goal:
+        d = self.rng.normal(0.0, 1.0, size=6)
+        pos = goal.pose[0] + d[:3] * self.sigma
+        rv = d[3:] * self.rot
+        angle = float(np.linalg.norm(rv))
+        axis = rv / angle if angle > 0 else np.array([1.0, 0.0, 0.0])
+        turn = np.array([*(axis * np.sin(angle / 2)), np.cos(angle / 2)])
+        quat = quat_mul(turn, goal.pose[1])
+        return Goal(goal.group, goal.tool, (pos, quat / np.linalg.norm(quat)),
+                    min(goal.tol_xyz, self.sigma / 4), min(goal.tol_rpy, self.rot / 4))
+
+    def base(self, goal: np.ndarray) -> np.ndarray:
+        d = self.rng.normal(0.0, 1.0, size=3)
+        out = np.asarray(goal, dtype=float).copy()
+        out[:2] += d[:2] * self.sigma
+        out[2] = float(np.angle(np.exp(1j * (out[2] + d[2] * self.rot))))
+        return out

@@ -21,9 +21,16 @@ class Exploration:
     include the failures that tell where it ends. The offset goal is held tightly (a
     quarter of the offset's spread) so the motion really goes there."""
 
-    def __init__(self, sigma: float, rng: np.random.Generator) -> None:
+    def __init__(self, sigma: float, rng: np.random.Generator,
+                 skills: frozenset[str] = frozenset()) -> None:
         self.sigma, self.rot = sigma, sigma / 0.4
         self.rng = rng
+        self.skills = skills
+
+    def covers(self, skill: str | None) -> bool:
+        """Whether a skill's initiation is explored (every skill when none are named);
+        a navigation step is explored when the skill it leads to is."""
+        return skill is not None and (not self.skills or skill in self.skills)
 
     def tip(self, goal: Goal) -> Goal:
         d = self.rng.normal(0.0, 1.0, size=6)

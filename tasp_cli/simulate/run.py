@@ -84,6 +84,12 @@ def simulate(req: SimulateRequest, progress: Progress | None = None) -> RunRepor
         check_demo_path(req.record_demos)
     b = read_bundle(req.bundle, verify=req.verify)
     lp = load_inputs(b)
+    skills = lp.manifest.model.skills
+    for name in sorted(req.explore_skills - set(skills)):
+        from tasp_cli.errors import did_you_mean
+
+        raise _err(b, "plan.json", "unknown-name", f"--explore-skill {name}: the bundle's "
+                   f"manifest has no such skill{did_you_mean(name, skills)}")
     refs = code_refs(b, lp)
     untrusted = registry.check_trust(refs, trust=req.trust)
     if untrusted and progress:
@@ -145,7 +151,8 @@ def _execute(b: Bundle, lp: Any, req: SimulateRequest, loaded: dict[str, Any],
         from tasp_cli.simulate.explore import Exploration
 
         explore = Exploration(req.explore, np.random.default_rng(derive_seed(req.seed,
-                                                                             "explore")))
+                                                                             "explore")),
+                              req.explore_skills)
     executor = SimExecutor(run, req.perturbation,
                            np.random.default_rng(derive_seed(req.seed, "observe")), loaded,
                            files, lp.manifest.model, recorder)

@@ -115,7 +115,7 @@ class Runner:
         call.observation = start_obs
         tips = [t for t in step.targets if t.kind == "tip" and t.relative_to != "initiation"]
         goal = self.goal_of(tips[0], call.group or "") if tips else None
-        if goal is not None and self.explore is not None:
+        if goal is not None and self.explore is not None and self.explore.covers(step.skill):
             goal = self.explore.tip(goal)
         call.goals = [goal] if goal else []
         if goal is not None:
@@ -269,7 +269,7 @@ class Runner:
                                reference(self.belief, obj, None))
             if float(np.linalg.norm(moved[:2] - goal[:2])) > 1e-6:
                 goals = [moved, goal]
-        if self.explore is not None:
+        if self.explore is not None and self.explore.covers(nxt.skill if nxt else None):
             goals = [self.explore.base(g) for g in goals]
         goal = goals[0]
         plan = self.adjust.navigation(step, np.array(goals))

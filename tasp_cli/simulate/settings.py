@@ -46,5 +46,7 @@ class SimulateRequest:
     record_demos: Path | None = None
     #: offset every tip target and base goal by N(0, explore) m (simulate/explore.py)
     explore: float = 0.0
+    #: the skills whose initiations are explored (empty: every skill)
+    explore_skills: frozenset[str] = frozenset()
     #: verify the bundle's hashes (off only for tests of the checks themselves)
     verify: bool = True

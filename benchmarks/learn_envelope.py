@@ -1,0 +1,171 @@
+"""Learned envelopes against hand-written ones, on the Spot scenario.
+
+1. Plan the Spot problem (hand-written manifest) and simulate the bundle under
+   perturbation with ``--explore`` on CloseDoor and Erase, recording demonstrations.
+2. Learn both skills' envelopes (``tasp learn-envelope``) and write them into a copy of
+   manifests/spot.yaml (``--merge``), with the problem copied beside it.
+3. Plan the copy: it must give the same skill sequence; simulate it over perturbed
+   seeds and count the runs where the goal holds (the hand-written bundle alike).
+
+It prints, and writes as JSON, the coverage figures of each fit, the volume of each
+learned initiation region and sweep against the hand-written ones, and the plan and
+simulate results. Every run is seeded: the same arguments give the same figures.
+
+    python benchmarks/learn_envelope.py [--runs 200] [--seeds 20] [--out result.json]
+    python benchmarks/learn_envelope.py --smoke      # 6 runs, 2 seeds: the pipeline only
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import shutil
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+SKILLS = ("CloseDoor", "Erase")
+PROBLEM = ROOT / "problems" / "spot_erase_board.yaml"
+MANIFEST = ROOT / "manifests" / "spot.yaml"
+
+
+def plan(problem: Path, out: Path, seed: int = 0) -> Any:
+    from tasp_cli.refine.run import PlanRequest, run
+    from tasp_cli.refine.settings import RefineSettings
+
+    return run(PlanRequest(problem=problem, out=out, settings=RefineSettings(seed=seed)))
+
+
+def simulate(bundle: Path, seed: int, perturb: float, **kw: Any) -> Any:
+    from tasp_cli.simulate.run import simulate as run_sim
+    from tasp_cli.simulate.settings import Perturbation, SimulateRequest
+
+    return run_sim(SimulateRequest(bundle=bundle, seed=seed,
+                                   perturbation=Perturbation.from_sigma(perturb), **kw))
+
+
+def record(bundle: Path, demos: Path, runs: int, *, perturb: float = 0.02,
+           explore: float = 0.02, skills: tuple[str, ...] = SKILLS, first_seed: int = 1000
+           ) -> dict[str, Any]:
+    """``runs`` perturbed, exploring simulations of the bundle, demonstrations appended
+    to ``demos``; seeds ``first_seed`` on, apart from the seeds the check uses."""
+    t0 = time.perf_counter()
+    for k in range(runs):
+        simulate(bundle, first_seed + k, perturb, record_demos=demos, explore=explore,
+                 explore_skills=frozenset(skills))
+    from tasp_cli.demos.io import read_demos
+
+    every = read_demos(demos)
+    counts = {s: {"runs": sum(d.skill == s for d in every),
+                  "successes": sum(d.skill == s and d.success for d in every)}
+              for s in skills}
+    return {"simulations": runs, "wall_s": round(time.perf_counter() - t0, 1),
+            "demonstrations": counts}
+
+
+def learned_copy(demos: Path, folder: Path, skills: tuple[str, ...] = SKILLS,
+                 problem: Path = PROBLEM) -> tuple[Path, dict[str, Any]]:
+    """manifests/ and problems/ copies in ``folder``, the skills' envelopes replaced by
+    learned ones; returns the problem copy and each fit's report."""
+    from tasp_cli.learn.run import LearnRequest, learn_envelope
+
+    for sub in ("manifests", "problems"):
+        (folder / sub).mkdir(parents=True, exist_ok=True)
+    manifest = folder / "manifests" / MANIFEST.name
+    shutil.copyfile(MANIFEST, manifest)
+    shutil.copyfile(problem, folder / "problems" / problem.name)
+    shutil.copytree(ROOT / "robots", folder / "robots", dirs_exist_ok=True)
+    reports = {}
+    for s in skills:
+        rep = learn_envelope(LearnRequest(demos=[demos], manifest=manifest, skill=s,
+                                          out=folder / f"{s}.envelope.yaml", merge=True))
+        reports[s] = rep.to_json()
+    return folder / "problems" / problem.name, reports
+
+
+def volumes(manifest: Path, skill: str) -> dict[str, float]:
+    """Volume-like sizes of a skill's envelope: the tip ball (m3), the base box (m2 x
+    rad) and the sweep boxes (m3)."""
+    from tasp_cli.manifest.load import load_manifest
+
+    env = load_manifest(manifest).model.skills[skill].envelope
+    assert env is not None
+    out: dict[str, float] = {}
+    tip = env.initiation.tip
+    if tip is not None and not isinstance(tip, list):
+        out["tip_ball_m3"] = round(4 / 3 * math.pi * tip.tol.xyz ** 3, 8)
+        out["tip_tol_rpy"] = tip.tol.rpy
+    b = env.initiation.base
+    if b is not None:
+        yaw = (b.yaw[1] - b.yaw[0]) if isinstance(b.yaw, tuple) else 2 * b.yaw.tol
+        out["base_m2_rad"] = round((b.x[1] - b.x[0]) * (b.y[1] - b.y[0]) * yaw, 6)
+    out["sweep_m3"] = round(sum(math.prod(s.box) for s in env.sweep), 5)
+    return out
+
+
+def check(problem: Path, work: Path, seeds: int, perturb: float) -> dict[str, Any]:
+    """Plan the problem and simulate its bundle over ``seeds`` perturbed seeds."""
+    bundle = work / "bundle"
+    if bundle.exists():
+        shutil.rmtree(bundle)
+    rep = plan(problem, bundle)
+    steps = [s.skill for s in __import__("tasp_cli.bundle.reader", fromlist=["x"])
+             .read_bundle(bundle).plan.steps]
+    ok, fails = 0, []
+    for seed in range(seeds):
+        r = simulate(bundle, seed, perturb)
+        ok += int(r.success)
+        if not r.success:
+            fails.append({"seed": seed, "message": r.summary()})
+    return {"plan_steps": steps, "task_plans": rep.summary["statistics"]["task_plans"],
+            "goal_holds": ok, "seeds": seeds, "failures": fails}
+
+
+def run(runs: int, seeds: int, work: Path, perturb: float = 0.02) -> dict[str, Any]:
+    work.mkdir(parents=True, exist_ok=True)
+    demos = work / "demos.jsonl"
+    if demos.exists():
+        demos.unlink()
+    hand = check(PROBLEM, work / "hand", seeds, perturb)
+    rec = record(work / "hand" / "bundle", demos, runs)
+    problem, fits = learned_copy(demos, work / "learned")
+    learned = check(problem, work / "learned", seeds, perturb)
+    sizes = {s: {"hand": volumes(MANIFEST, s),
+                 "learned": volumes(work / "learned" / "manifests" / MANIFEST.name, s)}
+             for s in SKILLS}
+    return {"record": rec, "fits": fits, "sizes": sizes, "hand_written": hand,
+            "learned": learned, "same_structure": hand["plan_steps"] == learned["plan_steps"]}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--runs", type=int, default=200, help="recording simulations")
+    ap.add_argument("--seeds", type=int, default=20, help="perturbed seeds of the check")
+    ap.add_argument("--perturb", type=float, default=0.02)
+    ap.add_argument("--work", type=Path, default=Path("learn-envelope-work"))
+    ap.add_argument("--out", type=Path)
+    ap.add_argument("--smoke", action="store_true", help="6 runs, 2 seeds")
+    a = ap.parse_args()
+    runs, seeds = (6, 2) if a.smoke else (a.runs, a.seeds)
+    result = run(runs, seeds, a.work, a.perturb)
+    for s, fit in result["fits"].items():
+        print(f"{s}: {fit['demonstrations']} demonstrations; training {fit['training']}; "
+              f"held out {fit['held_out']}")
+        print(f"  sizes hand-written {result['sizes'][s]['hand']}, learned "
+              f"{result['sizes'][s]['learned']}")
+    for k in ("hand_written", "learned"):
+        r = result[k]
+        print(f"{k}: {len(r['plan_steps'])} steps, goal holds in {r['goal_holds']}/{r['seeds']}")
+    print(f"same structure: {result['same_structure']}")
+    if a.out:
+        a.out.write_text(json.dumps(result, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,207 @@
+"""Learn one skill's envelope from its demonstrations, and say how well it fits.
+
+The demonstrations are split once (seeded) into a training share, which the fit
+sees, and a held-out share, on which the report counts the successes that start
+inside the learned initiation and the failures that start outside it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from tasp_cli.demos.format import Demonstration
+from tasp_cli.learn import fit as ft
+from tasp_cli.learn import frames as fr
+
+
+@dataclass(frozen=True)
+class LearnSettings:
+    #: share of the successful starts the initiation must hold
+    coverage: float = 0.95
+    #: share of the successful ends the termination tolerance must hold (checked after
+    #: every execution, so a tight one fails good runs: docs/demonstrations.md)
+    termination_coverage: float = 0.99
+    #: share of demonstrations held out of the fit to measure it
+    holdout: float = 0.2
+    #: padding around swept positions, m: demonstrations record points, not the hand
+    sweep_margin: float = 0.05
+    #: the smallest tolerances written (m, rad): about what IK converges to, so that a
+    #: skill demonstrated from one pose only still gets a target the planner can reach
+    min_tol: tuple[float, float] = (0.002, 0.02)
+    seed: int = 0
+
+
+@dataclass
+class Figures:
+    """How the learned initiation classifies a set of demonstrations."""
+
+    successes: int = 0
+    successes_inside: int = 0
+    failures: int = 0
+    failures_outside: int = 0
+
+    def to_json(self) -> dict[str, Any]:
+        def share(a: int, b: int) -> float | None:
+            return round(a / b, 4) if b else None
+
+        return {"successes": self.successes, "failures": self.failures,
+                "successes_inside": share(self.successes_inside, self.successes),
+                "failures_outside": share(self.failures_outside, self.failures)}
+
+
+@dataclass
+class Learned:
+    skill: str
+    fit: ft.EnvelopeFit
+    demos: int
+    train: Figures = field(default_factory=Figures)
+    held_out: Figures = field(default_factory=Figures)
+
+
+def split(demos: list[Demonstration], holdout: float, seed: int
+          ) -> tuple[list[Demonstration], list[Demonstration]]:
+    """A seeded split, stratified by outcome so both shares see failures."""
+    rng = np.random.default_rng(seed)
+    train: list[Demonstration] = []
+    held: list[Demonstration] = []
+    for label in (True, False):
+        group = [d for d in demos if d.success is label]
+        order = rng.permutation(len(group))
+        k = int(math.floor(holdout * len(group))) if len(group) >= 5 else 0
+        held += [group[i] for i in order[:k]]
+        train += [group[i] for i in order[k:]]
+    return train, held
+
+
+def _tip(ok: list[Demonstration], bad: list[Demonstration], params: list[str],
+         groups: list[str], s: LearnSettings) -> ft.TipFit | None:
+    effs, refs = fr.candidates(ok, params, groups)
+    best: ft.TipFit | None = None
+    for eff in effs:
+        for ref in refs:
+            pos, quat = fr.relative_starts(ok, eff, ref)
+            ball = ft.fit_ball(pos, quat, s.coverage, s.min_tol)
+            d, a = ball.distances(pos, quat)
+            cand = ft.TipFit(eff, ref, ball, float(np.median(d)), float(np.median(a)))
+            if best is None or (ball.tol_xyz, ball.tol_rpy) < (best.ball.tol_xyz - 1e-4,
+                                                                best.ball.tol_rpy):
+                best = cand
+    if best is None:
+        return None
+    usable = [d for d in bad if _has(d, best)]
+    if usable:
+        ball, n = ft.shrink_ball(best.ball, fr.relative_starts(ok, best.effector,
+                                                               best.reference),
+                                 fr.relative_starts(usable, best.effector, best.reference),
+                                 s.coverage)
+        best.ball, best.shrunk_by = ball, n
+    return best
+
+
+def _has(d: Demonstration, tip: ft.TipFit) -> bool:
+    return (fr.effector_pose(d.start, d, tip.effector) is not None
+            and fr.reference_pose(d.start, d, tip.reference) is not None)
+
+
+def _base(ok: list[Demonstration], bad: list[Demonstration], params: list[str],
+          s: LearnSettings) -> ft.BaseFit | None:
+    if any(d.start.base is None for d in ok):
+        return None
+    best: ft.BaseFit | None = None
+    for p in params:
+        if any(d.start.object(d.args.get(p, "")) is None
+               or d.start.object(d.args.get(p, "")).held_by is not None for d in ok):
+            continue
+        pts = ft.centred_yaw(fr.base_in(ok, p))
+        box = ft.fit_box(pts, s.coverage)
+        if best is None or float(np.prod((box.hi - box.lo)[:2])) < float(
+                np.prod((best.box.hi - best.box.lo)[:2])):
+            best = ft.BaseFit(p, box)
+    if best is None:
+        return None
+    usable = [d for d in bad if d.start.base is not None
+              and d.start.object(d.args.get(best.param, "")) is not None]
+    if usable:
+        centre = float(np.mean(best.box.lo[2:] + best.box.hi[2:]) / 2)
+        bad_pts = fr.base_in(usable, best.param)
+        bad_pts[:, 2] = centre + ((bad_pts[:, 2] - centre + math.pi) % (2 * math.pi) - math.pi)
+        best.box, best.shrunk_by = ft.shrink_box(best.box, ft.centred_yaw(
+            fr.base_in(ok, best.param)), bad_pts, s.coverage)
+    return best
+
+
+def _sweep(ok: list[Demonstration], ref: fr.Reference, margin: float) -> ft.SweepFit | None:
+    pts = fr.swept_points(ok, fr.Reference(ref.param))
+    if len(pts) < 4:
+        return None
+    import trimesh
+
+    to_origin, extents = trimesh.bounds.oriented_bounds(pts)
+    pose = np.linalg.inv(to_origin)
+    ext = np.asarray(extents, dtype=float) + 2 * margin
+    try:
+        hull = float(trimesh.convex.convex_hull(pts).volume)
+    except Exception:  # coplanar or degenerate points: a hull without volume
+        hull = 0.0
+    rpy = trimesh.transformations.euler_from_matrix(pose, axes="sxyz")
+    return ft.SweepFit(ref.param, ext, pose[:3, 3], np.asarray(rpy), float(np.prod(ext)),
+                       hull, len(pts))
+
+
+def inside(d: Demonstration, f: ft.EnvelopeFit) -> bool:
+    """Does the demonstration start inside the learned initiation?"""
+    if f.tip is not None:
+        if not _has(d, f.tip):
+            return False
+        pos, quat = fr.relative_starts([d], f.tip.effector, f.tip.reference)
+        if not bool(f.tip.ball.inside(pos, quat)[0]):
+            return False
+    if f.base is not None:
+        if d.start.base is None or d.start.object(d.args.get(f.base.param, "")) is None:
+            return False
+        pt = fr.base_in([d], f.base.param)
+        centre = float(f.base.box.lo[2] + f.base.box.hi[2]) / 2
+        pt[:, 2] = centre + ((pt[:, 2] - centre + math.pi) % (2 * math.pi) - math.pi)
+        if not bool(f.base.box.inside(pt)[0]):
+            return False
+    return True
+
+
+def figures(demos: list[Demonstration], f: ft.EnvelopeFit) -> Figures:
+    out = Figures()
+    for d in demos:
+        ins = inside(d, f)
+        if d.success:
+            out.successes += 1
+            out.successes_inside += int(ins)
+        else:
+            out.failures += 1
+            out.failures_outside += int(not ins)
+    return out
+
+
+def learn(demos: list[Demonstration], skill: str, params: list[str], groups: list[str],
+          s: LearnSettings) -> Learned:
+    """Fit the envelope of ``skill`` (its declared ``params``, the robot's tipped
+    ``groups``) from its demonstrations; the caller has checked there are successes."""
+    train, held = split(demos, s.holdout, s.seed)
+    ok = [d for d in train if d.success]
+    bad = [d for d in train if not d.success]
+    env = ft.EnvelopeFit()
+    env.tip = _tip(ok, bad, params, groups, s)
+    env.base = _base(ok, bad, params, s)
+    if env.tip is not None:
+        pos, quat = fr.displacements(ok, env.tip.effector)
+        if len(pos):
+            env.termination = ft.fit_ball(pos, quat, s.termination_coverage, s.min_tol)
+            d, a = env.termination.distances(pos, quat)
+            env.term_spread = (float(np.median(d)), float(np.median(a)))
+        env.sweep = _sweep(ok, env.tip.reference, s.sweep_margin)
+    else:
+        env.notes.append("no effector and reference frame common to every success: "
+                         "no tip target learned")
+    return Learned(skill, env, len(demos), figures(train, env), figures(held, env))

@@ -20,15 +20,19 @@ from tasp_cli.demos.format import Demonstration
 from tasp_cli.errors import Diagnostic, InputError, Location, UserError
 
 SUFFIXES = (".jsonl", ".parquet")
+#: a LeRobot mapping file (demos/lerobot.py): read, never written
+MAPPINGS = (".yaml", ".yml")
 
 
-def _kind(path: Path) -> str:
+def _kind(path: Path, reading: bool = False) -> str:
     suffix = path.suffix.lower()
-    if suffix not in SUFFIXES:
+    known = SUFFIXES + (MAPPINGS if reading else ())
+    if suffix not in known:
+        verb = "read from" if reading else "written to"
         raise InputError([Diagnostic(Location(str(path)), "demo-format",
-                                     f"demonstrations are read from {' or '.join(SUFFIXES)} "
-                                     f"files, not '{suffix or path.name}'")])
-    return suffix[1:]
+                                     f"demonstrations are {verb} {', '.join(known)} files, "
+                                     f"not '{suffix or path.name}'")])
+    return "mapping" if suffix in MAPPINGS else suffix[1:]
 
 
 def check_demo_path(path: str | Path) -> None:
@@ -111,12 +115,16 @@ def _read_parquet(path: Path) -> list[Demonstration]:
 
 
 def read_demos(path: str | Path) -> list[Demonstration]:
-    """Every demonstration in one file."""
+    """Every demonstration in one file (or described by a LeRobot mapping file)."""
     p = Path(path)
-    kind = _kind(p)
+    kind = _kind(p, reading=True)
     if not p.is_file():
         raise InputError([Diagnostic(Location(str(p)), "file-not-found",
                                      "no such demonstration file")])
+    if kind == "mapping":
+        from tasp_cli.demos.lerobot import read_lerobot
+
+        return read_lerobot(p)
     return _read_jsonl(p) if kind == "jsonl" else _read_parquet(p)
 
 

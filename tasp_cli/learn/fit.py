@@ -139,7 +139,6 @@ def shrink_ball(ball: Ball, ok: tuple[np.ndarray, np.ndarray],
         ns, nf = int(s_in.sum()), int(f_in.sum())
         if nf == 0 or nf <= (1.0 - coverage) * (ns + nf):
             break
-        ds, as_ = ball.distances(*ok)
         df, af = ball.distances(*bad)
         best: tuple[float, Ball] | None = None
         for which in ("xyz", "rpy"):

@@ -71,7 +71,7 @@ def split(demos: list[Demonstration], holdout: float, seed: int
     for label in (True, False):
         group = [d for d in demos if d.success is label]
         order = rng.permutation(len(group))
-        k = int(math.floor(holdout * len(group))) if len(group) >= 5 else 0
+        k = math.floor(holdout * len(group)) if len(group) >= 5 else 0
         held += [group[i] for i in order[:k]]
         train += [group[i] for i in order[k:]]
     return train, held

@@ -15,8 +15,6 @@ import math
 import re
 from typing import Any
 
-import numpy as np
-
 from tasp_cli.learn.fit import EnvelopeFit
 from tasp_cli.learn.learner import Learned, LearnSettings
 from tasp_cli.learn.notation import param
@@ -58,21 +56,29 @@ def flow(value: Any) -> str:
     return s if _PLAIN.match(s) and s not in ("true", "false", "null") else json.dumps(s)
 
 
-def _tip_line(f: EnvelopeFit, multi: bool) -> str:
+def _block(indent: int, head: str, items: list[tuple[str, str]]) -> list[str]:
+    """``head:`` then one ``key: value`` line per item (block style, short lines)."""
+    pad = " " * indent
+    return [f"{pad}{head}", *(f"{pad}  {k}: {v}" for k, v in items)]
+
+
+def _tol(xyz: float, rpy: float) -> str:
+    return f"{{xyz: {_up(xyz)}, rpy: {_up(rpy)}}}"
+
+
+def _tip_items(f: EnvelopeFit, multi: bool) -> list[tuple[str, str]]:
     t = f.tip
     assert t is not None
-    parts = []
-    if multi:
-        parts.append(f"group: {t.effector.group}")
-    parts.append(f"relative_to: {param(t.reference.param)}")
+    items = [("group", t.effector.group)] if multi else []
+    items.append(("relative_to", param(t.reference.param)))
     if t.reference.frame:
-        parts.append(f"frame: {t.reference.frame}")
+        items.append(("frame", t.reference.frame))
     if t.effector.tool:
-        parts.append(f"tool: {{object: {param(t.effector.tool[0])}, frame: {t.effector.tool[1]}}}")
+        items.append(("tool", f"{{object: {param(t.effector.tool[0])}, "
+                              f"frame: {t.effector.tool[1]}}}"))
     b = t.ball
-    parts += [f"xyz: {_vec(b.xyz)}", f"rpy: {_vec(b.rpy)}",
-              f"tol: {{xyz: {_up(b.tol_xyz)}, rpy: {_up(b.tol_rpy)}}}"]
-    return "{" + ", ".join(parts) + "}"
+    return [*items, ("xyz", _vec(b.xyz)), ("rpy", _vec(b.rpy)), ("tol", _tol(b.tol_xyz,
+                                                                           b.tol_rpy))]
 
 
 def envelope_lines(learned: Learned, kept: dict[str, Any], multi: bool) -> list[str]:
@@ -82,25 +88,27 @@ def envelope_lines(learned: Learned, kept: dict[str, Any], multi: bool) -> list[
     init: list[str] = []
     if f.base is not None:
         b = f.base.box
-        init.append(f"    base: {{relative_to: {param(f.base.param)}, x: {_range(b.lo[0], b.hi[0])}, "
-                    f"y: {_range(b.lo[1], b.hi[1])}, yaw: {_range(b.lo[2], b.hi[2])}}}")
+        init += _block(4, "base:", [("relative_to", param(f.base.param)),
+                                    ("x", _range(b.lo[0], b.hi[0])),
+                                    ("y", _range(b.lo[1], b.hi[1])),
+                                    ("yaw", _range(b.lo[2], b.hi[2]))])
     if f.tip is not None:
-        init.append(f"    tip: {_tip_line(f, multi)}")
+        init += _block(4, "tip:", _tip_items(f, multi))
     if "configuration" in kept.get("initiation", {}):
         init.append(f"    configuration: {flow(kept['initiation']['configuration'])}")
     if init:
         out += ["  initiation:", *init]
     if f.termination is not None and f.tip is not None:
         t = f.termination
-        group = f"group: {f.tip.effector.group}, " if multi else ""
-        out += ["  termination:",
-                f"    tip: {{{group}relative_to: initiation, xyz: {_vec(t.xyz)}, "
-                f"rpy: {_vec(t.rpy)}, tol: {{xyz: {_up(t.tol_xyz)}, rpy: {_up(t.tol_rpy)}}}}}"]
+        group = [("group", f.tip.effector.group)] if multi else []
+        out += ["  termination:", *_block(4, "tip:", [
+            *group, ("relative_to", "initiation"), ("xyz", _vec(t.xyz)),
+            ("rpy", _vec(t.rpy)), ("tol", _tol(t.tol_xyz, t.tol_rpy))])]
     if f.sweep is not None:
-        s = f.sweep
-        out += ["  sweep:",
-                f"    - {{relative_to: {param(s.param)}, box: {_vec(s.extents, 3)}, "
-                f"xyz: {_vec(s.xyz, 3)}, rpy: {_vec(s.rpy)}}}"]
+        sw = f.sweep
+        out += ["  sweep:", f"    - relative_to: {param(sw.param)}",
+                f"      box: {_vec(sw.extents, 3)}", f"      xyz: {_vec(sw.xyz, 3)}",
+                f"      rpy: {_vec(sw.rpy)}"]
     for key, value in kept.items():
         if key not in ("initiation", "termination", "sweep"):
             out.append(f"  {key}: {flow(value)}")
@@ -187,7 +195,3 @@ def merge(text: str, skill_line: int, envelope_line: int | None, block: str) -> 
     pad = " " * indent
     new = [pad + ln + "\n" if ln else "\n" for ln in block.rstrip("\n").split("\n")]
     return "".join(lines[:at] + new + lines[stop:])
-
-
-def rounded(v: np.ndarray) -> list[float]:
-    return [round(float(x), 4) for x in v]

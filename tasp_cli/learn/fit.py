@@ -4,10 +4,11 @@ Initiation: among the candidate pairings of effector and reference frame
 (learn/frames.py), keep the one under which the successful starts agree best
 (smallest positional spread at the stated coverage); the target is their mean pose,
 the tolerances the smallest radius and angle that hold ``coverage`` of them. Failures
-then shrink the region where they concentrate: while more than ``1 - coverage`` of
-the starts inside failed, the bound is pulled in past the failure that costs the
-fewest successes. The base region is a box in x, y and yaw in the planar frame of
-the object that holds the base starts tightest, fitted and shrunk the same way.
+then shrink the region where they concentrate: a bound is pulled in past a failure
+(or the ball slid away from them) while that puts more failures outside than
+successes, so only parts of the region where failures outnumber successes go. The
+base region is a box in x, y and yaw in the planar frame of the object that holds the
+base starts tightest, fitted and shrunk the same way.
 Termination: the end pose of the same effector in its start frame. Sweep: the
 oriented bounding box (trimesh) of every swept tip and held-object position.
 """
@@ -128,34 +129,46 @@ def fit_ball(pos: np.ndarray, quat: np.ndarray, coverage: float,
     return Ball(centre, q, max(r, floor[0]), max(t, floor[1]))
 
 
+def _ball_moves(ball: Ball, bad: tuple[np.ndarray, np.ndarray], f_in: np.ndarray
+                ) -> list[Ball]:
+    """Smaller or slid balls: the radius or the angle cut just inside a failure, or
+    the centre slid away from the failures inside by a tenth to three tenths of the
+    radius."""
+    df, af = ball.distances(*bad)
+    out = []
+    for cut in sorted(set(df[f_in].tolist()), reverse=True)[:8]:
+        out.append(Ball(ball.xyz, ball.quat, cut * (1 - 1e-6), ball.tol_rpy))
+    for cut in sorted(set(af[f_in].tolist()), reverse=True)[:8]:
+        out.append(Ball(ball.xyz, ball.quat, ball.tol_xyz, cut * (1 - 1e-6)))
+    away = ball.xyz - bad[0][f_in].mean(axis=0)
+    if np.linalg.norm(away) > 1e-9:
+        u = away / np.linalg.norm(away)
+        for t in (0.1, 0.2, 0.3):
+            out.append(Ball(ball.xyz + t * ball.tol_xyz * u, ball.quat, ball.tol_xyz,
+                            ball.tol_rpy))
+    return out
+
+
 def shrink_ball(ball: Ball, ok: tuple[np.ndarray, np.ndarray],
-                bad: tuple[np.ndarray, np.ndarray], coverage: float) -> tuple[Ball, int]:
-    """Pull the radius or the angle in past the failures inside while more than
-    ``1 - coverage`` of the starts inside failed; returns the ball and how many
-    failures it put outside."""
-    excluded = 0
-    for _ in range(len(bad[0])):
+                bad: tuple[np.ndarray, np.ndarray]) -> tuple[Ball, int]:
+    """Cut or slide the ball away from the failures while a move puts more failures
+    outside than successes (a part of the region where failures outnumber successes);
+    returns the ball and how many failures it put outside."""
+    start = int(ball.inside(*bad).sum())
+    for _ in range(4 * len(bad[0])):
         s_in, f_in = ball.inside(*ok), ball.inside(*bad)
         ns, nf = int(s_in.sum()), int(f_in.sum())
-        if nf == 0 or nf <= (1.0 - coverage) * (ns + nf):
+        if nf == 0:
             break
-        df, af = ball.distances(*bad)
-        best: tuple[float, Ball] | None = None
-        for which in ("xyz", "rpy"):
-            lim = df[f_in] if which == "xyz" else af[f_in]
-            cut = float(lim.max()) * (1 - 1e-6)   # just inside the outermost failure
-            nb = Ball(ball.xyz, ball.quat, cut if which == "xyz" else ball.tol_xyz,
-                      cut if which == "rpy" else ball.tol_rpy)
-            lost = ns - int(nb.inside(*ok).sum())
-            gained = nf - int(nb.inside(*bad).sum())
-            score = gained / (lost + 1.0)
-            if gained > 0 and (best is None or score > best[0]):
-                best = (score, nb)
+        best: tuple[int, Ball] | None = None
+        for nb in _ball_moves(ball, bad, f_in):
+            net = (nf - int(nb.inside(*bad).sum())) - (ns - int(nb.inside(*ok).sum()))
+            if net > 0 and (best is None or net > best[0]):
+                best = (net, nb)
         if best is None:
             break
-        excluded += nf - int(best[1].inside(*bad).sum())
         ball = best[1]
-    return ball, excluded
+    return ball, start - int(ball.inside(*bad).sum())
 
 
 def fit_box(pts: np.ndarray, coverage: float) -> Box3:
@@ -169,40 +182,34 @@ def fit_box(pts: np.ndarray, coverage: float) -> Box3:
     return Box3(pts.min(axis=0), pts.max(axis=0))
 
 
-def shrink_box(box: Box3, ok: np.ndarray, bad: np.ndarray, coverage: float
-               ) -> tuple[Box3, int]:
-    """Move one side of the box in past the failures inside at a time (the side that
-    loses the fewest successes per failure put outside) while too many starts inside
-    failed."""
-    excluded = 0
+def shrink_box(box: Box3, ok: np.ndarray, bad: np.ndarray) -> tuple[Box3, int]:
+    """Move one side of the box in, just past a failure inside, while a move puts more
+    failures outside than successes."""
+    start = int(box.inside(bad).sum())
     for _ in range(len(bad)):
         s_in, f_in = box.inside(ok), box.inside(bad)
         ns, nf = int(s_in.sum()), int(f_in.sum())
-        if nf == 0 or nf <= (1.0 - coverage) * (ns + nf):
+        if nf == 0:
             break
-        best: tuple[float, Box3] | None = None
+        best: tuple[int, Box3] | None = None
         for axis in range(3):
-            vals = bad[f_in, axis]
-            for side in (0, 1):
-                lo, hi = box.lo.copy(), box.hi.copy()
-                # past the failure nearest this side, just short of it
-                if side == 0:
-                    lo[axis] = float(vals.min()) + 1e-6
-                else:
-                    hi[axis] = float(vals.max()) - 1e-6
-                if lo[axis] > hi[axis]:
-                    continue
-                nb = Box3(lo, hi)
-                lost = ns - int(nb.inside(ok).sum())
-                gained = nf - int(nb.inside(bad).sum())
-                score = gained / (lost + 1.0)
-                if gained > 0 and (best is None or score > best[0]):
-                    best = (score, nb)
+            for v in sorted(set(bad[f_in, axis].tolist())):
+                for side in (0, 1):
+                    lo, hi = box.lo.copy(), box.hi.copy()
+                    if side == 0:
+                        lo[axis] = v + 1e-6
+                    else:
+                        hi[axis] = v - 1e-6
+                    if lo[axis] > hi[axis]:
+                        continue
+                    nb = Box3(lo, hi)
+                    net = (nf - int(nb.inside(bad).sum())) - (ns - int(nb.inside(ok).sum()))
+                    if net > 0 and (best is None or net > best[0]):
+                        best = (net, nb)
         if best is None:
             break
-        excluded += nf - int(best[1].inside(bad).sum())
         box = best[1]
-    return box, excluded
+    return box, start - int(box.inside(bad).sum())
 
 
 def centred_yaw(pts: np.ndarray) -> np.ndarray:

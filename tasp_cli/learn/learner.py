@@ -77,29 +77,30 @@ def split(demos: list[Demonstration], holdout: float, seed: int
     return train, held
 
 
-def _tip(ok: list[Demonstration], bad: list[Demonstration], params: list[str],
-         groups: list[str], s: LearnSettings) -> ft.TipFit | None:
+def _tip(ok: list[Demonstration], params: list[str], groups: list[str], s: LearnSettings,
+         level: float) -> ft.TipFit | None:
     effs, refs = fr.candidates(ok, params, groups)
     best: ft.TipFit | None = None
     for eff in effs:
         for ref in refs:
             pos, quat = fr.relative_starts(ok, eff, ref)
-            ball = ft.fit_ball(pos, quat, s.coverage, s.min_tol)
+            ball = ft.fit_ball(pos, quat, level, s.min_tol)
             d, a = ball.distances(pos, quat)
             cand = ft.TipFit(eff, ref, ball, float(np.median(d)), float(np.median(a)))
             if best is None or (ball.tol_xyz, ball.tol_rpy) < (best.ball.tol_xyz - 1e-4,
                                                                 best.ball.tol_rpy):
                 best = cand
-    if best is None:
-        return None
+    return best
+
+
+def _shrink_tip(best: ft.TipFit, ok: list[Demonstration], bad: list[Demonstration],
+                s: LearnSettings) -> None:
     usable = [d for d in bad if _has(d, best)]
     if usable:
         ball, n = ft.shrink_ball(best.ball, fr.relative_starts(ok, best.effector,
                                                                best.reference),
-                                 fr.relative_starts(usable, best.effector, best.reference),
-                                 s.coverage)
+                                 fr.relative_starts(usable, best.effector, best.reference))
         best.ball, best.shrunk_by = ball, n
-    return best
 
 
 def _has(d: Demonstration, tip: ft.TipFit) -> bool:
@@ -107,8 +108,8 @@ def _has(d: Demonstration, tip: ft.TipFit) -> bool:
             and fr.reference_pose(d.start, d, tip.reference) is not None)
 
 
-def _base(ok: list[Demonstration], bad: list[Demonstration], params: list[str],
-          s: LearnSettings) -> ft.BaseFit | None:
+def _base(ok: list[Demonstration], params: list[str], s: LearnSettings, level: float
+          ) -> ft.BaseFit | None:
     if any(d.start.base is None for d in ok):
         return None
     best: ft.BaseFit | None = None
@@ -117,12 +118,15 @@ def _base(ok: list[Demonstration], bad: list[Demonstration], params: list[str],
                or d.start.object(d.args.get(p, "")).held_by is not None for d in ok):
             continue
         pts = ft.centred_yaw(fr.base_in(ok, p))
-        box = ft.fit_box(pts, s.coverage)
+        box = ft.fit_box(pts, level)
         if best is None or float(np.prod((box.hi - box.lo)[:2])) < float(
                 np.prod((best.box.hi - best.box.lo)[:2])):
             best = ft.BaseFit(p, box)
-    if best is None:
-        return None
+    return best
+
+
+def _shrink_base(best: ft.BaseFit, ok: list[Demonstration], bad: list[Demonstration],
+                 s: LearnSettings) -> None:
     usable = [d for d in bad if d.start.base is not None
               and d.start.object(d.args.get(best.param, "")) is not None]
     if usable:
@@ -130,8 +134,24 @@ def _base(ok: list[Demonstration], bad: list[Demonstration], params: list[str],
         bad_pts = fr.base_in(usable, best.param)
         bad_pts[:, 2] = centre + ((bad_pts[:, 2] - centre + math.pi) % (2 * math.pi) - math.pi)
         best.box, best.shrunk_by = ft.shrink_box(best.box, ft.centred_yaw(
-            fr.base_in(ok, best.param)), bad_pts, s.coverage)
-    return best
+            fr.base_in(ok, best.param)), bad_pts)
+
+
+def _initiation(env: ft.EnvelopeFit, ok: list[Demonstration], bad: list[Demonstration],
+                params: list[str], groups: list[str], s: LearnSettings) -> None:
+    """Tip and base fitted at a common level, raised until together they hold
+    ``coverage`` of the successes (each alone at ``coverage`` would hold less), then
+    shrunk where failures concentrate."""
+    level = s.coverage
+    for level in np.linspace(s.coverage, 1.0, 21):
+        env.tip = _tip(ok, params, groups, s, float(level))
+        env.base = _base(ok, params, s, float(level))
+        if figures(ok, env).successes_inside >= math.ceil(s.coverage * len(ok) - 1e-9):
+            break
+    if env.tip is not None:
+        _shrink_tip(env.tip, ok, bad, s)
+    if env.base is not None:
+        _shrink_base(env.base, ok, bad, s)
 
 
 def _sweep(ok: list[Demonstration], ref: fr.Reference, margin: float) -> ft.SweepFit | None:
@@ -192,8 +212,7 @@ def learn(demos: list[Demonstration], skill: str, params: list[str], groups: lis
     ok = [d for d in train if d.success]
     bad = [d for d in train if not d.success]
     env = ft.EnvelopeFit()
-    env.tip = _tip(ok, bad, params, groups, s)
-    env.base = _base(ok, bad, params, s)
+    _initiation(env, ok, bad, params, groups, s)
     if env.tip is not None:
         pos, quat = fr.displacements(ok, env.tip.effector)
         if len(pos):

@@ -1,0 +1,50 @@
+"""Demonstration files: JSONL and Parquet round trips, located errors, LeRobot mappings."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from demo_helpers import demos
+
+from tasp_cli.demos.io import read_demos, write_demos
+from tasp_cli.errors import InputError
+
+
+@pytest.mark.parametrize("suffix", [".jsonl", ".parquet"])
+def test_round_trip_and_append(tmp_path: Path, suffix: str) -> None:
+    data = demos(5, 2)
+    path = tmp_path / f"d{suffix}"
+    assert write_demos(path, data[:4]) == 4
+    assert write_demos(path, data[4:]) == 7          # appended
+    assert read_demos(path) == data
+    raw = path.read_bytes()
+    write_demos(path, data, append=False)
+    assert path.read_bytes() == raw                   # same records, same bytes
+
+
+def test_a_bad_record_is_reported_at_its_line(tmp_path: Path) -> None:
+    path = tmp_path / "d.jsonl"
+    write_demos(path, demos(2, 0))
+    lines = path.read_text().splitlines()
+    bad = json.loads(lines[1])
+    bad["succes"] = bad.pop("success")
+    path.write_text("\n".join([lines[0], json.dumps(bad), "{not json"]) + "\n")
+    with pytest.raises(InputError) as exc:
+        read_demos(path)
+    text = str(exc.value)
+    assert f"{path}:3:" in text and "not a JSON record" in text
+    # the JSON error is reported first; with it fixed, the schema error shows its line
+    path.write_text("\n".join([lines[0], json.dumps(bad)]) + "\n")
+    with pytest.raises(InputError) as exc:
+        read_demos(path)
+    text = str(exc.value)
+    assert f"{path}:2:1" in text and "success" in text and "succes" in text
+
+
+def test_unknown_suffix_and_missing_file(tmp_path: Path) -> None:
+    with pytest.raises(InputError, match=r"written to \.jsonl, \.parquet files, not .\.csv."):
+        write_demos(tmp_path / "d.csv", demos(1, 0))
+    with pytest.raises(InputError, match="no such demonstration file"):
+        read_demos(tmp_path / "missing.jsonl")

@@ -399,6 +399,9 @@ def learn_envelope_(
     holdout: Annotated[float, typer.Option("--holdout", min=0.0, max=0.5, help="Share of "
                                            "demonstrations held out to measure the fit.")]
     = 0.2,
+    sweep_margin: Annotated[float, typer.Option("--sweep-margin", min=0.0, metavar="M",
+                                                help="Padding around the swept points, m.")]
+    = 0.01,
     seed: Annotated[int, typer.Option("--seed", help="Seed of the held-out split.")] = 0,
     fmt: Annotated[Format, typer.Option("--format", help="text (stderr) or json (stdout).")]
     = Format.text,
@@ -420,7 +423,7 @@ def learn_envelope_(
     from tasp_cli.learn.run import LearnRequest, learn_envelope
 
     settings = LearnSettings(coverage=coverage, termination_coverage=termination_coverage,
-                             holdout=holdout, seed=seed)
+                             holdout=holdout, sweep_margin=sweep_margin, seed=seed)
     report = learn_envelope(LearnRequest(demos=demos, manifest=manifest, skill=skill,
                                          out=out, merge=merge, settings=settings))
     console = _stderr()

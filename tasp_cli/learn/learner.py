@@ -27,8 +27,11 @@ class LearnSettings:
     termination_coverage: float = 0.99
     #: share of demonstrations held out of the fit to measure it
     holdout: float = 0.2
-    #: padding around swept positions, m: demonstrations record points, not the hand
-    sweep_margin: float = 0.05
+    #: padding around the swept positions, m. Demonstrations record points (tip and held
+    #: object origins), not the hand's volume; refinement's overlap check shrinks a sweep
+    #: box by 1 cm, so a 1 cm pad makes it check the points' own box. More pad reserves
+    #: room for the hand, but also reaches through the surface a contact skill presses on
+    sweep_margin: float = 0.01
     #: the smallest tolerances written (m, rad): about what IK converges to, so that a
     #: skill demonstrated from one pose only still gets a target the planner can reach
     min_tol: tuple[float, float] = (0.002, 0.02)

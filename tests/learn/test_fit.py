@@ -62,7 +62,7 @@ def test_base_region_termination_and_sweep() -> None:
     sweep = got.fit.sweep
     assert sweep is not None and sweep.param == "box"
     # the stroke is 0.3 m long: the box spans it plus the margin at both ends
-    assert max(sweep.extents) >= 0.3 + 2 * 0.05 - 1e-6
+    assert max(sweep.extents) >= 0.3 + 2 * 0.01 - 1e-6
     assert sweep.hull_volume <= sweep.box_volume
 
 

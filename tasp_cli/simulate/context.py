@@ -153,6 +153,10 @@ class SimContext:
             self.sim.set_positions(joints, pts[i])
             return Motion(False, f"collides with {', '.join(names)} after waypoint {i}",
                           tuple(names))
+        if self.sim.on_pose is not None:   # a recorder samples the path it teleports along
+            for q in pts:
+                self.sim.set_positions(joints, q)
+                self.sim.on_pose()
         self.sim.set_positions(joints, pts[-1])
         return Motion(True)
 

@@ -2,9 +2,10 @@
 
 The recorder reads the physics world's *true* state (not the noisy observation the
 robot plans against): what a demonstration should teach is where the skill really
-started and how that turned out. It watches the physics steps while a skill runs to
-sample the swept tip and held-object poses. Reading poses never changes the
-simulation, so a run with and without recording is the same run.
+started and how that turned out. It watches the physics steps (and the waypoints of
+kinematic moves) while a skill runs to sample the swept tip and held-object poses.
+Reading poses never changes the simulation, so a run with and without recording is
+the same run.
 """
 
 from __future__ import annotations
@@ -71,6 +72,13 @@ class DemoRecorder:
         self._steps += 1
         if self._open is None or self._steps % self._every:
             return
+        self._record()
+
+    def _record(self) -> None:
+        """One sweep sample now (every waypoint of a kinematic move: it takes no time,
+        so samples share the time of the last physics step)."""
+        if self._open is None:
+            return
         from tasp_cli.simulate.physics import DT
 
         held = [self._object(n, False) for n in sorted(self.sim.holds)
@@ -87,6 +95,7 @@ class DemoRecorder:
         self._steps, self._every = 0, max(1, round(HZ / SWEEP_HZ))
         self._open = (call, self.state(names), [])
         self.sim.on_step = self._sample
+        self.sim.on_pose = self._record
 
     def ended(self, success: bool, reason: str = "") -> None:
         """The skill's outcome is known (its black box returned and its effects were
@@ -94,7 +103,7 @@ class DemoRecorder:
         if self._open is None:
             return
         call, start, sweep = self._open
-        self.sim.on_step = None
+        self.sim.on_step = self.sim.on_pose = None
         self._open = None
         names = list(dict.fromkeys(call.args.values()))
         src = {**self.source, "step": int(call.step.index) + 1}

@@ -57,6 +57,8 @@ class PhysicsWorld(ObjectsMixin, HandsMixin):
 
     #: called after every physics step while set (the demonstration recorder's sweep)
     on_step: Callable[[], None] | None = None
+    #: called at every waypoint of a kinematic move while set (the same recorder)
+    on_pose: Callable[[], None] | None = None
 
     def __init__(self, lp: LoadedProblem) -> None:
         with quiet():

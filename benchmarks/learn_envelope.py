@@ -127,13 +127,23 @@ def check(problem: Path, work: Path, seeds: int, perturb: float) -> dict[str, An
             "goal_holds": ok, "seeds": seeds, "failures": fails}
 
 
-def run(runs: int, seeds: int, work: Path, perturb: float = 0.02) -> dict[str, Any]:
+def run(runs: int, seeds: int, work: Path, perturb: float = 0.02,
+        demos: Path | None = None) -> dict[str, Any]:
+    """The whole loop; with ``demos``, learn from that file instead of recording."""
     work.mkdir(parents=True, exist_ok=True)
-    demos = work / "demos.jsonl"
-    if demos.exists():
-        demos.unlink()
     hand = check(PROBLEM, work / "hand", seeds, perturb)
-    rec = record(work / "hand" / "bundle", demos, runs)
+    if demos is None:
+        demos = work / "demos.jsonl"
+        if demos.exists():
+            demos.unlink()
+        rec = record(work / "hand" / "bundle", demos, runs)
+    else:
+        from tasp_cli.demos.io import read_demos
+
+        every = read_demos(demos)
+        rec = {"file": str(demos), "demonstrations": {
+            s: {"runs": sum(d.skill == s for d in every),
+                "successes": sum(d.skill == s and d.success for d in every)} for s in SKILLS}}
     problem, fits = learned_copy(demos, work / "learned")
     learned = check(problem, work / "learned", seeds, perturb)
     sizes = {s: {"hand": volumes(MANIFEST, s),
@@ -150,10 +160,11 @@ def main() -> None:
     ap.add_argument("--perturb", type=float, default=0.02)
     ap.add_argument("--work", type=Path, default=Path("learn-envelope-work"))
     ap.add_argument("--out", type=Path)
+    ap.add_argument("--demos", type=Path, help="learn from this file instead of recording")
     ap.add_argument("--smoke", action="store_true", help="6 runs, 2 seeds")
     a = ap.parse_args()
     runs, seeds = (6, 2) if a.smoke else (a.runs, a.seeds)
-    result = run(runs, seeds, a.work, a.perturb)
+    result = run(runs, seeds, a.work, a.perturb, a.demos)
     for s, fit in result["fits"].items():
         print(f"{s}: {fit['demonstrations']} demonstrations; training {fit['training']}; "
               f"held out {fit['held_out']}")

@@ -108,16 +108,34 @@ def mean_quat(quat: np.ndarray) -> np.ndarray:
     return normalize(q if q[3] >= 0 else -q)
 
 
+def _chi_radius(sq_mean: float, dof: int, level: float) -> float:
+    """The radius holding ``level`` of an isotropic normal with mean squared distance
+    ``sq_mean`` (chi-square quantile by Wilson and Hilferty's cube-root rule)."""
+    from statistics import NormalDist
+
+    z = NormalDist().inv_cdf(min(level, 1.0 - 1e-9))
+    k = float(dof)
+    q = k * (1.0 - 2.0 / (9.0 * k) + z * math.sqrt(2.0 / (9.0 * k))) ** 3
+    return math.sqrt(max(q, 0.0) * sq_mean / k)
+
+
 def covering(d: np.ndarray, a: np.ndarray, coverage: float) -> tuple[float, float]:
     """The smallest (radius, angle), each a quantile of its own residuals at a common
-    level, such that ``coverage`` of the points are within both."""
+    level, such that ``coverage`` of the points are within both. Each is at least the
+    same quantile of a normal spread fitted to the residuals: with tens of
+    demonstrations the empirical 95th percentile is close to the largest residual
+    seen, and new starts fall outside it far more often than 5% of the time."""
     n = len(d)
     need = math.ceil(coverage * n - 1e-9)
+    r, t = float(d.max()), float(a.max())
     for level in np.linspace(coverage, 1.0, 41):
         r, t = float(np.quantile(d, level)), float(np.quantile(a, level))
         if int(np.sum((d <= r) & (a <= t))) >= need:
-            return r, t
-    return float(d.max()), float(a.max())
+            break
+    if n >= 3:
+        r = max(r, _chi_radius(float(np.mean(d ** 2)) * n / (n - 1), 3, coverage))
+        t = max(t, _chi_radius(float(np.mean(a ** 2)) * n / (n - 1), 3, coverage))
+    return r, t
 
 
 def fit_ball(pos: np.ndarray, quat: np.ndarray, coverage: float,
@@ -172,14 +190,22 @@ def shrink_ball(ball: Ball, ok: tuple[np.ndarray, np.ndarray],
 
 
 def fit_box(pts: np.ndarray, coverage: float) -> Box3:
-    """Per-axis central quantiles, widened together until ``coverage`` are inside."""
+    """Per-axis central quantiles, widened together until ``coverage`` are inside, then
+    each side moved out by the axis's range over n + 1: the expected gap between the
+    outermost of n uniform draws and the end of their interval. With tens of
+    demonstrations the quantiles sit on the outermost starts seen, and new starts
+    fall outside far more often than the coverage says; a normal model would reach
+    past where any demonstration went."""
     need = math.ceil(coverage * len(pts) - 1e-9)
+    box = Box3(pts.min(axis=0), pts.max(axis=0))
     for level in np.linspace(coverage, 1.0, 41):
         tail = (1.0 - level) / 2.0
-        box = Box3(np.quantile(pts, tail, axis=0), np.quantile(pts, 1.0 - tail, axis=0))
-        if int(box.inside(pts).sum()) >= need:
-            return box
-    return Box3(pts.min(axis=0), pts.max(axis=0))
+        cand = Box3(np.quantile(pts, tail, axis=0), np.quantile(pts, 1.0 - tail, axis=0))
+        if int(cand.inside(pts).sum()) >= need:
+            box = cand
+            break
+    gap = (pts.max(axis=0) - pts.min(axis=0)) / (len(pts) + 1)
+    return Box3(box.lo - gap, box.hi + gap)
 
 
 def shrink_box(box: Box3, ok: np.ndarray, bad: np.ndarray) -> tuple[Box3, int]:

@@ -9,8 +9,8 @@ then shrink the region where they concentrate: a bound is pulled in past a failu
 successes, so only parts of the region where failures outnumber successes go. The
 base region is a box in x, y and yaw in the planar frame of the object that holds the
 base starts tightest, fitted and shrunk the same way.
-Termination: the end pose of the same effector in its start frame. Sweep: the
-oriented bounding box (trimesh) of every swept tip and held-object position.
+Termination: the end pose of the same effector in its start frame. Sweep: the box,
+square to the reference's frame, of every swept tip and held-object position.
 """
 
 from __future__ import annotations
@@ -80,12 +80,11 @@ class BaseFit:
 @dataclass
 class SweepFit:
     param: str
-    extents: np.ndarray
-    xyz: np.ndarray
-    rpy: np.ndarray
+    boxes: list[tuple[np.ndarray, np.ndarray]]     # (extents, centre) in the reference
     box_volume: float
     hull_volume: float
     points: int
+    obb_volume: float = 0.0               # the smallest oriented box, padded alike
 
 
 @dataclass
@@ -96,6 +95,9 @@ class EnvelopeFit:
     base: BaseFit | None = None
     termination: Ball | None = None
     term_spread: tuple[float, float] = (0.0, 0.0)
+    #: positions (in the start frame) the successes' paths pass through, when they bend
+    #: away from the straight line to the end
+    via: list[np.ndarray] = field(default_factory=list)
     sweep: SweepFit | None = None
     notes: list[str] = field(default_factory=list)
 
@@ -236,6 +238,33 @@ def shrink_box(box: Box3, ok: np.ndarray, bad: np.ndarray) -> tuple[Box3, int]:
             break
         box = best[1]
     return box, start - int(box.inside(bad).sum())
+
+
+def resample(path: list[np.ndarray], fractions: np.ndarray) -> np.ndarray | None:
+    """Points at the given fractions of a path's length (from the origin: the start)."""
+    pts = np.array([np.zeros(3), *path])
+    seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    total = float(seg.sum())
+    if total < 1e-9:
+        return None
+    at = np.concatenate([[0.0], np.cumsum(seg)]) / total
+    return np.array([[np.interp(f, at, pts[:, k]) for k in range(3)] for f in fractions])
+
+
+def via_points(paths: list[list[np.ndarray]], end: np.ndarray, tol: float, n: int = 3
+               ) -> list[np.ndarray]:
+    """The mean path at n evenly spaced fractions of its length, if it strays from the
+    straight line to ``end`` by more than ``tol`` (a straight path needs none: the
+    planner's nominal motion is a straight line)."""
+    fractions = np.arange(1, n + 1) / (n + 1)
+    rows = [r for p in paths if (r := resample(p, fractions)) is not None]
+    if not rows:
+        return []
+    mean = np.mean(rows, axis=0)
+    line = fractions[:, None] * np.asarray(end)[None, :]
+    if float(np.max(np.linalg.norm(mean - line, axis=1))) <= tol:
+        return []
+    return list(mean)
 
 
 def centred_yaw(pts: np.ndarray) -> np.ndarray:

@@ -130,18 +130,54 @@ def base_in(demos: list[Demonstration], param: str) -> np.ndarray:
     return np.array(out)
 
 
-def swept_points(demos: list[Demonstration], ref: Reference) -> np.ndarray:
-    """Every swept tip and held-object position, in the reference at each start."""
-    pts = []
+def swept_points(demos: list[Demonstration], ref: Reference) -> tuple[np.ndarray, np.ndarray]:
+    """Every swept tip and held-object position (and the start and end tips), in the
+    reference at each start, with how far along its run's tip path each was taken
+    (0 to 1, by path length: runs of one skill keep different paces, not different
+    paths)."""
+    pts, when = [], []
     for d in demos:
         r = reference_pose(d.start, d, ref)
         if r is None:
             continue
         inv = invert(r)
-        for s in d.sweep:
-            for rec in [*s.tips, *s.held]:
+        steps = [list(d.start.tips), *[[*s.tips, *s.held] for s in d.sweep],
+                 list(d.end.tips)]
+        tip = [np.array(recs[0].xyz) if recs else np.zeros(3) for recs in steps]
+        run = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(tip, axis=0),
+                                                              axis=1))])
+        frac = run / run[-1] if run[-1] > 1e-9 else np.linspace(0.0, 1.0, len(run))
+        for f, recs in zip(frac, steps, strict=True):
+            for rec in recs:
                 pts.append(compose(inv, _pose(rec))[0])
-        for state in (d.start, d.end):
-            for rec in state.tips:
-                pts.append(compose(inv, _pose(rec))[0])
-    return np.array(pts).reshape(-1, 3)
+                when.append(f)
+    return np.array(pts).reshape(-1, 3), np.array(when)
+
+
+def effector_path(d: Demonstration, eff: Effector) -> list[np.ndarray]:
+    """The effector's positions over the sweep (and at the end), in its start frame. A
+    tool frame is carried by its object's swept pose (its offset taken at the start)."""
+    start = effector_pose(d.start, d, eff)
+    if start is None:
+        return []
+    inv = invert(start)
+    local = None
+    if eff.tool is not None:
+        obj = d.start.object(d.args.get(eff.tool[0], ""))
+        if obj is None:
+            return []
+        local = compose(invert(_pose(obj)), start)
+    out = []
+    for s in d.sweep:
+        if eff.tool is None:
+            tip = next((t for t in s.tips if t.group == eff.group), None)
+            pose = _pose(tip) if tip is not None else None
+        else:
+            held = next((o for o in s.held if o.name == d.args.get(eff.tool[0])), None)
+            pose = compose(_pose(held), local) if held is not None and local else None
+        if pose is not None:
+            out.append(compose(inv, pose)[0])
+    end = effector_pose(d.end, d, eff)
+    if end is not None:
+        out.append(compose(inv, end)[0])
+    return out

@@ -7,6 +7,7 @@ inside the learned initiation and the failures that start outside it.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -157,22 +158,58 @@ def _initiation(env: ft.EnvelopeFit, ok: list[Demonstration], bad: list[Demonstr
         _shrink_base(env.base, ok, bad, s)
 
 
+#: at most this many sweep boxes, each around a stretch of the runs
+MAX_SWEEP_BOXES = 4
+
+
 def _sweep(ok: list[Demonstration], ref: fr.Reference, margin: float) -> ft.SweepFit | None:
-    pts = fr.swept_points(ok, fr.Reference(ref.param))
+    """Boxes, square to the reference object's frame, around consecutive stretches of
+    the runs (the first quarter of every run's samples, the second...): as few as
+    hold the points in at most nine tenths of the volume of one fewer. Why square to
+    the reference: refinement checks a sweep as the world-aligned box around it, and
+    a box turned against the room grows in that check; objects stand square to their
+    rooms. Why stretches: one box around an arc (a door's swing) covers the corner the
+    arc goes round, often a wall's. The smallest oriented box and the convex hull
+    (trimesh) of all the points are reported beside them."""
+    pts, when = fr.swept_points(ok, fr.Reference(ref.param))
     if len(pts) < 4:
         return None
     import trimesh
 
-    to_origin, extents = trimesh.bounds.oriented_bounds(pts)
-    pose = np.linalg.inv(to_origin)
-    ext = np.asarray(extents, dtype=float) + 2 * margin
+    best: list[tuple[np.ndarray, np.ndarray]] = []
+    best_volume = math.inf
+    for k in range(1, MAX_SWEEP_BOXES + 1):
+        edges = np.linspace(0.0, 1.0, k + 1)
+        boxes = []
+        for lo_f, hi_f in itertools.pairwise(edges):
+            part = pts[(when >= lo_f - 1e-9) & (when <= hi_f + 1e-9)]
+            if len(part):
+                boxes.append((part.min(axis=0) - margin, part.max(axis=0) + margin))
+        volume = sum(float(np.prod(hi - lo)) for lo, hi in boxes)
+        if volume < 0.9 * best_volume:
+            best, best_volume = boxes, volume
+    _, obb = trimesh.bounds.oriented_bounds(pts)
     try:
         hull = float(trimesh.convex.convex_hull(pts).volume)
     except Exception:  # coplanar or degenerate points: a hull without volume
         hull = 0.0
-    rpy = trimesh.transformations.euler_from_matrix(pose, axes="sxyz")
-    return ft.SweepFit(ref.param, ext, pose[:3, 3], np.asarray(rpy), float(np.prod(ext)),
-                       hull, len(pts))
+    return ft.SweepFit(ref.param, [(hi - lo, (lo + hi) / 2) for lo, hi in best],
+                       best_volume, hull, len(pts),
+                       float(np.prod(np.asarray(obb) + 2 * margin)))
+
+
+def _predictable(env: ft.EnvelopeFit) -> None:
+    """Keep the termination only if the start predicts the end: if the ends, seen from
+    their starts, spread wider than the starts themselves, the end depends on more
+    than where the skill began (where a pushed door stopped), and the planner's
+    nominal motion, a path to one end pose, would plan for an end that does not come."""
+    t, tip = env.termination, env.tip
+    if t is None or tip is None or t.tol_xyz <= max(tip.ball.tol_xyz, 0.02):
+        return
+    env.notes.append(f"no termination written: the ends spread {100 * t.tol_xyz:.1f} cm "
+                     f"from their mean seen from the start, wider than the starts "
+                     f"({100 * tip.ball.tol_xyz:.1f} cm): the end is not set by the start")
+    env.termination, env.via = None, []
 
 
 def inside(d: Demonstration, f: ft.EnvelopeFit) -> bool:
@@ -222,6 +259,9 @@ def learn(demos: list[Demonstration], skill: str, params: list[str], groups: lis
             env.termination = ft.fit_ball(pos, quat, s.termination_coverage, s.min_tol)
             d, a = env.termination.distances(pos, quat)
             env.term_spread = (float(np.median(d)), float(np.median(a)))
+            env.via = ft.via_points([fr.effector_path(x, env.tip.effector) for x in ok],
+                                    env.termination.xyz, env.termination.tol_xyz)
+            _predictable(env)
         env.sweep = _sweep(ok, env.tip.reference, s.sweep_margin)
     else:
         env.notes.append("no effector and reference frame common to every success: "

@@ -56,7 +56,8 @@ class LearnReport:
                 "hi": [round(float(v), 5) for v in f.base.box.hi],
                 "failures_shrunk_out": f.base.shrunk_by},
             "sweep": None if f.sweep is None else {
-                "box_volume_m3": round(f.sweep.box_volume, 6),
+                "boxes": len(f.sweep.boxes), "box_volume_m3": round(f.sweep.box_volume, 6),
+                "obb_volume_m3": round(f.sweep.obb_volume, 6),
                 "hull_volume_m3": round(f.sweep.hull_volume, 6)},
             "written": self.written,
         }

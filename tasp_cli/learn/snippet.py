@@ -101,14 +101,16 @@ def envelope_lines(learned: Learned, kept: dict[str, Any], multi: bool) -> list[
     if f.termination is not None and f.tip is not None:
         t = f.termination
         group = [("group", f.tip.effector.group)] if multi else []
+        via = [("via", "[" + ", ".join(_vec(v) for v in f.via) + "]")] if f.via else []
         out += ["  termination:", *_block(4, "tip:", [
             *group, ("relative_to", "initiation"), ("xyz", _vec(t.xyz)),
-            ("rpy", _vec(t.rpy)), ("tol", _tol(t.tol_xyz, t.tol_rpy))])]
+            ("rpy", _vec(t.rpy)), ("tol", _tol(t.tol_xyz, t.tol_rpy)), *via])]
     if f.sweep is not None:
         sw = f.sweep
-        out += ["  sweep:", f"    - relative_to: {param(sw.param)}",
-                f"      box: {_vec(sw.extents, 3)}", f"      xyz: {_vec(sw.xyz, 3)}",
-                f"      rpy: {_vec(sw.rpy)}"]
+        out.append("  sweep:")
+        for ext, centre in sw.boxes:
+            out.append(f"    - {{relative_to: {param(sw.param)}, box: {_vec(ext, 3)}, "
+                       f"xyz: {_vec(centre, 3)}}}")
     for key, value in kept.items():
         if key not in ("initiation", "termination", "sweep"):
             out.append(f"  {key}: {flow(value)}")
@@ -146,11 +148,10 @@ def comment_lines(learned: Learned, s: LearnSettings, sources: list[str]) -> lis
         out.append(f"termination: median residual {100 * f.term_spread[0]:.2f} cm / "
                    f"{f.term_spread[1]:.3f} rad")
     if f.sweep is not None:
-        e = f.sweep.extents
-        out.append(f"sweep: oriented box {e[0]:.2f} x {e[1]:.2f} x {e[2]:.2f} m "
+        out.append(f"sweep: {len(f.sweep.boxes)} box(es) along the runs "
                    f"({f.sweep.box_volume:.4f} m3, {s.sweep_margin:g} m margin) around "
-                   f"{f.sweep.points} swept points, their convex hull "
-                   f"{f.sweep.hull_volume:.4f} m3")
+                   f"{f.sweep.points} swept points; smallest oriented box "
+                   f"{f.sweep.obb_volume:.4f} m3, convex hull {f.sweep.hull_volume:.4f} m3")
     out += [f"note: {n}" for n in f.notes]
     return [f"# {line}" for line in out]
 

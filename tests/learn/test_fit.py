@@ -61,9 +61,11 @@ def test_base_region_termination_and_sweep() -> None:
     assert np.linalg.norm(term.xyz - np.array(MOVE)) < 0.003
     sweep = got.fit.sweep
     assert sweep is not None and sweep.param == "box"
-    # the stroke is 0.3 m long: the box spans it plus the margin at both ends
-    assert max(sweep.extents) >= 0.3 + 2 * 0.01 - 1e-6
-    assert sweep.hull_volume <= sweep.box_volume
+    # the stroke is 0.3 m long: the boxes span it plus the margin at both ends
+    lo = min(float(np.min(c - e / 2)) for e, c in sweep.boxes)
+    hi = max(float(np.max(c + e / 2)) for e, c in sweep.boxes)
+    assert hi - lo >= 0.3 + 2 * 0.01 - 1e-6
+    assert sweep.hull_volume <= sweep.box_volume <= sweep.obb_volume + 1e-9
 
 
 def test_split_is_seeded_and_stratified() -> None:

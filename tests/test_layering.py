@@ -15,9 +15,11 @@ PKG = Path(__file__).resolve().parents[1] / "tasp_cli"
 BASE = {"errors", "atomic", "console", "__init__"}
 #: package -> the tasp_cli packages it may import (docs/architecture.md, "Dependency rules").
 ALLOWED: dict[str, set[str]] = {
-    "cli": {"refine", "simulate", "symbolic", "manifest"},
+    "cli": {"refine", "simulate", "symbolic", "manifest", "learn"},
     "refine": {"bundle", "symbolic", "motion", "world", "manifest"},
-    "simulate": {"bundle", "skills", "motion", "world", "manifest"},
+    "simulate": {"bundle", "skills", "motion", "world", "manifest", "demos"},
+    "learn": {"demos", "world", "manifest"},
+    "demos": {"world", "manifest"},
     "skills": {"world", "manifest"},
     "motion": {"world", "manifest"},
     "world": {"manifest"},

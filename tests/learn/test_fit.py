@@ -80,3 +80,44 @@ def test_one_demonstration_gets_the_smallest_tolerance_not_zero() -> None:
     got = learn(demos(1, 0), "Push", PARAMS, ["arm"], LearnSettings())
     assert got.fit.tip is not None
     assert got.fit.tip.ball.tol_xyz == 0.002 and math.isclose(got.fit.tip.ball.tol_rpy, 0.02)
+
+
+def _arc(d, rng, end_noise: float):
+    """The demonstration with its tip swung along a quarter circle (radius 0.5 m, in
+    its start frame) instead of the straight stroke, ending off by end_noise."""
+    from tasp_cli.demos.format import Demonstration
+    from tasp_cli.world.transforms import as_pose, compose, pose_from
+
+    start = as_pose(d.start.tips[0].xyz, d.start.tips[0].quat)
+    angles = np.linspace(0.0, math.pi / 2, 12)
+    pts = [(0.5 * math.sin(a), 0.5 * (1 - math.cos(a)), 0.0) for a in angles]
+    sweep = [{"t": 0.1 * k, "tips": [{"group": "arm", "xyz": compose(start, pose_from(p))[0]
+                                     .tolist(), "quat": list(d.start.tips[0].quat)}]}
+             for k, p in enumerate(pts)]
+    end = compose(start, pose_from(np.array(pts[-1]) + rng.normal(0, end_noise, 3)))
+    data = d.model_dump()
+    data["sweep"] = sweep
+    data["end"]["tips"] = [{"group": "arm", "xyz": end[0].tolist(), "quat": end[1].tolist()}]
+    return Demonstration.model_validate(data)
+
+
+def test_a_bending_path_gets_via_points_and_boxes_along_it() -> None:
+    rng = np.random.default_rng(4)
+    data = [_arc(d, rng, 0.002) for d in demos(60, 0, seed=4)]
+    got = learn(data, "Push", PARAMS, ["arm"], LearnSettings())
+    assert got.fit.termination is not None
+    assert np.linalg.norm(got.fit.termination.xyz - [0.5, 0.5, 0.0]) < 0.01
+    assert len(got.fit.via) == 3
+    # halfway along the arc's length: 45 degrees round, off the straight line by ~10 cm
+    half = np.array([0.5 * math.sin(math.pi / 4), 0.5 * (1 - math.cos(math.pi / 4)), 0.0])
+    assert np.linalg.norm(got.fit.via[1] - half) < 0.01
+    assert got.fit.sweep is not None and len(got.fit.sweep.boxes) >= 2
+    assert got.fit.sweep.box_volume < got.fit.sweep.obb_volume
+
+
+def test_an_end_the_start_does_not_set_gets_no_termination() -> None:
+    rng = np.random.default_rng(6)
+    data = [_arc(d, rng, 0.08) for d in demos(60, 0, seed=6)]
+    got = learn(data, "Push", PARAMS, ["arm"], LearnSettings())
+    assert got.fit.termination is None and got.fit.via == []
+    assert any("no termination written" in n for n in got.fit.notes)

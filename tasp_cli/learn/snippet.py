@@ -19,6 +19,8 @@ from tasp_cli.learn.fit import EnvelopeFit
 from tasp_cli.learn.learner import Learned, LearnSettings
 from tasp_cli.learn.notation import param
 
+#: how a learned block's comment begins (merge recognises an earlier one by it)
+LEARNED = "learned by tasp learn-envelope"
 _PLAIN = re.compile(r"^[$?]?[A-Za-z_][A-Za-z0-9_.-]*$")
 
 
@@ -125,7 +127,7 @@ def comment_lines(learned: Learned, s: LearnSettings, sources: list[str]) -> lis
     f = learned.fit
     tr, ho = learned.train.to_json(), learned.held_out.to_json()
     n_ok = tr["successes"] + ho["successes"]
-    out = [f"learned by tasp learn-envelope from {learned.demos} demonstrations of "
+    out = [f"{LEARNED} from {learned.demos} demonstrations of "
            f"{learned.skill} ({n_ok} successful) in {', '.join(sources)}",
            f"fit on {tr['successes'] + tr['failures']}, {ho['successes'] + ho['failures']} "
            f"held out; coverage {s.coverage:g} (termination {s.termination_coverage:g})"]
@@ -188,6 +190,12 @@ def merge(text: str, skill_line: int, envelope_line: int | None, block: str) -> 
         at = envelope_line - 1
         indent = _indent(lines[at])
         stop = block_end(at, indent)
+        # an earlier learned block's comments go with it (merging again replaces them)
+        top = at
+        while top > 0 and lines[top - 1].lstrip().startswith("#"):
+            top -= 1
+        if top < at and lines[top].lstrip().startswith(f"# {LEARNED}"):
+            at = top
     else:
         children = [i for i in range(skill_line, len(lines)) if lines[i].strip()]
         indent = next((_indent(lines[i]) for i in children

@@ -70,6 +70,13 @@ def test_snippet_validates_and_merge_keeps_the_rest(capsys: pytest.CaptureFixtur
                     "then: stow}", start)
     assert new[:start] == old[:start] and new[-(len(old) - end):] == old[end:]
     assert "\n    # learned by tasp learn-envelope" in after
+    # merging again replaces the learned block, its comments included
+    code, _, err = _cli(capsys, "learn-envelope", path, "-m", manifest, "--skill",
+                        "CloseDoor", "--merge", "--coverage", "0.9")
+    assert code == 0, err
+    again = manifest.read_text()
+    assert again.count("# learned by tasp learn-envelope") == 1
+    assert "coverage 0.9 " in again and again.splitlines()[:start] == old[:start]
 
 
 def test_json_report_and_determinism(capsys: pytest.CaptureFixture[str],

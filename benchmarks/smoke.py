@@ -35,6 +35,8 @@ SMOKE: dict[str, tuple[list[list[str]], set[int]]] = {
     "task_level.py": ([["--repeat", "1"]], {0}),
     "batch.py": ([["--quick", "--out", "{tmp}/batch.json"]], {0}),
     "time_limit.py": ([["--smoke", "--out", "{tmp}/time_limit.json"]], {0}),
+    "learn_envelope.py": ([["--smoke", "--work", "{tmp}/learn", "--out", "{tmp}/learn.json"]],
+                          {0}),
 }
 #: run by .ci/run itself, as `run_all.py --quick` (its smoke mode), and this file
 ELSEWHERE = {"run_all.py", "smoke.py"}

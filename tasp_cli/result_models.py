@@ -132,6 +132,14 @@ class InitData(_Open):
     files: list[str]
 
 
+class LearnData(_Open):
+    skill: str
+    demonstrations: int = Field(ge=0)
+    training: dict[str, Any] = Field(description="how the fit holds its training runs")
+    held_out: dict[str, Any] = Field(description="how the fit holds the runs held out")
+    written: list[str] = Field(description="files written (-o or --merge)")
+
+
 class BatchResults(_Strict):
     parquet: str
     jsonl: str
@@ -175,6 +183,7 @@ COMMANDS: dict[str, Any] = {
     "schema": SchemaData,
     "init": InitData,
     "batch": BatchData,
+    "learn-envelope": LearnData,
     "": dict[str, Any],
 }
 

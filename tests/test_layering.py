@@ -16,14 +16,17 @@ PKG = Path(__file__).resolve().parents[1] / "tasp_cli"
 BASE = {"errors", "atomic", "console", "hardstop", "__init__"}
 #: package -> the tasp_cli packages it may import (docs/architecture.md, "Dependency rules").
 ALLOWED: dict[str, set[str]] = {
-    "cli": {"refine", "simulate", "symbolic", "manifest", "result", "data", "batch", "cli_batch"},
+    "cli": {"refine", "simulate", "symbolic", "manifest", "result", "data", "batch", "cli_batch",
+            "learn"},
     "result": set(),
     "result_models": set(),
     "data": {"manifest", "result_models", "batch"},
     "cli_batch": {"batch"},
     "batch": {"refine", "manifest"},
     "refine": {"bundle", "symbolic", "motion", "world", "manifest"},
-    "simulate": {"bundle", "skills", "motion", "world", "manifest"},
+    "simulate": {"bundle", "skills", "motion", "world", "manifest", "demos"},
+    "learn": {"demos", "world", "manifest"},
+    "demos": {"world", "manifest"},
     "skills": {"world", "manifest"},
     "motion": {"world", "manifest"},
     "world": {"manifest"},

@@ -81,8 +81,18 @@ def simulate(req: SimulateRequest, progress: Progress | None = None) -> RunRepor
         from tasp_cli.bundle.target import check_record_folder
 
         check_record_folder(req.record)
+    if req.record_demos is not None:   # a wrong suffix is said before the run, not after
+        from tasp_cli.demos.io import check_demo_path
+
+        check_demo_path(req.record_demos)
     b = read_bundle(req.bundle, verify=req.verify)
     lp = load_inputs(b)
+    skills = lp.manifest.model.skills
+    for name in sorted(req.explore_skills - set(skills)):
+        from tasp_cli.manifest.messages import declared
+
+        raise _err(b, "plan.json", "unknown-name", f"--explore-skill {name}: the bundle's "
+                   f"manifest has no such skill{declared(name, skills)}")
     refs = code_refs(b, lp)
     untrusted = registry.check_trust(refs, trust=req.trust)
     if untrusted and progress:
@@ -132,13 +142,32 @@ def _execute(b: Bundle, lp: Any, req: SimulateRequest, loaded: dict[str, Any],
     def files(rel: str) -> Any:
         return b.path(str(manifest_dir / rel))
 
+    demos = None
+    if req.record_demos is not None:
+        from tasp_cli.simulate.demorecord import DemoRecorder
+
+        demos = DemoRecorder(sim, lp.manifest.model, {
+            "problem": b.plan.problem, "seed": req.seed, "perturb": req.perturbation.sigma,
+            "explore": req.explore})
+    explore = None
+    if req.explore > 0:
+        from tasp_cli.simulate.explore import Exploration
+
+        explore = Exploration(req.explore, np.random.default_rng(derive_seed(req.seed,
+                                                                             "explore")),
+                              req.explore_skills)
     executor = SimExecutor(run, req.perturbation,
                            np.random.default_rng(derive_seed(req.seed, "observe")), loaded,
                            files, lp.manifest.model, recorder)
     runner = Runner(b.plan.steps, lp.manifest.model, executor, belief, replay,
                     Adjuster(belief, req.seed, plan_world=replay.world), lambda: run.sim_time,
-                    progress)
+                    progress, demos=demos, explore=explore)
     runner.run(report)
+    if demos is not None and req.record_demos is not None:
+        from tasp_cli.demos.io import write_demos
+
+        report.demos = len(demos.demos)
+        write_demos(req.record_demos, demos.demos, append=True)
     if report.failed is None:
         goal, _ = check_classifiers(executor, lp.manifest.model, lp.model.goal, {})
         report.goal.update(goal)

@@ -22,7 +22,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from tasp_cli.errors import NoTaskPlanError, TimeLimitError
+from tasp_cli.errors import TimeLimitError
 from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.refine.blame import find_obstructions
 from tasp_cli.refine.cip import StepContext, refine_manipulation
@@ -322,129 +322,7 @@ def _groups_moved(r: StepRefinement) -> set[str]:
 
 def refine_problem(lp: LoadedProblem, settings: RefineSettings,
                    progress: Progress | None = None, first: FirstPlan | None = None) -> Outcome:
-    """The whole TASP loop on a loaded problem (see the module docstring). `first` is
-    the compiled task with its first search already started (refine/prefetch.py)."""
-    from tasp_cli.symbolic.obstruction import ObstructionFact, pose_symbol
-    from tasp_cli.symbolic.results import SolveStatus
-    from tasp_cli.symbolic.task import TaskProblem
-    from tasp_cli.world.scene import World
+    """The whole TASP loop on a loaded problem: refine/loop.py (kept here for callers)."""
+    from tasp_cli.refine.loop import refine_problem as run
 
-    say = progress or (lambda _m: None)
-    clock = _Clock(settings.time_limit)
-    if first is None:
-        t0 = time.perf_counter()
-        tp = TaskProblem.from_loaded(lp, initial_poses=settings.learning)
-        clock.add("task_compile", time.perf_counter() - t0)
-    else:
-        tp = first.task
-        clock.add("task_compile", first.compile_s)
-    best: Outcome | None = None
-    last_failure: Failure | None = None
-    curve: list[dict[str, float]] = []
-    plans_tried = 0
-    round_ = 0
-    revisited = False
-    learned: list[Any] = []
-    budget = settings.max_task_plans + (settings.anytime_plans if best is None else 0)
-    with World.from_problem(lp) as world:
-        ref = Refiner(lp, world, settings, say)
-        ref.clock = clock
-        while plans_tried < budget:
-            clock.check()
-            if first is not None and not first.taken and first.task is tp:
-                res, searched_s = first.result()     # searched while the world was built
-                clock.add("task_planning", searched_s)
-            else:
-                t1 = time.perf_counter()
-                res = tp.solve(time_limit=clock.remaining())
-                clock.add("task_planning", time.perf_counter() - t1)
-            if res.status is SolveStatus.TIMEOUT:
-                raise TimeLimitError(f"time limit reached while task planning: {res.reason}")
-            if res.status is not SolveStatus.SOLVED:
-                if plans_tried == 0 and not tp.facts:
-                    raise NoTaskPlanError(res.reason or "no task plan exists")
-                if tp.facts and not revisited:
-                    # Facts are evidence learned under a sample budget, not proof: before
-                    # giving up, revisit the branch that does not assume them, with fresh
-                    # samples (probabilistic completeness).
-                    say("no task plan respects the learned facts; retrying without them "
-                        "with fresh samples")
-                    revisited = True
-                    learned = list(tp.facts)
-                    tp = TaskProblem.from_loaded(lp, initial_poses=settings.learning)
-                    round_ += 1
-                    continue
-                break
-            plans_tried += 1
-            plan = res.plan
-            say(f"task plan {plans_tried}: {len(plan)} steps, {len(tp.facts)} facts")
-            refs, i, failure = ref.refine_plan(plan, round_)
-            if refs is not None:
-                out = Outcome("solved", plan, refs, tp, list(tp.facts))
-                curve.append({"plan": plans_tried, "steps": len(plan),
-                              "motion_length": round(out.cost[1], 4),
-                              "elapsed_s": round(time.perf_counter() - clock.t0, 3)})
-                if best is None or out.cost < best.cost:
-                    best = out
-                if settings.anytime_plans <= 0 or plans_tried >= budget:
-                    break
-                round_ += 1           # look for a cheaper refinement with fresh samples
-                continue
-            assert failure is not None
-            skill_step = i + 1 if failure.blame_next and i + 1 < len(plan) else i
-            found, fixed = [], []
-            if settings.learning:
-                skill_step, found, fixed = ref.blame(plan, i, failure, round_)
-            target = plan[skill_step]
-            seen = [c for c in failure.colliders if c in world.movable_or_articulated()]
-            last_failure = Failure(skill_step, target.skill, tuple(target.args),
-                                   failure.reason, [o.obstructer for o in found] or (
-                                       seen if not settings.learning else []),
-                                   fixed or [c for c in failure.colliders
-                                             if c not in world.movable_or_articulated()])
-            say(f"refinement failed at {last_failure.describe()}")
-            new = 0
-            state = tp.state_after(plan[:i]) if any(o.kind == "pose" for o in found) else None
-            for o in found:
-                where = o.state
-                if o.kind == "pose":
-                    # a movable is conditioned on the pose symbol it is at (its initial
-                    # pose while unmoved, a placement symbol); where the task cannot
-                    # name its pose, back-jumping to the step that put it there is
-                    # what helps instead
-                    sym = pose_symbol(tp.vocab, state or (), o.obstructer)
-                    if sym is None:
-                        continue
-                    where = sym
-                fact = ObstructionFact(
-                    obstructer=o.obstructer, state=where, kind=o.kind, skill=target.skill,
-                    args=tuple(target.args),
-                    provenance={"plan": [str(s) for s in plan], "step": skill_step,
-                                "step_refined": i, "reason": failure.reason,
-                                "freed_by": o.freed_by, "contacts": o.evidence.get(
-                                    "colliders", []), "query": [list(map(list, q)) for q in
-                                                                failure.query],
-                                **{k: o.evidence[k] for k in ("test", "with_out", "pose")
-                                   if k in o.evidence}})
-                before = len(tp.facts)
-                tp.add_fact(fact)
-                if len(tp.facts) > before:
-                    new += 1
-                    say(f"learned: {fact}")
-            if new == 0:
-                round_ += 1           # nothing learned: fresh samples next time
-                if round_ > 2:
-                    break
-    if best is None and revisited and not tp.facts:
-        for f in learned:                 # report what was learned, even if revisited
-            tp.add_fact(f)
-    stats = {"task_plans": plans_tried, "facts": len(tp.facts),
-             "steps_refined": ref.steps_refined,
-             "phases_s": {k: round(v, 4) for k, v in sorted(clock.phases.items())}}
-    if best is not None:
-        best.stats = {**stats, "per_step": ref.per_step(best.plan)}
-        best.cost_curve = curve
-        best.facts = list(tp.facts)
-        return best
-    return Outcome("refinement_failed", task=tp, facts=list(tp.facts), failure=last_failure,
-                   stats=stats)
+    return run(lp, settings, progress, first)

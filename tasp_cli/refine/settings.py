@@ -27,5 +27,8 @@ class RefineSettings:
     anytime_plans: int = 0
     #: learn obstruction facts from geometric failures (False: the --no-learning ablation)
     learning: bool = True
+    #: where to replan after a failure that taught something: "graph" (the deepest
+    #: refined node the new facts leave valid, when its plan is no longer) or "root"
+    replan: str = "graph"
     #: the wall-clock failsafe in seconds (None: none)
     time_limit: float | None = None

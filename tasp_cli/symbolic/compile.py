@@ -52,6 +52,22 @@ class Vocabulary:
     names: frozenset[str] = frozenset()
     initial: Mapping[str, str] = field(default_factory=dict)
     unmoved: str | None = None
+    #: ``attached(?o, ?group)`` (or ``attached(?o)`` when no attach names a task-level
+    #: group): what each hand holds, maintained by the attach and detach changes
+    attached: str | None = None
+    #: ``rests_on(?o, ?surface)``: the surface a movable object stands on, set by every
+    #: detach ``onto`` and cleared by every attach (refinement only, see compile_problem)
+    rests_on: str | None = None
+    #: the navigation skill's place predicate (``robot_at``), when there is one
+    place_at: str | None = None
+
+    @property
+    def kinematic(self) -> frozenset[str]:
+        """Predicates that describe the geometric state (the kinematic projection): what
+        a failure fact may be conditioned on."""
+        names = {self.attached, self.rests_on, self.place_at, self.unmoved, self.at_pose,
+                 *self.state_predicates.values()}
+        return frozenset(n for n in names if n)
 
 
 @dataclass(frozen=True)
@@ -149,6 +165,10 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
     unmoved = None
     if at_pose is None and initial_poses:
         unmoved, initial = builder.unmoved_poses()
+    attached = rests = None
+    if initial_poses:
+        attached = builder.attachments()
+        rests = builder.supports() if at_pose is None else None
     actions: list[Action] = []
     for sname, skill in m.skills.items():
         actions.extend(builder.skill_actions(sname, skill))
@@ -164,7 +184,10 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
     )
     vocab = Vocabulary(state_predicates=state_preds, models=models,
                        at_pose=at_pose, symbols=symbols,
-                       names=frozenset(namer.taken), initial=initial, unmoved=unmoved)
+                       names=frozenset(namer.taken), initial=initial, unmoved=unmoved,
+                       attached=attached, rests_on=rests,
+                       place_at=next((sk.navigate.at for sk in m.skills.values()
+                                      if sk.navigate), None))
     return Compiled(task, vocab)
 
 
@@ -186,6 +209,12 @@ class _Builder:
         self.pose: dict[str, str] = {}  # placement predicates and type, when enabled
         self.initial: dict[str, str] = {}  # initial pose symbol -> its movable object
         self.unmoved: str | None = None    # the initial-pose predicate, when enabled
+        #: the attachment predicate and the task-level groups it names (empty: unary)
+        self.attached: str | None = None
+        self.hands: list[str] = []
+        #: the support predicate and the surfaces it names
+        self.rests: str | None = None
+        self.supports_of: list[str] = []
 
     def _is(self, t: str, sup: str) -> bool:
         return is_subtype({**self.types, ROOT: None}, t, sup)
@@ -213,7 +242,9 @@ class _Builder:
                 if a != b:
                     eff += [Lit(predicate=a, args=(ch.model,), negated=True),
                             Lit(predicate=b, args=(ch.model,))]
-            elif isinstance(ch, AttachChange) and self.unmoved:
+            if isinstance(ch, (AttachChange, DetachChange)):
+                eff += self._kinematic_effects(skill, ch)
+            if isinstance(ch, AttachChange) and self.unmoved:
                 eff.append(Lit(predicate=self.unmoved, args=(ch.attach,), negated=True))
             elif isinstance(ch, AttachChange) and self.pose:
                 at, free = self.pose["at_pose"], self.pose["slot_free"]
@@ -250,6 +281,93 @@ class _Builder:
             out.append(Action(name, sname, tuple(params), declared, tuple(pre + extra),
                               tuple(eff)))
         return out
+
+    def _kinematic_effects(self, skill: Skill, ch: AttachChange | DetachChange) -> list[Lit]:
+        """What an attach or detach does to ``attached`` and ``rests_on``. A detach does
+        not say which group let go, and an attach not where the object stood, so both
+        delete the atom for every group / surface: deleting a false atom is a no-op, and
+        no hidden parameter multiplies the groundings."""
+        out: list[Lit] = []
+        if isinstance(ch, AttachChange):
+            obj = ch.attach
+            if self.attached:
+                group = self._group_ref(skill, ch)
+                args = (obj, group) if self.hands and group else (obj,)
+                out.append(Lit(predicate=self.attached, args=args))
+            if self.rests:
+                out += [Lit(predicate=self.rests, args=(obj, s), negated=True)
+                        for s in self.supports_of]
+            return out
+        obj = ch.detach
+        if self.attached:
+            out += ([Lit(predicate=self.attached, args=(obj, g), negated=True)
+                     for g in self.hands] if self.hands else
+                    [Lit(predicate=self.attached, args=(obj,), negated=True)])
+        if self.rests and ch.onto:
+            out.append(Lit(predicate=self.rests, args=(obj, ch.onto)))
+        return out
+
+    def _group_ref(self, skill: Skill, ch: AttachChange) -> str | None:
+        """The attach's group when the task level can name it (a parameter typed as a
+        task-level group, or a group that is a task object), else None."""
+        ref = ch.group
+        if ref is None:
+            return None
+        if is_param(ref):
+            return ref if param_name(ref) in skill.params else None
+        return ref if ref in self.objects else None
+
+    def attachments(self) -> str | None:
+        """The ``attached`` predicate: binary over the task-level groups (the bimanual
+        hands) when some attach names one, else unary (the one arm holds ``o``)."""
+        m, p = self.lp.manifest.model, self.lp.model
+        attach_types = self._attach_types()
+        if not attach_types:
+            return None
+        named = [(skill, ch) for skill in m.skills.values()
+                 for ch in (skill.envelope.changes if skill.envelope else [])
+                 if isinstance(ch, AttachChange) and self._group_ref(skill, ch)]
+        self.attached = self.namer.fresh("attached")
+        obj_type = _lca(self.types, attach_types)
+        if named:
+            types = [_ref_type(skill, ch.group or "", self.objects) for skill, ch in named]
+            group_type = _lca(self.types, types)
+            self.hands = sorted(o for o, t in self.objects.items()
+                                if self._is(t, group_type) and o in m.robot.groups)
+            self.predicates[self.attached] = (obj_type, group_type)
+        else:
+            self.predicates[self.attached] = (obj_type,)
+        for o, held in sorted(p.robot.holding.items()):
+            if o in self.objects and (not self.hands or held.group in self.hands):
+                self.init.add((self.attached, o, held.group) if self.hands
+                              else (self.attached, o))
+        return self.attached
+
+    def supports(self) -> str | None:
+        """The ``rests_on`` predicate over the surfaces some detach puts objects onto,
+        true at the start where the geometry says so (``abstraction.rests_on``)."""
+        m, p = self.lp.manifest.model, self.lp.model
+        onto_types = [_ref_type(skill, ch.onto, self.objects)
+                      for skill in m.skills.values()
+                      for ch in (skill.envelope.changes if skill.envelope else [])
+                      if isinstance(ch, DetachChange) and ch.onto]
+        attach_types = self._attach_types()
+        if not onto_types or not attach_types:
+            return None
+        self.supports_of = sorted(o for o, obj in p.objects.items()
+                                  if obj.surface is not None and o in self.objects and
+                                  any(self._is(self.objects[o], t) for t in onto_types))
+        if not self.supports_of:
+            return None
+        self.rests = self.namer.fresh("rests_on")
+        self.predicates[self.rests] = (_lca(self.types, attach_types),
+                                       _lca(self.types, onto_types))
+        poses = abstraction.world_poses(p)
+        for o in self._takeable(attach_types):
+            for s in self.supports_of:
+                if abstraction.rests_on(p, poses, o, s):
+                    self.init.add((self.rests, o, s))
+        return self.rests
 
     # -------------------------------------------------------- navigation
 

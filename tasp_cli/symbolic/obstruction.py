@@ -30,14 +30,15 @@ from tasp_cli.manifest.literals import Lit
 from tasp_cli.symbolic.compile import Namer, Vocabulary
 from tasp_cli.symbolic.ir import Action, Atom, Task
 
-FactKind = Literal["model", "pose"]
+FactKind = Literal["model", "pose", "support"]
 WILDCARD = "*"
 
 
 @dataclass(frozen=True)
 class ObstructionFact:
     """While ``obstructer`` is in ``state`` (a static model name for kind ``model``, a
-    placement symbol for kind ``pose``), ``skill`` with leading declared arguments ``args``
+    placement symbol for kind ``pose``, the surface it rests on for kind ``support``),
+    ``skill`` with leading declared arguments ``args``
     is blocked. Trailing arguments left out, and ``*``, match any value. ``provenance``
     records where the fact came from (plan, step, query, contacts); it does not take part
     in equality, so the same fact learned twice is kept once."""
@@ -50,9 +51,14 @@ class ObstructionFact:
     provenance: Mapping[str, Any] = field(default_factory=dict, compare=False, hash=False)
 
     def __str__(self) -> str:
-        where = f"at {self.state}" if self.kind == "pose" else self.state
+        where = {"pose": f"at {self.state}", "support": f"on {self.state}"}.get(
+            self.kind, self.state)
         return f"while {self.obstructer} is {where}, {self.skill}({', '.join(self.args)}) " \
                "is blocked"
+
+    def clause(self, vocab: Vocabulary) -> tuple[Atom, ...]:
+        """The atoms that may not all hold when the skill runs: its one condition."""
+        return (condition(vocab, self),)
 
     def to_json(self) -> dict[str, Any]:
         return {"obstructer": self.obstructer, "state": self.state, "kind": self.kind,
@@ -98,8 +104,17 @@ def check_fact(task: Task, vocab: Vocabulary, fact: ObstructionFact) -> Obstruct
         elif fact.state not in vocab.symbols:
             raise UserError(f"obstruction fact: unknown placement symbol '{fact.state}'"
                             f"{did_you_mean(fact.state, vocab.symbols)}")
+    elif fact.kind == "support":
+        if vocab.rests_on is None:
+            raise UserError("obstruction fact of kind 'support': this task does not track "
+                            "supports (compile with initial_poses and a skill that detaches "
+                            "onto a surface)")
+        if fact.state not in task.objects:
+            raise UserError(f"obstruction fact: unknown surface '{fact.state}'"
+                            f"{did_you_mean(fact.state, task.objects)}")
     else:
-        raise UserError(f"obstruction fact: kind must be 'model' or 'pose', not '{fact.kind}'")
+        raise UserError("obstruction fact: kind must be 'model', 'pose' or 'support', not "
+                        f"'{fact.kind}'")
     declared = task.skill_params[skill]
     if len(fact.args) > len(declared):
         raise UserError(f"obstruction fact: {skill} takes {len(declared)} argument(s), "
@@ -119,6 +134,9 @@ def check_fact(task: Task, vocab: Vocabulary, fact: ObstructionFact) -> Obstruct
 
 def condition(vocab: Vocabulary, fact: ObstructionFact) -> Atom:
     """The atom that is true exactly while the obstructer is in the fact's state."""
+    if fact.kind == "support":
+        assert vocab.rests_on is not None
+        return (vocab.rests_on, fact.obstructer, fact.state)
     if fact.kind == "pose":
         if vocab.at_pose is None:
             assert vocab.unmoved is not None
@@ -139,12 +157,24 @@ def pose_symbol(vocab: Vocabulary, state: Iterable[Atom], obj: str) -> str | Non
     return None
 
 
+def support_of(vocab: Vocabulary, state: Iterable[Atom], obj: str) -> str | None:
+    """The surface ``obj`` rests on in a symbolic state (None: held, or not tracked)."""
+    if vocab.rests_on is None:
+        return None
+    for atom in sorted(state):
+        if atom[0] == vocab.rests_on and atom[1] == obj:
+            return atom[2]
+    return None
+
+
 def matches(fact: ObstructionFact, args: Sequence[str]) -> bool:
     return all(f in (WILDCARD, a) for f, a in zip(fact.args, args, strict=False))
 
 
-def apply_facts(task: Task, vocab: Vocabulary, facts: Iterable[ObstructionFact]) -> Task:
-    """The task with every fact encoded (see the module docstring)."""
+def apply_facts(task: Task, vocab: Vocabulary, facts: Iterable[Any]) -> Task:
+    """The task with every fact encoded (see the module docstring). A fact is anything
+    with ``skill``, ``args`` and ``clause(vocab)``: the atoms that may not all hold when
+    the skill runs (one atom for an obstruction fact, a failure fact's context)."""
     facts = list(facts)
     if not facts:
         return task
@@ -154,13 +184,14 @@ def apply_facts(task: Task, vocab: Vocabulary, facts: Iterable[ObstructionFact])
     guards = set(task.guards)
     actions: list[Action] = []
     for action in task.actions:
-        relevant = [f for f in facts if f.skill == action.skill]
-        groups: dict[frozenset[Atom], list[tuple[str, ...]]] = {}
+        relevant = [(f, tuple(sorted(set(f.clause(vocab))))) for f in facts
+                    if f.skill == action.skill]
+        groups: dict[frozenset[tuple[Atom, ...]], list[tuple[str, ...]]] = {}
         if relevant:
             for args in task.groundings(action):
-                conds = frozenset(condition(vocab, f) for f in relevant if matches(f, args))
-                if conds:
-                    groups.setdefault(conds, []).append(args)
+                clauses = frozenset(c for f, c in relevant if _matches(f, args))
+                if clauses:
+                    groups.setdefault(clauses, []).append(args)
         if not groups:
             actions.append(action)
             continue
@@ -171,15 +202,49 @@ def apply_facts(task: Task, vocab: Vocabulary, facts: Iterable[ObstructionFact])
         guards.add(guarded)
         actions.append(replace(action, pre=(*action.pre,
                                             Lit(predicate=guarded, args=pargs, negated=True))))
-        for k, conds in enumerate(sorted(groups, key=sorted), start=1):
+        for k, clauses in enumerate(sorted(groups, key=sorted), start=1):
+            for args in groups[clauses]:
+                init.add((guarded, *args))
+            choices = _choices(clauses)
+            if not choices:
+                continue                  # an unconditional fact: never applicable
             member = namer.fresh(f"guarded_{action.name}_{k}")
             predicates[member] = types
             guards.add(member)
-            for args in groups[conds]:
-                init |= {(guarded, *args), (member, *args)}
-            extra = [Lit(predicate=member, args=pargs)]
-            extra += [Lit(predicate=c[0], args=c[1:], negated=True) for c in sorted(conds)]
-            actions.append(replace(action, name=namer.fresh(f"{action.name}_guarded_{k}"),
-                                   pre=(*action.pre, *extra)))
+            for args in groups[clauses]:
+                init.add((member, *args))
+            for conds in choices:
+                extra = [Lit(predicate=member, args=pargs)]
+                extra += [Lit(predicate=c[0], args=c[1:], negated=True) for c in conds]
+                actions.append(replace(action, name=namer.fresh(f"{action.name}_guarded_{k}"),
+                                       pre=(*action.pre, *extra)))
     return replace(task, predicates=predicates, init=frozenset(init), actions=tuple(actions),
                    guards=frozenset(guards))
+
+
+def _matches(fact: Any, args: Sequence[str]) -> bool:
+    return all(f in (WILDCARD, a) for f, a in zip(fact.args, args, strict=False))
+
+
+def _choices(clauses: Iterable[tuple[Atom, ...]]) -> list[tuple[Atom, ...]]:
+    """The conjunctions of negated atoms equivalent to "every clause is false somewhere":
+    one atom picked from each clause (a clause is "not all of these hold"), without
+    repeats and without sets that contain another. An empty clause (an unconditional
+    fact) leaves no choice. Obstruction facts are one-atom clauses, so for them this is
+    the single set of their conditions, as before failure facts existed."""
+    kept = sorted({c for c in clauses}, key=lambda c: (len(c), c))
+    minimal: list[tuple[Atom, ...]] = []
+    for c in kept:            # a clause that contains another is implied by it
+        if not any(set(m) <= set(c) for m in minimal):
+            minimal.append(c)
+    if any(not c for c in minimal):
+        return []
+    sets: list[frozenset[Atom]] = [frozenset()]
+    for c in minimal:
+        sets = list({s | {a} for s in sets for a in c})
+    sets = sorted(set(sets), key=lambda s: (len(s), sorted(s)))
+    out: list[frozenset[Atom]] = []
+    for s in sets:
+        if not any(o <= s for o in out):
+            out.append(s)
+    return [tuple(sorted(s)) for s in out]

@@ -23,6 +23,7 @@ from tasp_cli.errors import UserError
 from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.symbolic import analysis, solve
 from tasp_cli.symbolic.compile import Compiled, Vocabulary, compile_problem
+from tasp_cli.symbolic.failure import FailureFact, check_failure_fact
 from tasp_cli.symbolic.ir import (
     GroundStep,
     State,
@@ -38,13 +39,16 @@ from tasp_cli.symbolic.results import PlanStep, SolveResult, SolveStats, SolveSt
 #: CPU seconds the optimal search may use before ``auto`` falls back to lama-first.
 OPTIMAL_BUDGET = 5.0
 
+#: What refinement learns: obstruction facts and failure facts.
+Fact = ObstructionFact | FailureFact
+
 
 class TaskProblem:
     def __init__(self, compiled: Compiled, *, init: State | None = None,
-                 facts: Sequence[ObstructionFact] = (), context: Any = "root") -> None:
+                 facts: Sequence[Fact] = (), context: Any = "root") -> None:
         self._compiled = compiled
         self._init = compiled.task.init if init is None else frozenset(init)
-        self._facts: list[ObstructionFact] = list(facts)
+        self._facts: list[Fact] = list(facts)
         self._task: Task | None = None
         self.context = context
         #: Seconds the manifest -> task compilation took (reported in solve statistics).
@@ -75,7 +79,7 @@ class TaskProblem:
         return self._compiled.vocab
 
     @property
-    def facts(self) -> tuple[ObstructionFact, ...]:
+    def facts(self) -> tuple[Fact, ...]:
         return tuple(self._facts)
 
     @property
@@ -86,11 +90,14 @@ class TaskProblem:
             self._task = apply_facts(base, self.vocab, self._facts)
         return self._task
 
-    def add_fact(self, fact: ObstructionFact) -> ObstructionFact:
+    def add_fact(self, fact: Fact) -> Fact:
         """Add a fact here (the root, or the node of a plan step). Its provenance gains the
         context it was learned in unless it already names one. A fact already known is
         not added twice; the known one is returned."""
-        fact = check_fact(self._compiled.task, self.vocab, fact)
+        if isinstance(fact, FailureFact):
+            fact = check_failure_fact(self._compiled.task, fact)
+        else:
+            fact = check_fact(self._compiled.task, self.vocab, fact)
         if fact in self._facts:
             return self._facts[self._facts.index(fact)]
         if "context" not in fact.provenance:

@@ -53,6 +53,8 @@ QUICK_PROBLEMS = ("kuka_cook", "packed_blocks")
 FAMILIES = ("rooms", "clutter", "packed")
 SLOPE_TARGET = 1.2
 RUN_TIMEOUT_S = {"full": 600.0, "quick": 120.0}
+#: extra options for every `tasp plan` run (--plan-args), e.g. ["--replan", "root"]
+PLAN_ARGS: list[str] = []
 
 
 @dataclass(frozen=True)
@@ -96,7 +98,7 @@ def run_process(cmd: list[str], timeout_s: float) -> tuple[int, str, str, float,
 def run_plan(job: Job, timeout_s: float) -> dict[str, Any]:
     """Plan one problem with one seed in its own process and collect its figures."""
     cmd = [sys.executable, "-m", "tasp_cli.cli", "plan", str(job.problem), "-o", str(job.out),
-           "--seed", str(job.seed), "--format", "json"]
+           "--seed", str(job.seed), "--format", "json", *PLAN_ARGS]
     code, out, err, wall, rss_kib = run_process(cmd, timeout_s)
     rec: dict[str, Any] = {"seed": job.seed, "exit": code, "wall_s": round(wall, 3),
                            "peak_rss_mib": round(rss_kib / 1024, 1)}
@@ -282,7 +284,11 @@ def main(argv: list[str] | None = None) -> int:
                     help="do not byte-compile tasp_cli first (see precompile())")
     ap.add_argument("--only", nargs="+", metavar="NAME",
                     help=f"problems and families to run: {', '.join([*PROBLEMS, *FAMILIES])}")
+    ap.add_argument("--plan-args", default="", metavar="ARGS",
+                    help="extra options for every run, e.g. --plan-args='--replan root'")
+    ap.add_argument("--max-size", type=int, help="run family sizes up to this one only")
     args = ap.parse_args(argv)
+    PLAN_ARGS[:] = args.plan_args.split()
     names = args.only or ([*QUICK_PROBLEMS, *FAMILIES] if args.quick
                           else [*PROBLEMS, *FAMILIES])
     unknown = [n for n in names if n not in PROBLEMS and n not in FAMILIES]
@@ -309,7 +315,8 @@ def main(argv: list[str] | None = None) -> int:
         for name in names:
             if name in FAMILIES:
                 mod = load_family(name)
-                sizes = tuple(mod.QUICK_SIZES if args.quick else mod.SIZES)
+                sizes = tuple(n for n in (mod.QUICK_SIZES if args.quick else mod.SIZES)
+                              if args.max_size is None or n <= args.max_size)
                 report["families"].append(run_family(mod, sizes, family_seeds, tmp, timeout_s))
     reps = args.startup_reps if args.startup_reps is not None else (3 if args.quick else 7)
     report["startup"] = startup_figures(max(1, reps))

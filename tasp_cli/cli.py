@@ -192,6 +192,10 @@ def plan(
                                           "on cheaper refinements.")] = False,
     no_learning: Annotated[bool, typer.Option("--no-learning", help="Do not learn "
                                               "obstruction facts (an ablation).")] = False,
+    replan: Annotated[str, typer.Option("--replan", metavar="graph|root", help="After a "
+                                        "failure, replan from the deepest refined node the "
+                                        "new facts leave valid (graph) or from the start "
+                                        "(root).")] = "graph",
     storyboard: Annotated[bool, typer.Option("--storyboard", help="Add storyboard.png: a "
                                              "picture of the world after each step.")]
     = False,
@@ -223,7 +227,10 @@ def plan(
 
     start = time.perf_counter()
     if not task_only:
-        _refine(problem, out, seed, time_limit, anytime, no_learning, fmt, storyboard)
+        if replan not in ("graph", "root"):
+            raise typer.BadParameter(f"'{replan}' is not graph or root", param_hint="--replan")
+        _refine(problem, out, seed, time_limit, anytime, no_learning, fmt, storyboard,
+                replan)
         return
     tp = TaskProblem.from_file(problem)
     left = None if time_limit is None else max(time_limit - (time.perf_counter() - start), 0.0)
@@ -362,14 +369,15 @@ def simulate_(
 
 
 def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None,
-            anytime: bool, no_learning: bool, fmt: Format, storyboard: bool) -> None:
+            anytime: bool, no_learning: bool, fmt: Format, storyboard: bool,
+            replan: str = "graph") -> None:
     """The full TASP pipeline: one request, one library call, the bundle path out."""
     from tasp_cli.refine.run import PlanRequest, run
     from tasp_cli.refine.settings import RefineSettings
 
     console = _stderr()
     settings = RefineSettings(seed=seed, time_limit=time_limit, learning=not no_learning,
-                              anytime_plans=4 if anytime else 0)
+                              anytime_plans=4 if anytime else 0, replan=replan)
     req = PlanRequest(problem=problem, out=out, settings=settings, storyboard=storyboard)
     with console.status("planning...") as status:
         def progress(msg: str) -> None:

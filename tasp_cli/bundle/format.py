@@ -102,6 +102,9 @@ class Plan(_Model):
     seed: int
     steps: list[Step]
     cost: dict[str, float] = Field(default_factory=dict)
+    facts: list[dict[str, Any]] = Field(
+        default_factory=list, description="the facts refinement learned (obstruction and "
+        "failure facts), each with its provenance: plan, step, reason, sample budget")
 
 
 class InputFile(_Model):

@@ -98,7 +98,8 @@ def build_plan(lp: LoadedProblem, outcome: Outcome, seed: int) -> Plan:
             targets=targets, segments=segs, events=events))
     n, length = outcome.cost
     return Plan(problem=lp.model.name, robot=lp.manifest.model.robot.name, seed=seed,
-                steps=steps, cost={"steps": float(n), "motion_length": _r(length)})
+                steps=steps, cost={"steps": float(n), "motion_length": _r(length)},
+                facts=[json.loads(canonical_json(f.to_json())) for f in outcome.facts])
 
 
 def plan_pddl(outcome: Outcome) -> str:

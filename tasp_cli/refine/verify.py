@@ -51,13 +51,20 @@ def summarize(b: Bundle) -> dict[str, Any]:
                       "attempts": timing.get(s.index + 1, {}).get("attempts")})
     return {"problem": b.info.problem, "status": b.info.status, "seed": b.info.seed,
             "tasp_version": b.info.tasp_version, "steps": steps,
-            "facts": [{"fact": f"while {f['obstructer']} is "
-                               f"{'at ' if f.get('kind') == 'pose' else ''}{f['state']}, "
-                               f"{f['skill']}({', '.join(f['args'])}) is blocked",
+            "facts": [{"fact": _fact_text(f),
                        "why": f.get("provenance", {}).get("reason"),
                        "found_at_step": _one_based(f.get("provenance", {}).get("step"))}
                       for f in facts],
             "statistics": st, "cost": b.plan.cost}
+
+
+def _fact_text(f: dict[str, Any]) -> str:
+    from tasp_cli.symbolic.failure import FailureFact
+    from tasp_cli.symbolic.obstruction import ObstructionFact
+
+    if f.get("kind") == FailureFact.kind:
+        return str(FailureFact.from_json(f))
+    return str(ObstructionFact.from_json(f))
 
 
 def _one_based(step: Any) -> int | None:

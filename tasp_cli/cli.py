@@ -374,7 +374,7 @@ def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None
     with console.status("planning...") as status:
         def progress(msg: str) -> None:
             status.update(msg)
-            if msg.startswith(("task plan", "learned", "refinement failed")):
+            if msg.startswith(("task plan", "learned", "refinement failed", "back-jump")):
                 console.print(msg, markup=False)
 
         report = run(req, progress)

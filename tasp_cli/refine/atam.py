@@ -28,7 +28,7 @@ from tasp_cli.refine.blame import find_obstructions
 from tasp_cli.refine.cip import StepContext, refine_manipulation
 from tasp_cli.refine.navstep import refine_navigation
 from tasp_cli.refine.prefetch import FirstPlan
-from tasp_cli.refine.result import StepFailure, StepRefinement
+from tasp_cli.refine.result import Sampled, StepFailure, StepRefinement
 from tasp_cli.refine.settings import RefineSettings
 
 Progress = Callable[[str], None]
@@ -116,6 +116,12 @@ class Refiner:
         #: seconds and refinement attempts per plan prefix (the last step is the step)
         self.step_time: dict[tuple[str, ...], float] = {}
         self.step_tries: dict[tuple[str, ...], int] = {}
+        #: back-jumps taken and steps refined again from another start state (all plans)
+        self.jump_log: list[dict[str, Any]] = []
+        self.re_refined: list[dict[str, Any]] = []
+        from tasp_cli.refine.plansearch import Trace
+
+        self.trace = Trace()
 
     def per_step(self, plan: Sequence[Any]) -> list[dict[str, Any]]:
         """Time and attempts spent on each step of ``plan`` (across backtracking and the
@@ -129,8 +135,9 @@ class Refiner:
         return out
 
     # ----------------------------------------------------------------- one step
-    def refine_step(self, plan: Sequence[Any], i: int, key: tuple[Any, ...]
-                    ) -> StepRefinement | StepFailure:
+    def refine_step(self, plan: Sequence[Any], i: int, key: tuple[Any, ...],
+                    avoid: frozenset[Sampled] = frozenset()) -> StepRefinement | StepFailure:
+        """One step from the world as it is; ``avoid``: samples not to take again."""
         skills = self.lp.manifest.model.skills
         step = plan[i]
         skill = skills[step.skill]
@@ -142,74 +149,22 @@ class Refiner:
                 nxt = plan[i + 1] if i + 1 < len(plan) else None
                 return refine_navigation(self.ctx, to, skills[nxt.skill] if nxt else None,
                                          nxt.args if nxt else None, key)
-            return refine_manipulation(self.ctx, skill, step.args, key)
+            return refine_manipulation(self.ctx, skill, step.args, key, avoid)
         finally:
             self.clock.leave("motion", t0)
 
     # ----------------------------------------------------------------- one plan
     def refine_plan(self, plan: Sequence[Any], round_: int
                     ) -> tuple[list[StepRefinement] | None, int, StepFailure | None]:
-        """Refine every step; (refinements, -, None) or (None, failing step, failure)."""
-        w = self.world
-        root = w.snapshot()
-        n = len(plan)
-        snaps: list[Any] = [root] + [None] * n
-        refs: list[StepRefinement | None] = [None] * n
-        attempt = [0] * n
-        rounds = max(1, self.settings.samples_per_step // 3)
-        i, total, last_fail = 0, 0, (0, StepFailure("not started"))
-        while i < n:
-            self.clock.check()
-            if total >= self.settings.max_step_attempts:
-                break
-            key = (round_, tuple(str(s) for s in plan[: i + 1]), attempt[i])
-            w.restore(snaps[i])
-            cached = self.cache.get(key)
-            if cached is not None:
-                res: StepRefinement | StepFailure = cached[0]
-                w.restore(cached[1])
-            else:
-                t_step = time.perf_counter()
-                res = self.refine_step(plan, i, key)
-                self.step_time[key[1]] = self.step_time.get(key[1], 0.0) + \
-                    time.perf_counter() - t_step
-                self.step_tries[key[1]] = self.step_tries.get(key[1], 0) + 1
-                total += 1
-                if isinstance(res, StepRefinement):
-                    self.cache[key] = (res, w.snapshot())
-            if isinstance(res, StepRefinement):
-                refs[i] = res
-                snaps[i + 1] = w.snapshot()
-                self.steps_refined += 1
-                self.progress(f"refined step {i + 1}/{n}: {plan[i]}")
-                i += 1
-                continue
-            last_fail = (i, res)
-            attempt[i] += 1
-            if attempt[i] < rounds:
-                continue
-            j = self._backjump(plan, refs, i, res)
-            if j is None or attempt[j] + 1 >= 2 * rounds:
-                break
-            self.progress(f"step {i + 1} failed ({res.reason}); back to step {j + 1}")
-            attempt[i] = 0
-            attempt[j] += 1
-            i = j
-        if i == n and n and self.lp.model.goal_configuration:
-            final = self._goal_configuration(round_)
-            if isinstance(final, StepFailure):
-                last_fail, i = (n - 1, final), n - 1
-            else:
-                last = refs[n - 1]
-                assert last is not None
-                refs[n - 1] = StepRefinement(
-                    segments=[*last.segments, *final], events=last.events,
-                    targets=last.targets, initiation=last.initiation,
-                    termination=last.termination, changed=last.changed)
-        w.restore(root)
-        if i == n:
-            return [r for r in refs if r is not None], n, None
-        return None, last_fail[0], last_fail[1]
+        """Refine every step: (refinements, n, None), or (None, failing step, failure).
+
+        The failure carries what the failing step read (``reads``: the earlier choices
+        it depends on) and whether it failed after every sample and back-jump its
+        budget allowed (``exhausted``); ``self.trace`` holds the back-jumps taken and
+        the steps re-refined (refine/plansearch.py)."""
+        from tasp_cli.refine.plansearch import search
+
+        return search(self, plan, round_)
 
     def _goal_configuration(self, round_: int) -> list[Any] | StepFailure:
         """The final motion of each group to the problem's goal configuration (the arm
@@ -304,13 +259,12 @@ class Refiner:
                              nxt.args if nxt else None, key)
 
     def _replay(self, plan: Sequence[Any], i: int, round_: int) -> bool:
-        """Bring the world to the state before step i using cached refinements."""
-        for k in range(i):
-            hit = [v for key, v in self.cache.items()
-                   if key[0] == round_ and key[1] == tuple(str(s) for s in plan[: k + 1])]
-            if not hit:
-                return False
-            self.world.restore(hit[-1][1])
+        """Bring the world to the state step i last started from (refine_plan's)."""
+        t = self.trace
+        if t.plan[: i + 1] != tuple(str(s) for s in plan[: i + 1]) or \
+                len(t.starts) <= i or t.starts[i] is None:
+            return False
+        self.world.restore(t.starts[i])
         return True
 
 
@@ -439,7 +393,8 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
         for f in learned:                 # report what was learned, even if revisited
             tp.add_fact(f)
     stats = {"task_plans": plans_tried, "facts": len(tp.facts),
-             "steps_refined": ref.steps_refined,
+             "steps_refined": ref.steps_refined, "backjumps": len(ref.jump_log),
+             "backjump_log": ref.jump_log, "re_refinements": len(ref.re_refined),
              "phases_s": {k: round(v, 4) for k, v in sorted(clock.phases.items())}}
     if best is not None:
         best.stats = {**stats, "per_step": ref.per_step(best.plan)}

@@ -25,7 +25,13 @@ from tasp_cli.motion import envelope as env
 from tasp_cli.motion.planner import PlannerSettings
 from tasp_cli.refine.arm import allowing, cartesian, from_motion, plan_free
 from tasp_cli.refine.nominal import at_limit, hold_open, nominal, target_json
-from tasp_cli.refine.result import EventOut, SegmentOut, StepFailure, StepRefinement
+from tasp_cli.refine.result import (
+    EventOut,
+    Sampled,
+    SegmentOut,
+    StepFailure,
+    StepRefinement,
+)
 from tasp_cli.refine.seeding import sub_seed
 from tasp_cli.refine.settings import RefineSettings
 from tasp_cli.world.kinematics import ik
@@ -65,8 +71,10 @@ def _aabb_of(goal: env.TipGoal, r: float = 0.3) -> tuple[tuple[float, ...], tupl
 
 
 def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
-                     rng: np.random.Generator) -> list[env.TipGoal]:
-    """Candidate initiation targets, in the order they will be tried."""
+                     rng: np.random.Generator, avoid: frozenset[Sampled] = frozenset()
+                     ) -> list[env.TipGoal]:
+    """Candidate initiation targets, in the order they will be tried (none of the
+    samples in ``avoid``)."""
     w, m = ctx.world, ctx.manifest
     if skill.grasps is not None:
         goals = env.grasp_goals(w, m, skill.grasps, binding)
@@ -93,6 +101,10 @@ def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
         # nearest the arm's root first: an arm reaches near placements more often than
         # far ones, and every unreachable draw costs a full IK with restarts (measured
         # on packed_blocks: half the plate is out of reach from either side)
+        if avoid:
+            radius = _avoid_radius(w, obj)
+            poses = [(pos, quat) for pos, quat in poses if not _near_placement(
+                pos, avoid, radius)]
         root = _arm_root(w, group)
         dist = [float(np.hypot(*(pos[:2] - root[:2]))) for pos, _ in poses]
         poses = [poses[k] for k in sorted(range(len(poses)), key=lambda k: (dist[k], k))][:n]
@@ -172,14 +184,25 @@ def _supports(w: World, obj: str, gap: float = 0.003) -> list[str]:
 
 
 def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
-                        key: tuple[Any, ...]) -> StepRefinement | StepFailure:
-    """Try up to ``samples_per_step`` initiation samples; the first full CIP wins."""
+                        key: tuple[Any, ...], avoid: frozenset[Sampled] = frozenset()
+                        ) -> StepRefinement | StepFailure:
+    """Try up to ``samples_per_step`` initiation samples; the first full CIP wins.
+
+    ``avoid``: samples an earlier refinement of this step took from the same start
+    state, which a later step could not live with (a back-jump): grasps are skipped,
+    placements within the object's half width of one are skipped, so the re-sampled
+    step really takes another choice instead of one a few millimetres away."""
     from tasp_cli.refine.seeding import stream
 
     w = ctx.world
     binding = env.bind(skill, args)
     rng = stream(ctx.settings.seed, *key, "init")
-    goals = initiation_goals(ctx, skill, binding, rng)
+    goals = initiation_goals(ctx, skill, binding, rng, avoid)
+    if avoid and skill.grasps is not None:
+        goals = [g for g in goals if sampled(ctx, skill, g) not in avoid]
+        if not goals:
+            return StepFailure("every grasp was tried by an earlier refinement that a "
+                               "later step could not use")
     if not goals:
         full = _full_surface(ctx, skill, binding)
         if full is not None:
@@ -192,6 +215,7 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     for i, goal in enumerate(goals[: ctx.settings.samples_per_step]):
         out = _try(ctx, skill, binding, goal, (*key, i))
         if isinstance(out, StepRefinement):
+            out.choice = sampled(ctx, skill, goal)
             return out
         w.restore(snap)
         reasons.append(out.reason)
@@ -206,6 +230,32 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     query = tuple(_aabb_of(g) for g in goals[:4])
     return StepFailure(reason=_summary(reasons), colliders=tuple(colliders), query=query,
                        detail={"groups": groups} if groups else {})
+
+
+def sampled(ctx: StepContext, skill: Skill, goal: env.TipGoal) -> Sampled | None:
+    """The identity of a grasp or placement sample (None for a tip target, whose
+    samples are IK solutions of one target)."""
+    if skill.grasps is not None:
+        return Sampled("grasp", tuple(round(float(v), 3) for v in (*goal.pos, *goal.quat)))
+    detach = _change(skill, DetachChange)
+    if detach is not None and detach.onto is not None and not env.tip_targets(
+            skill.envelope.initiation.tip if skill.envelope else None):
+        # placements: the goal's xyz is the object's sampled world position
+        return Sampled("placement", tuple(round(float(v), 4) for v in goal.xyz))
+    return None
+
+
+def _avoid_radius(w: World, obj: str) -> float:
+    """Placements closer than this to an avoided one count as the same choice: half
+    the object's footprint (a re-sampled placement must leave the old spot)."""
+    lo, hi = w.aabb(obj)
+    return 0.5 * float(max(hi[0] - lo[0], hi[1] - lo[1]))
+
+
+def _near_placement(pos: Any, avoid: frozenset[Sampled], radius: float) -> bool:
+    p = np.asarray(pos, dtype=float)[:2]
+    return any(a.kind == "placement" and float(np.linalg.norm(np.asarray(a.value[:2]) - p))
+               < radius for a in avoid)
 
 
 def _full_surface(ctx: StepContext, skill: Skill, binding: dict[str, str]

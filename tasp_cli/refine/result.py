@@ -4,6 +4,7 @@ failure that says why and what was in the way. Results carry a status, never Non
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any
 
 import numpy as np
@@ -33,6 +34,63 @@ class EventOut:
     pose: tuple[tuple[float, ...], tuple[float, ...]] | None = None
 
 
+class ChoiceKind(StrEnum):
+    """The continuous choices a refined step fixes and later steps read."""
+
+    GRASP = "grasp"          # how a held object is held (the step that attached it)
+    POSE = "pose"            # where an object stands (the step that placed it)
+    CONFIG = "config"        # where a joint group was left, when not a named configuration
+    BASE = "base"            # where the mobile base stopped
+
+
+@dataclass(frozen=True, order=True)
+class Choice:
+    """One continuous choice made by one plan step (0-based ``step``)."""
+
+    kind: ChoiceKind
+    subject: str             # the object (grasp, pose) or the joint group (config, base)
+    step: int
+
+    def describe(self) -> str:
+        what = {ChoiceKind.GRASP: f"the grasp of {self.subject}",
+                ChoiceKind.POSE: f"the placement of {self.subject}",
+                ChoiceKind.CONFIG: f"the configuration of {self.subject}",
+                ChoiceKind.BASE: "the base pose"}[self.kind]
+        return f"{what} (step {self.step + 1})"
+
+    def to_json(self) -> dict[str, Any]:
+        return {"kind": self.kind.value, "subject": self.subject, "step": self.step + 1}
+
+
+@dataclass(frozen=True)
+class Sampled:
+    """The identity of the sample a step took: a grasp (the tip pose it asks, rounded to
+    a millimetre and a milliradian-ish quaternion), or a placement (the object's
+    position). Back-jumps collect these so a re-sampled step takes another."""
+
+    kind: str                        # "grasp" | "placement"
+    value: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class SelfContact:
+    """The robot's own links, or what it holds, in collision: who touched whom."""
+
+    a: str                   # a joint group, or "robot" for links in no group
+    b: str
+    held: str | None = None  # the held object on side b, if that is what was hit
+
+    def describe(self) -> str:
+        if self.held:
+            return f"the {_side(self.a)} collides with the {_side(self.b)} holding {self.held}"
+        return f"the {_side(self.a)} collides with the {_side(self.b)}"
+
+
+def _side(group: str) -> str:
+    g = group.replace("_", " ")
+    return g if g.endswith(("arm", "robot", "base", "hand")) else f"{g} group"
+
+
 @dataclass
 class StepRefinement:
     """A refined CIP: its segments in order, the scene events between them, the targets
@@ -46,6 +104,9 @@ class StepRefinement:
     #: objects this step placed at a sampled pose: a later step blocked by one of them
     #: back-jumps here to sample another placement
     changed: tuple[str, ...] = ()
+    #: which sample of the step's choice set this refinement took (a grasp's index in
+    #: the grasp set, a placement's position): a back-jump here asks for another one
+    choice: Sampled | None = None
 
     @property
     def motion_length(self) -> float:
@@ -67,3 +128,12 @@ class StepFailure:
     query: tuple[tuple[tuple[float, ...], tuple[float, ...]], ...] = ()
     blame_next: bool = False
     detail: dict[str, Any] = field(default_factory=dict)
+    #: the robot's own parts (or what it holds) that collided, named
+    self_contacts: tuple[SelfContact, ...] = ()
+    #: set by ``Refiner.refine_plan``: the earlier continuous choices this step read
+    #: (its dependencies), and whether it failed after every sample and every back-jump
+    #: its budget allowed (not merely at the step-attempt cap)
+    reads: tuple[Choice, ...] = ()
+    exhausted: bool = False
+    #: a structured why for exit 4 (reach, collision, joint limit), see refine/diagnose.py
+    diagnosis: dict[str, Any] = field(default_factory=dict)

@@ -1,0 +1,178 @@
+"""Refining one task plan step by step: the step cache, back-jumps, re-refinement.
+
+Why a step's cache key holds its start state: a step's refinement is only valid in the
+world it was refined from. After a back-jump re-samples step j, every later step starts
+from another world and must be refined again (a *re-refinement*, counted in the
+stats); a key of (plan prefix, attempt) alone would hand back refinements made in the
+world before j changed, and the failing step would see the same world again.
+
+Why the random stream is keyed by (round, plan prefix, attempt) and not by the start
+state: a step refined again from another world may draw the same samples (they are
+tried in a new world); what must change is the world, and it does.
+
+Back-jumps (conflict-directed): a step that fails after its sample rounds jumps back
+to the latest earlier step that changed an object in its way or moved a joint group
+it collided with; failing that, to the latest step whose continuous choice it read
+(refine/deps.py). A jump target re-samples avoiding the samples it already took, and
+when its own budget is spent the remaining candidates (what the failing step read)
+are passed on to it, so the search goes further back instead of stopping.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Any
+
+from tasp_cli.refine import deps
+from tasp_cli.refine.result import Choice, Sampled, StepFailure, StepRefinement
+
+if TYPE_CHECKING:
+    from tasp_cli.refine.atam import Refiner
+
+
+@dataclass(frozen=True)
+class BackJump:
+    """One back-jump: from the failing step to the step re-sampled, and why."""
+
+    from_step: int
+    to_step: int
+    reason: str               # the failure of from_step
+    because: str              # "it placed c1, in the way" / "it read the grasp of j0 ..."
+
+    def to_json(self) -> dict[str, Any]:
+        return {"from": self.from_step + 1, "to": self.to_step + 1, "reason": self.reason,
+                "because": self.because}
+
+
+@dataclass
+class Trace:
+    """What refining one task plan did (the last call of ``Refiner.refine_plan``)."""
+
+    backjumps: list[BackJump] = field(default_factory=list)
+    #: step indices refined again from another start state, in order
+    re_refined: list[int] = field(default_factory=list)
+    #: the world before each step, for the prefix that was last refined
+    starts: list[Any] = field(default_factory=list)
+    plan: tuple[str, ...] = ()
+
+
+def search(ref: Refiner, plan: Sequence[Any], round_: int
+           ) -> tuple[list[StepRefinement] | None, int, StepFailure | None]:
+    """(refinements, n, None) or (None, failing step, failure with reads/exhausted)."""
+    w = ref.world
+    root = w.snapshot()
+    n = len(plan)
+    named = deps.named_configurations(w, ref.lp)
+    snaps: list[Any] = [root] + [None] * n
+    refs: list[StepRefinement | None] = [None] * n
+    attempt = [0] * n
+    tried: list[set[Sampled]] = [set() for _ in range(n)]
+    inherited: dict[int, set[int]] = {}
+    done_from: dict[int, Any] = {}
+    trace = Trace(plan=tuple(str(s) for s in plan))
+    ref.trace = trace
+    rounds = max(1, ref.settings.samples_per_step // 3)
+    i, total = 0, 0
+    last_fail: tuple[int, StepFailure] = (0, StepFailure("not started"))
+    exhausted = False
+    while i < n:
+        ref.clock.check()
+        if total >= ref.settings.max_step_attempts:
+            break
+        prefix = tuple(str(s) for s in plan[: i + 1])
+        seed_key = (round_, prefix, attempt[i])
+        nxt = str(plan[i + 1]) if i + 1 < n else None
+        key = (*seed_key, nxt, snaps[i], frozenset(tried[i]))
+        w.restore(snaps[i])
+        cached = ref.cache.get(key)
+        if cached is not None:
+            res: StepRefinement | StepFailure = cached[0]
+            end = cached[1]
+            w.restore(end)
+        else:
+            t_step = time.perf_counter()
+            res = ref.refine_step(plan, i, seed_key, frozenset(tried[i]))
+            ref.step_time[prefix] = ref.step_time.get(prefix, 0.0) + \
+                time.perf_counter() - t_step
+            ref.step_tries[prefix] = ref.step_tries.get(prefix, 0) + 1
+            total += 1
+            end = w.snapshot()
+            if isinstance(res, StepRefinement):
+                ref.cache[key] = (res, end)
+                if i in done_from and done_from[i] != snaps[i]:
+                    trace.re_refined.append(i)
+                    ref.re_refined.append({"step": i + 1, "round": round_})
+        if isinstance(res, StepRefinement):
+            done_from[i] = snaps[i]
+            refs[i] = res
+            snaps[i + 1] = end
+            ref.steps_refined += 1
+            ref.progress(f"refined step {i + 1}/{n}: {plan[i]}")
+            i += 1
+            continue
+        reads = deps.read_by(w, plan[i].args, res,
+                             deps.setters(w, refs, i, named))
+        res = replace(res, reads=reads)
+        if i >= last_fail[0] or last_fail[1].reason == "not started":
+            last_fail = (i, res)     # the deepest failure is the one that explains
+        attempt[i] += 1
+        if attempt[i] < rounds:
+            continue
+        jump = _target(ref, plan, refs, i, res, attempt, rounds, inherited)
+        if jump is None:
+            exhausted = True
+            break
+        j, because = jump
+        rest = {c.step for c in reads} | inherited.pop(i, set())
+        inherited[j] = inherited.get(j, set()) | {k for k in rest if k < j}
+        ref.progress(f"back-jump: step {i + 1} failed ({res.reason}); back to step {j + 1}, "
+                     f"{because}")
+        trace.backjumps.append(BackJump(i, j, res.reason, because))
+        ref.jump_log.append({**trace.backjumps[-1].to_json(), "round": round_})
+        got = refs[j].choice if refs[j] is not None else None
+        if got is not None:
+            tried[j].add(got)
+        for k in range(j + 1, i + 1):
+            attempt[k] = 0
+            tried[k] = set()
+            refs[k] = None
+        attempt[j] += 1
+        i = j
+    trace.starts = list(snaps)
+    if i == n and n and ref.lp.model.goal_configuration:
+        final = ref._goal_configuration(round_)
+        if isinstance(final, StepFailure):
+            last_fail, i = (n - 1, final), n - 1
+        else:
+            last = refs[n - 1]
+            assert last is not None
+            refs[n - 1] = replace(last, segments=[*last.segments, *final])
+    w.restore(root)
+    if i == n:
+        return [r for r in refs if r is not None], n, None
+    k, failure = last_fail
+    return None, k, replace(failure, exhausted=exhausted)
+
+
+def _target(ref: Refiner, plan: Sequence[Any], refs: Sequence[StepRefinement | None],
+            i: int, failure: StepFailure, attempt: Sequence[int], rounds: int,
+            inherited: dict[int, set[int]]) -> tuple[int, str] | None:
+    """Where to jump from failing step i, and why; None when no earlier step can help
+    (or every one that could has spent its back-jump budget)."""
+    def open_(j: int) -> bool:
+        return refs[j] is not None and attempt[j] + 1 < 2 * rounds
+
+    j = ref._backjump(plan, refs, i, failure)
+    if j is not None and open_(j):
+        return j, "which changed what is in the way"
+    by_step: dict[int, Choice] = {}
+    for c in failure.reads:
+        by_step.setdefault(c.step, c)
+    for k in sorted(set(by_step) | inherited.get(i, set()), reverse=True):
+        if k < i and open_(k):
+            why = by_step.get(k)
+            return k, (f"whose choice it read: {why.describe()}" if why is not None else
+                       "whose choice a later failing step read")
+    return None

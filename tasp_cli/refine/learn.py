@@ -65,7 +65,8 @@ def failure_fact(tp: Any, plan: Sequence[Any], skill_step: int, refined_step: in
         provenance={"plan": [str(s) for s in plan], "step": skill_step,
                     "step_refined": refined_step, "reason": failure.reason,
                     "samples_per_step": samples,
-                    "colliders": list(failure.colliders)})
+                    "colliders": list(failure.colliders),
+                    "reads": [c.to_json() for c in failure.reads]})
 
 
 def obstruction_facts(tp: Any, plan: Sequence[Any], i: int, skill_step: int, failure: Any,

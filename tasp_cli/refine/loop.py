@@ -174,7 +174,7 @@ class Loop:
         if not settings.learning:
             return 0
         facts = obstruction_facts(tp, plan, i, skill_step, failure, found)
-        if not facts and not failure.detail.get("not_exhausted"):
+        if not facts and failure.exhausted:
             facts = [failure_fact(tp, plan, skill_step, i, failure,
                                   self.ref.settings.samples_per_step)]
         new = 0
@@ -220,7 +220,9 @@ class Loop:
             for f in self.learned:             # report what was learned, even if revisited
                 tp.add_fact(f)
         stats = {"task_plans": self.plans_tried, "facts": len(tp.facts),
-                 "steps_refined": ref.steps_refined, **self.stats,
+                 "steps_refined": ref.steps_refined, "backjumps": len(ref.jump_log),
+                 "backjump_log": ref.jump_log, "re_refinements": len(ref.re_refined),
+                 **self.stats,
                  "phases_s": {k: round(v, 4) for k, v in sorted(self.clock.phases.items())}}
         if self.best is not None:
             self.best.stats = {**stats, "per_step": ref.per_step(self.best.plan)}

@@ -25,9 +25,9 @@ objects:
   nook_right: {shape: {box: [0.14, 0.02, 0.145]}, pose: {xyz: [1.065, -0.12, 0.3725]}}
   stand:
     type: table
-    pose: {xyz: [0.75, -0.42, 0.0]}
-    shape: {box: [0.3, 0.24, 0.3], xyz: [0.0, 0.0, 0.15], color: [0.5, 0.5, 0.55, 1]}
-    surface: {size: [0.26, 0.2], xyz: [0.0, 0.0, 0.3], margin: 0.01}
+    pose: {xyz: [0.72, -0.31, 0.0]}
+    shape: {box: [0.24, 0.17, 0.3], xyz: [0.0, 0.0, 0.15], color: [0.5, 0.5, 0.55, 1]}
+    surface: {size: [0.22, 0.15], xyz: [0.0, 0.0, 0.3], margin: 0.01}
   prize:
     type: movable
     movable: true

@@ -1,0 +1,61 @@
+"""Learning from failures end to end (real Fast Downward, OMPL and PyBullet): failure
+facts that make the task planner swap hands, support facts that keep a movable
+obstructer from being set straight back where it blocks, facts in plan.json."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from refine_helpers import PROBLEMS, plan
+
+from tasp_cli.refine.run import PlanReport
+
+pytestmark = pytest.mark.slow
+
+LEARN = PROBLEMS / "learn"
+
+
+def steps(report: PlanReport) -> list[tuple[str, tuple[str, ...]]]:
+    return [(s["skill"], tuple(s["args"])) for s in report.summary["plan"]]
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_the_default_hand_assignment_is_infeasible_so_the_hands_swap(
+        tmp_path: Path, seed: int) -> None:
+    report = plan(LEARN / "bimanual_swap_hands.yaml", tmp_path / "out", seed=seed)
+    p = steps(report)
+    assert p[0] == ("Grasp", ("honey_pot", "left"))
+    assert p[-1] == ("Spread", ("spreader", "cracker", "right"))
+    facts = report.summary["facts"]
+    learned = [f for f in facts if f["kind"] == "infeasible"]
+    assert learned, facts
+    for f in learned:      # each rules out a step of a plan that held the pot on the right
+        prov = f["provenance"]
+        assert "Grasp(honey_pot, right)" in prov["plan"]
+        assert prov["plan"][prov["step"]] == f"{f['skill']}({', '.join(f['args'])})"
+        assert f["budget"] == prov["samples_per_step"] == 6 and prov["reason"]
+        assert all(c[0] in ("attached", "unmoved") for c in f["conditions"])
+    stats = report.summary["statistics"]
+    assert stats["failure_facts"] == len(learned) and stats["task_plans"] == 1 + len(learned)
+    on_disk = json.loads((report.bundle / "plan.json").read_text())["facts"]
+    assert [(f["skill"], f["args"]) for f in on_disk] == [
+        (f["skill"], f["args"]) for f in facts]
+
+
+def test_a_guard_on_its_goal_strip_goes_elsewhere_and_comes_back(tmp_path: Path) -> None:
+    report = plan(LEARN / "return_the_guard.yaml", tmp_path / "out")
+    p = steps(report)
+    assert p == [("Pick", ("guard", "ledge")), ("Place", ("guard", "stand")),
+                 ("Pick", ("prize", "ledge")), ("Place", ("prize", "stand")),
+                 ("Pick", ("guard", "stand")), ("Place", ("guard", "ledge"))]
+    facts = [(f["obstructer"], f["kind"], f["state"], f["skill"], tuple(f["args"]))
+             for f in report.summary["facts"] if f["kind"] != "infeasible"]
+    assert facts == [("guard", "pose", "guard_pose0", "Pick", ("prize", "ledge")),
+                     ("guard", "support", "ledge", "Pick", ("prize", "ledge"))]
+    # the third plan kept the refined Pick(guard, ledge) of the second: an inner node
+    assert report.summary["statistics"]["replanned_from_node"] >= 1
+    # the second fact was learned on the plan that set the guard straight back
+    second = report.summary["facts"][1]["provenance"]["plan"]
+    assert second[:2] == ["Pick(guard, ledge)", "Place(guard, ledge)"]

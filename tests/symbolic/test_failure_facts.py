@@ -35,9 +35,9 @@ def test_refinement_compiles_what_the_hands_hold_and_where_objects_rest() -> Non
     assert "(attached ?obj ?hand)" in grasp
     guard = TaskProblem.from_file(GUARD, initial_poses=True)
     assert {a for a in guard.task.init if a[0] == "rests_on"} == {
-        ("rests_on", "guard", "coaster")}
+        ("rests_on", "guard", "ledge"), ("rests_on", "prize", "ledge")}
     pick = guard.domain_pddl().split("(:action pick")[1].split("(:action")[0]
-    assert "(not (rests_on ?obj coaster))" in pick and "(not (rests_on ?obj side))" in pick
+    assert "(not (rests_on ?obj ledge))" in pick and "(not (rests_on ?obj stand))" in pick
     place = guard.domain_pddl().split("(:action place")[1]
     assert "(rests_on ?obj ?dst)" in place and "(not (attached ?obj))" in place
 
@@ -76,15 +76,15 @@ def test_clause_choices_are_minimal() -> None:
 
 def test_a_support_fact_blocks_again_when_the_object_comes_back() -> None:
     tp = TaskProblem.from_file(GUARD, initial_poses=True)
-    assert plan_of(tp) == ["Pick(prize, ledge)", "Place(prize, side)"]
+    assert plan_of(tp) == ["Pick(prize, ledge)", "Place(prize, stand)"]
     tp.add_fact(ObstructionFact("guard", "guard_pose0", "pose", "Pick", ("prize", "ledge")))
     back = plan_of(tp)          # lifted and set straight back: unmoved is false for good
-    assert back[:2] == ["Pick(guard, coaster)", "Place(guard, coaster)"]
-    tp.add_fact(ObstructionFact("guard", "coaster", "support", "Pick", ("prize", "ledge")))
+    assert back[:2] == ["Pick(guard, ledge)", "Place(guard, ledge)"]
+    tp.add_fact(ObstructionFact("guard", "ledge", "support", "Pick", ("prize", "ledge")))
     p = plan_of(tp)
-    assert p[:2] == ["Pick(guard, coaster)", "Place(guard, side)"]
-    assert p[-1] == "Place(guard, coaster)" and len(p) == 6
-    assert str(tp.facts[-1]) == "while guard is on coaster, Pick(prize, ledge) is blocked"
+    assert p[:2] == ["Pick(guard, ledge)", "Place(guard, stand)"]
+    assert p[-1] == "Place(guard, ledge)" and len(p) == 6
+    assert str(tp.facts[-1]) == "while guard is on ledge, Pick(prize, ledge) is blocked"
 
 
 def test_facts_naming_what_the_task_lacks_are_rejected() -> None:

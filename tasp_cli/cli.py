@@ -25,7 +25,7 @@ os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
 import typer
 
 from tasp_cli import __version__
-from tasp_cli.errors import ExitCode, InputError, TaspError
+from tasp_cli.errors import ExitCode, InputError, RefinementError, TaspError
 
 app = typer.Typer(
     name="tasp",
@@ -374,10 +374,16 @@ def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None
     with console.status("planning...") as status:
         def progress(msg: str) -> None:
             status.update(msg)
-            if msg.startswith(("task plan", "learned", "refinement failed", "back-jump")):
+            if msg.startswith(("task plan", "learned", "refinement failed", "back-jump",
+                               "giving up", "nothing learned")):
                 console.print(msg, markup=False)
 
-        report = run(req, progress)
+        try:
+            report = run(req, progress)
+        except RefinementError as exc:
+            if fmt is Format.json and exc.data is not None:
+                _emit_json(exc.data)      # the diagnosis as data; the message on stderr
+            raise
     st = report.summary["statistics"]
     console.print(f"plan: {report.summary['length']} steps, {st['task_plans']} task plan(s), "
                   f"{st['facts']} fact(s) learned, {st['wall_s']:.2f} s", markup=False)

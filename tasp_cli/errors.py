@@ -99,9 +99,11 @@ class NoTaskPlanError(UserError):
 
 
 class RefinementError(UserError):
-    """Task plans exist but none could be refined geometrically (exit 4)."""
+    """Task plans exist but none could be refined geometrically (exit 4). ``data``:
+    the failure and its diagnosis as JSON-ready data (``tasp plan --format json``)."""
 
     exit_code = ExitCode.REFINEMENT_FAILED
+    data: dict[str, Any] | None = None
 
 
 class TimeLimitError(UserError):

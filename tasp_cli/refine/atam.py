@@ -42,15 +42,25 @@ class Failure:
     reason: str
     blamed: list[str] = field(default_factory=list)
     fixed: list[str] = field(default_factory=list)
+    #: why, as data (refine/diagnose.py): reach, collision or joint limit
+    diagnosis: dict[str, Any] = field(default_factory=dict)
 
     def describe(self) -> str:
+        from tasp_cli.refine.diagnose import describe
+
         who = f"step {self.step + 1}, {self.skill}({', '.join(self.args)})"
         extra = ""
         if self.blamed:
             extra = f"; in the way: {', '.join(self.blamed)}"
         elif self.fixed:
             extra = f"; blocked by fixed geometry: {', '.join(self.fixed)}"
-        return f"{who}: {self.reason}{extra}"
+        why = describe(self.diagnosis) if self.diagnosis.get("kind") != "collision" else ""
+        return f"{who}: {self.reason}{extra}" + (f" ({why})" if why else "")
+
+    def to_json(self) -> dict[str, Any]:
+        return {"step": self.step + 1, "skill": self.skill, "args": list(self.args),
+                "reason": self.reason, "blamed": list(self.blamed),
+                "fixed": list(self.fixed), "diagnosis": self.diagnosis}
 
 
 @dataclass
@@ -118,6 +128,8 @@ class Refiner:
         self.step_tries: dict[tuple[str, ...], int] = {}
         #: back-jumps taken and steps refined again from another start state (all plans)
         self.jump_log: list[dict[str, Any]] = []
+        #: the sample budget was grown once (retry_unlearned)
+        self.grown = False
         self.re_refined: list[dict[str, Any]] = []
         from tasp_cli.refine.plansearch import Trace
 
@@ -165,6 +177,28 @@ class Refiner:
         from tasp_cli.refine.plansearch import search
 
         return search(self, plan, round_)
+
+    def retry_unlearned(self, failure: StepFailure) -> bool:
+        """Whether to refine the same task plan again after a failure that taught
+        nothing: never with the same budget. A target out of reach for certain is not
+        retried; otherwise the sample budget grows once (twice the samples per step,
+        fresh samples; the step-attempt cap stays), and the second such failure is
+        final (exit 4)."""
+        from dataclasses import replace
+
+        if failure.diagnosis.get("definite"):
+            self.progress("giving up: the target is out of the arm's reach from every "
+                          "base pose the step may use")
+            return False
+        if self.grown:
+            return False
+        s = self.settings
+        self.settings = replace(s, samples_per_step=2 * s.samples_per_step)
+        self.ctx.settings = self.settings
+        self.grown = True
+        self.progress(f"nothing learned: refining again with a larger budget "
+                      f"({self.settings.samples_per_step} samples per step)")
+        return True
 
     def _goal_configuration(self, round_: int) -> list[Any] | StepFailure:
         """The final motion of each group to the problem's goal configuration (the arm
@@ -355,7 +389,8 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
                                    failure.reason, [o.obstructer for o in found] or (
                                        seen if not settings.learning else []),
                                    fixed or [c for c in failure.colliders
-                                             if c not in world.movable_or_articulated()])
+                                             if c not in world.movable_or_articulated()],
+                                   failure.diagnosis)
             say(f"refinement failed at {last_failure.describe()}")
             new = 0
             state = tp.state_after(plan[:i]) if any(o.kind == "pose" for o in found) else None
@@ -386,14 +421,16 @@ def refine_problem(lp: LoadedProblem, settings: RefineSettings,
                     new += 1
                     say(f"learned: {fact}")
             if new == 0:
-                round_ += 1           # nothing learned: fresh samples next time
-                if round_ > 2:
+                # nothing learned: the next task plan would be this one again
+                if not ref.retry_unlearned(failure):
                     break
+                round_ += 1
     if best is None and revisited and not tp.facts:
         for f in learned:                 # report what was learned, even if revisited
             tp.add_fact(f)
     stats = {"task_plans": plans_tried, "facts": len(tp.facts),
-             "steps_refined": ref.steps_refined, "backjumps": len(ref.jump_log),
+             "steps_refined": ref.steps_refined, "step_attempts": sum(ref.step_tries.values()),
+             "backjumps": len(ref.jump_log),
              "backjump_log": ref.jump_log, "re_refinements": len(ref.re_refined),
              "phases_s": {k: round(v, 4) for k, v in sorted(clock.phases.items())}}
     if best is not None:

@@ -36,6 +36,7 @@ from tasp_cli.refine.seeding import sub_seed
 from tasp_cli.refine.settings import RefineSettings
 from tasp_cli.world.kinematics import ik
 from tasp_cli.world.scene import World
+from tasp_cli.world.selfcontact import SelfContact, self_contacts
 from tasp_cli.world.transforms import compose, invert
 
 
@@ -52,6 +53,8 @@ class StepContext:
         step_scale=3.0, validate_factor=6))
     #: each movable object's orientation when it last rested (placements keep it upright)
     rest: dict[str, Any] = field(default_factory=dict)
+    #: reach diagnoses already computed (refine/diagnose.py), by target
+    diagnoses: dict[Any, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         from dataclasses import replace
@@ -211,6 +214,9 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     colliders: list[str] = []
     reasons: list[str] = []
     groups: list[str] = []
+    own: list[SelfContact] = []
+    diagnosis: dict[str, Any] = {}
+    definite: list[bool] = []
     snap = w.snapshot()
     for i, goal in enumerate(goals[: ctx.settings.samples_per_step]):
         out = _try(ctx, skill, binding, goal, (*key, i))
@@ -221,6 +227,10 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
         reasons.append(out.reason)
         colliders += [c for c in out.colliders if c not in colliders]
         groups += [g for g in out.detail.get("groups", []) if g not in groups]
+        own += [c for c in out.self_contacts if c not in own]
+        definite.append(bool(out.diagnosis.get("definite")))
+        if out.diagnosis and not diagnosis:
+            diagnosis = dict(out.diagnosis)
     if len(goals) < ctx.settings.samples_per_step:
         # the surface had room for fewer placements than asked: what stands on it is in
         # the way too (a back-jump can move the latest of them)
@@ -228,8 +238,12 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
         if full is not None:
             colliders += [c for c in full.colliders if c not in colliders]
     query = tuple(_aabb_of(g) for g in goals[:4])
+    if diagnosis.get("kind") == "reach":
+        # out of reach for certain only if every sample was (no other sample may work)
+        diagnosis["definite"] = bool(definite) and all(definite)
     return StepFailure(reason=_summary(reasons), colliders=tuple(colliders), query=query,
-                       detail={"groups": groups} if groups else {})
+                       detail={"groups": groups} if groups else {}, self_contacts=tuple(own),
+                       diagnosis=diagnosis)
 
 
 def sampled(ctx: StepContext, skill: Skill, goal: env.TipGoal) -> Sampled | None:
@@ -303,14 +317,20 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
     touching = _touching(ctx, skill, binding, group)
     q_start = w.get_positions(joints)
     init_target = target_json(goal, w)   # before the head moves what the hands hold
+    far = _out_of_reach(ctx, skill, binding, goal)
+    if far is not None:
+        return far
     with allowing(w, touching):
         final = _ik(ctx, goal, key, ignore=named)
     if not final.ok:
         hit = sorted({n for c in final.contacts for n in (c.body_a, c.body_b)}
                      - {w.robot_name, *w.attached()})
-        return StepFailure(f"no IK solution at the initiation target ({final.status.value})",
-                           tuple(hit), detail={"groups": _other_groups(ctx, group,
-                                                                       final.contacts)})
+        own = tuple(self_contacts(w, final.contacts))
+        return StepFailure(f"no IK solution at the initiation target ({final.status.value})"
+                           + _own(own), tuple(hit),
+                           detail={"groups": _other_groups(ctx, group, final.contacts)},
+                           self_contacts=own,
+                           diagnosis=_ik_diagnosis(ctx, skill, binding, goal, final))
     q_init = final.q
     moves = bool(env.tip_targets(skill.envelope.termination.tip if skill.envelope else None))
     if moves and at_limit(w, joints, q_init):
@@ -318,8 +338,11 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
     if moves and at_limit(w, joints, q_init):
         # how a held tool is held decides that: the step that last moved this arm (the
         # grasp) is where a back-jump can help
+        from tasp_cli.refine.diagnose import joint_limit
+
         return StepFailure("the initiation puts a joint at its limit (no room for the skill)",
-                           detail={"groups": [group]} if goal.tool else {})
+                           detail={"groups": [group]} if goal.tool else {},
+                           diagnosis=joint_limit(w, joints, q_init))
     segments: list[SegmentOut] = []
     q_pre = q_init
     if goal.approach is not None:
@@ -329,8 +352,12 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         if not pre_ik.ok:
             hit = sorted({n for c in pre_ik.contacts for n in (c.body_a, c.body_b)}
                          - {w.robot_name, *w.attached()})
-            return StepFailure(f"no IK solution at the pre-pose ({pre_ik.status.value})",
-                               tuple(hit))
+            own = tuple(self_contacts(w, pre_ik.contacts))
+            return StepFailure(f"no IK solution at the pre-pose ({pre_ik.status.value})"
+                               + _own(own), tuple(hit),
+                               detail={"groups": _other_groups(ctx, group, pre_ik.contacts)},
+                               self_contacts=own, diagnosis=_ik_diagnosis(ctx, skill, binding, pre,
+                                                                pre_ik))
         q_pre = pre_ik.q
     # Without a straight approach the head itself ends touching the skill's objects
     # (a hand on a lid): those contacts, and only those, are allowed along it.
@@ -338,7 +365,11 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         head = plan_free(w, joints, q_start, q_pre,
                          seed=sub_seed(ctx.settings.seed, *key, "head"), settings=ctx.planner)
     if not head.solved:
-        return StepFailure(f"head motion: {head.status.value}", tuple(head.blame))
+        own = tuple(self_contacts(w, w.checker.contacts_at(joints, q_start))) \
+            if head.status.value == "invalid_start" else ()
+        w.set_positions(joints, q_start)
+        return StepFailure(f"head motion: {head.status.value}" + _own(own), tuple(head.blame),
+                           self_contacts=own)
     segments.append(from_motion(head, "head"))
     if goal.approach is not None:
         w.set_positions(joints, q_pre)
@@ -383,6 +414,32 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                           initiation=dict(zip(joints, map(float, q_init), strict=True)),
                           termination=dict(zip(joints, map(float, q_term), strict=True)),
                           changed=changed)
+
+
+def _out_of_reach(ctx: StepContext, skill: Skill, binding: dict[str, str],
+                  goal: env.TipGoal) -> StepFailure | None:
+    """A target beyond the arm's reach bound from where the arm stands fails at once
+    (no IK restarts spent on it), with the reach diagnosis."""
+    from tasp_cli.refine.diagnose import beyond_reach, reach
+
+    if not beyond_reach(ctx, goal):
+        return None
+    region = env.base_region(skill) if "base" in ctx.world.groups() else None
+    return StepFailure("no IK solution at the initiation target (unreachable)",
+                       diagnosis=reach(ctx, goal, region, binding))
+
+
+def _own(own: Sequence[SelfContact]) -> str:
+    """The robot's own parts in collision, for a failure's reason."""
+    return f": {'; '.join(c.describe() for c in own)}" if own else ""
+
+
+def _ik_diagnosis(ctx: StepContext, skill: Skill, binding: dict[str, str],
+                  goal: env.TipGoal, res: Any) -> dict[str, Any]:
+    from tasp_cli.refine.diagnose import ik_failure
+
+    region = env.base_region(skill) if "base" in ctx.world.groups() else None
+    return ik_failure(ctx, goal, res, region, binding)
 
 
 def _other_groups(ctx: StepContext, group: str, contacts: Any) -> list[str]:

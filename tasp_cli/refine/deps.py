@@ -24,6 +24,9 @@ import numpy as np
 from tasp_cli.refine.result import Choice, ChoiceKind, StepFailure, StepRefinement
 from tasp_cli.world.scene import World
 
+#: within one step, the choice named first (a grasp explains more than where the arm
+#: was left after it)
+_PRIORITY = {ChoiceKind.GRASP: 0, ChoiceKind.POSE: 1, ChoiceKind.BASE: 2, ChoiceKind.CONFIG: 3}
 #: a group's end configuration within this of a named one is that named one (no choice)
 _NAMED_TOL = 1e-4
 
@@ -86,7 +89,7 @@ def read_by(world: World, args: Sequence[str], failure: StepFailure | None,
     want |= {(ChoiceKind.CONFIG, g) for g in world.groups()}
     want.add((ChoiceKind.BASE, "base"))
     found = [known[k] for k in want if k in known]
-    return tuple(sorted(found, key=lambda c: (-c.step, c.kind.value, c.subject)))
+    return tuple(sorted(found, key=lambda c: (-c.step, _PRIORITY[c.kind], c.subject)))
 
 
 def _touching(world: World, obj: str, gap: float = 0.003) -> list[str]:

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 from tasp_cli.refine import deps
-from tasp_cli.refine.result import Choice, Sampled, StepFailure, StepRefinement
+from tasp_cli.refine.result import Choice, ChoiceKind, Sampled, StepFailure, StepRefinement
 
 if TYPE_CHECKING:
     from tasp_cli.refine.atam import Refiner
@@ -114,12 +114,17 @@ def search(ref: Refiner, plan: Sequence[Any], round_: int
             continue
         reads = deps.read_by(w, plan[i].args, res,
                              deps.setters(w, refs, i, named))
+        if res.diagnosis.get("definite"):
+            # out of reach from every base pose the step may use, whatever the arm does
+            # and however the tool is held: only moving what the target is on helps
+            reads = tuple(c for c in reads if c.kind is ChoiceKind.POSE
+                          and c.subject == res.diagnosis.get("relative_to"))
         res = replace(res, reads=reads)
         if i >= last_fail[0] or last_fail[1].reason == "not started":
             last_fail = (i, res)     # the deepest failure is the one that explains
         attempt[i] += 1
-        if attempt[i] < rounds:
-            continue
+        if attempt[i] < rounds and not res.diagnosis.get("definite"):
+            continue          # another sample round (a definite failure needs none)
         jump = _target(ref, plan, refs, i, res, attempt, rounds, inherited)
         if jump is None:
             exhausted = True
@@ -161,8 +166,11 @@ def _target(ref: Refiner, plan: Sequence[Any], refs: Sequence[StepRefinement | N
             inherited: dict[int, set[int]]) -> tuple[int, str] | None:
     """Where to jump from failing step i, and why; None when no earlier step can help
     (or every one that could has spent its back-jump budget)."""
+    # a jump target gets as many samples as a step has (each one avoiding those taken)
+    jumps = max(2 * rounds, ref.settings.samples_per_step)
+
     def open_(j: int) -> bool:
-        return refs[j] is not None and attempt[j] + 1 < 2 * rounds
+        return refs[j] is not None and attempt[j] + 1 < jumps
 
     j = ref._backjump(plan, refs, i, failure)
     if j is not None and open_(j):

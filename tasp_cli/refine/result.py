@@ -9,6 +9,8 @@ from typing import Any
 
 import numpy as np
 
+from tasp_cli.world.selfcontact import SelfContact
+
 
 @dataclass(frozen=True)
 class SegmentOut:
@@ -70,25 +72,6 @@ class Sampled:
 
     kind: str                        # "grasp" | "placement"
     value: tuple[float, ...]
-
-
-@dataclass(frozen=True)
-class SelfContact:
-    """The robot's own links, or what it holds, in collision: who touched whom."""
-
-    a: str                   # a joint group, or "robot" for links in no group
-    b: str
-    held: str | None = None  # the held object on side b, if that is what was hit
-
-    def describe(self) -> str:
-        if self.held:
-            return f"the {_side(self.a)} collides with the {_side(self.b)} holding {self.held}"
-        return f"the {_side(self.a)} collides with the {_side(self.b)}"
-
-
-def _side(group: str) -> str:
-    g = group.replace("_", " ")
-    return g if g.endswith(("arm", "robot", "base", "hand")) else f"{g} group"
 
 
 @dataclass

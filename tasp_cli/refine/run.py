@@ -51,11 +51,18 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
     if outcome.status != "solved":
         f = outcome.failure
         facts = "; ".join(str(x) for x in outcome.facts)
-        raise RefinementError(
+        err = RefinementError(
             "no task plan could be refined geometrically within the limits"
             + (f": {f.describe()}" if f else "")
             + (f" (learned: {facts})" if facts else "")
             + ("" if req.settings.learning else " [learning disabled: --no-learning]"))
+        # the same as data, for --format json (docs/cli.md)
+        err.data = {"status": "refinement_failed", "problem": lp.model.name,
+                    "seed": req.settings.seed, "failure": f.to_json() if f else None,
+                    "facts": [x.to_json() for x in outcome.facts],
+                    "statistics": {**outcome.stats,
+                                   "wall_s": round(time.perf_counter() - t0, 3)}}
+        raise err
     extra: dict[str, bytes] = {}
     if req.storyboard:
         from tasp_cli.refine.output import build_plan

@@ -90,8 +90,11 @@ class Loop:
             if self._learn(plan, i, failure) == 0:
                 self.frontier = None
                 self.round_ += 1           # nothing learned: fresh samples next time
-                if self.round_ > 2 + (3 if self.revisited else 0) and \
-                        not self._revisit("nothing more to learn"):
+                # the next task plan is this one again: never with the same budget
+                # (Refiner.retry_unlearned grows it once, or says it cannot help)
+                if not self.ref.retry_unlearned(failure) and (
+                        failure.diagnosis.get("definite")
+                        or not self._revisit("nothing more to learn")):
                     break
         if self.best is None and self.plans_tried >= self.budget and \
                 self._revisit("the task-plan budget is spent"):
@@ -169,7 +172,7 @@ class Loop:
         self.last_failure = Failure(
             skill_step, target.skill, tuple(target.args), failure.reason,
             [o.obstructer for o in found] or (seen if not settings.learning else []),
-            fixed or [c for c in failure.colliders if c not in movable])
+            fixed or [c for c in failure.colliders if c not in movable], failure.diagnosis)
         self.say(f"refinement failed at {self.last_failure.describe()}")
         if not settings.learning:
             return 0
@@ -220,7 +223,8 @@ class Loop:
             for f in self.learned:             # report what was learned, even if revisited
                 tp.add_fact(f)
         stats = {"task_plans": self.plans_tried, "facts": len(tp.facts),
-                 "steps_refined": ref.steps_refined, "backjumps": len(ref.jump_log),
+                 "steps_refined": ref.steps_refined,
+                 "step_attempts": sum(ref.step_tries.values()), "backjumps": len(ref.jump_log),
                  "backjump_log": ref.jump_log, "re_refinements": len(ref.re_refined),
                  **self.stats,
                  "phases_s": {k: round(v, 4) for k, v in sorted(self.clock.phases.items())}}

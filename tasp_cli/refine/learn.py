@@ -62,6 +62,7 @@ def failure_fact(tp: Any, plan: Sequence[Any], skill_step: int, refined_step: in
     return FailureFact(
         skill=target.skill, args=tuple(target.args),
         conditions=failure_context(tp, state, target), budget=samples,
+        definite=bool(failure.diagnosis.get("definite")),
         provenance={"plan": [str(s) for s in plan], "step": skill_step,
                     "step_refined": refined_step, "reason": failure.reason,
                     "samples_per_step": samples,

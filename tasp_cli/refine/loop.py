@@ -193,21 +193,26 @@ class Loop:
         return new
 
     def _revisit(self, why: str) -> bool:
-        """Once, before giving up: drop the facts (evidence under the budget they were
-        learned with) and retry with twice the samples per step and fresh samples."""
+        """Once, before giving up: drop the facts learned under a sample budget (evidence,
+        not proof) and retry with twice the samples per step and fresh samples. Definite
+        failure facts (proved impossible, refine/diagnose.py) are kept: no budget helps."""
         from tasp_cli.refine.cip import StepContext
         from tasp_cli.symbolic.task import TaskProblem
 
-        if self.revisited or not self.tp.facts:
+        kept = [f for f in self.tp.facts if getattr(f, "definite", False)]
+        if self.revisited or len(kept) == len(self.tp.facts):
             return False
         s = self.ref.settings
         grown = replace(s, samples_per_step=2 * s.samples_per_step,
                         max_step_attempts=2 * s.max_step_attempts)
-        self.say(f"{why}; retrying without the {len(self.tp.facts)} learned fact(s) with "
-                 f"{grown.samples_per_step} samples per step")
+        dropped = len(self.tp.facts) - len(kept)
+        self.say(f"{why}; retrying without the {dropped} fact(s) learned under the "
+                 f"sample budget, with {grown.samples_per_step} samples per step")
         self.revisited = True
         self.learned = list(self.tp.facts)
         self.tp = TaskProblem.from_loaded(self.lp, initial_poses=self.settings.learning)
+        for f in kept:
+            self.tp.add_fact(f)
         self.ref.settings = grown
         self.ref.ctx = StepContext(self.world, self.lp, grown)
         self.round_ += 1
@@ -219,7 +224,7 @@ class Loop:
 
     def _outcome(self) -> Outcome:
         tp, ref = self.tp, self.ref
-        if self.best is None and self.revisited and not tp.facts:
+        if self.best is None and self.revisited:
             for f in self.learned:             # report what was learned, even if revisited
                 tp.add_fact(f)
         stats = {"task_plans": self.plans_tried, "facts": len(tp.facts),

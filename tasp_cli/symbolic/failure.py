@@ -12,7 +12,8 @@ one copy of the schema per literal (``obstruction.apply_facts``).
 Unlike an obstruction fact, nothing was shown to free the step: the fact says only
 that ``budget`` samples per step did not refine it in that context. So it is tied to
 the budget, and refinement retries once without the facts of the smaller budget before
-giving up (probabilistic completeness).
+giving up (probabilistic completeness). A ``definite`` fact (the diagnosis proved the
+step impossible: a target beyond the arm's reach from every base pose) is kept.
 """
 
 from __future__ import annotations
@@ -37,6 +38,9 @@ class FailureFact:
     args: tuple[str, ...]
     conditions: tuple[Atom, ...] = ()
     budget: int = field(default=0, compare=False)
+    #: proven, not sampled: the step cannot succeed in any sample (a target beyond the
+    #: arm's reach from every base pose), so no larger budget is worth retrying it with
+    definite: bool = field(default=False, compare=False)
     provenance: Mapping[str, Any] = field(default_factory=dict, compare=False, hash=False)
 
     kind = "infeasible"
@@ -55,13 +59,14 @@ class FailureFact:
     def to_json(self) -> dict[str, Any]:
         return {"kind": self.kind, "skill": self.skill, "args": list(self.args),
                 "conditions": [list(a) for a in self.conditions], "budget": self.budget,
-                "provenance": dict(self.provenance)}
+                "definite": self.definite, "provenance": dict(self.provenance)}
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> FailureFact:
         return cls(skill=data["skill"], args=tuple(data.get("args", ())),
                    conditions=tuple(tuple(a) for a in data.get("conditions", ())),
                    budget=int(data.get("budget", 0)),
+                   definite=bool(data.get("definite", False)),
                    provenance=dict(data.get("provenance", {})))
 
 
@@ -93,7 +98,8 @@ def check_failure_fact(task: Task, fact: FailureFact) -> FailureFact:
                 raise UserError(f"failure fact: unknown object '{arg}'"
                                 f"{did_you_mean(arg, task.objects)}")
     conditions = tuple(sorted(set(fact.conditions)))
-    return FailureFact(skill, tuple(fact.args), conditions, fact.budget, fact.provenance)
+    return FailureFact(skill, tuple(fact.args), conditions, fact.budget, fact.definite,
+                       fact.provenance)
 
 
 def matches(fact: FailureFact, args: Sequence[str]) -> bool:

@@ -21,7 +21,7 @@ from pathlib import Path
 from types import ModuleType
 
 GEN = Path(__file__).resolve().parent / "gen"
-FAMILIES = ("rooms", "clutter", "packed")
+FAMILIES = ("rooms", "clutter", "packed", "assignment")
 
 
 def load(name: str) -> ModuleType:

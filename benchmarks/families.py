@@ -2,7 +2,8 @@
 
 Each family is a module in `benchmarks/gen/` (interface in `benchmarks/gen/__init__.py`):
 `rooms` (N rooms joined by N-1 doors, each open door blocking something in the next
-room), `clutter` (a target behind K movable objects), `packed` (M blocks onto a plate).
+room), `clutter` (a target behind K movable objects), `packed` (M blocks onto a plate),
+`assignment` (N items, each in reach of one of two arms only).
 
     python benchmarks/families.py rooms --size 3 --out /tmp/rooms3   # one instance
     python benchmarks/families.py packed --out /tmp/packed           # every size

@@ -1,6 +1,6 @@
 """Generators of the scaled benchmark families (issue 7), one module per family.
 
-Each module (`rooms`, `clutter`, `packed`) exposes the same small interface, which
+Each module (`rooms`, `clutter`, `packed`, `assignment`) exposes the same small interface, which
 `benchmarks/families.py` (writes instances) and `benchmarks/run_all.py` (times them) use:
 
     NAME: str                      # the family's name, as the harness prints it

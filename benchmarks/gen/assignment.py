@@ -1,8 +1,8 @@
 """The *assignment* family (issue 11): N items, each feasible for one hand only.
 
 The two-arm iiwa robot of the bimanual scenario stands at a long bench. N cubes stand
-in two rows far out on the bench's sides, alternately on the right (item 1, 3, ...)
-and on the left (item 2, 4, ...), each beyond the reach of the arm on the other side;
+in two rows far out on the bench's sides, alternately on the left (item 1, 3, ...)
+and on the right (item 2, 4, ...), each beyond the reach of the arm on the other side;
 a tray in the middle, in reach of both arms, is where every item must go. Goal:
 ``on(item_k, tray)`` for every k.
 
@@ -131,10 +131,10 @@ def _v(*vs: float) -> str:
 
 
 def item_xy(k: int) -> tuple[float, float]:
-    """Item k (1-based): odd ones on the right (y < 0), even ones on the left, in rows
+    """Item k (1-based): odd ones on the left (y > 0), even ones on the right, in rows
     along x, 8 cm apart."""
     row = (k - 1) // 2
-    side = -1.0 if k % 2 else 1.0
+    side = 1.0 if k % 2 else -1.0
     return 0.42 + 0.08 * row, side * SIDE_Y
 
 

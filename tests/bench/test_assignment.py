@@ -31,7 +31,7 @@ def test_every_size_is_valid_and_deterministic(tmp_path: Path) -> None:
         items = sorted(o for o, s in lp.model.objects.items() if s.movable)
         assert items == sorted(f"item{k}" for k in range(1, n + 1))
         sides = {o: lp.model.objects[o].pose.xyz[1] for o in items}
-        assert all((sides[f"item{k}"] < 0) == (k % 2 == 1) for k in range(1, n + 1))
+        assert all((sides[f"item{k}"] > 0) == (k % 2 == 1) for k in range(1, n + 1))
 
 
 def test_a_failure_fact_moves_the_pick_to_the_other_hand(tmp_path: Path) -> None:
@@ -50,8 +50,8 @@ def test_two_items_plan_with_one_failure_fact(tmp_path: Path) -> None:
     out = plan(load("assignment", 2, tmp_path))
     assert out.status == "solved"
     picks = {s.args[0]: s.args[1] for s in out.plan if s.skill == "Pick"}
-    assert picks == {"item1": "right", "item2": "left"}
-    learned = [f for f in out.facts if f.kind == "infeasible"]
-    assert [(f.skill, f.args) for f in learned] in ([("Pick", ("item2", "right"))],
-                                                    [("Pick", ("item1", "left"))])
+    assert picks == {"item1": "left", "item2": "right"}
+    learned = [(f.skill, f.args) for f in out.facts if f.kind == "infeasible"]
+    # the task planner's first plan picks both with one hand: one of them is learned
+    assert learned in ([("Pick", ("item1", "right"))], [("Pick", ("item2", "left"))])
     assert out.stats["failure_facts"] == 1 and out.stats["task_plans"] == 2

@@ -54,13 +54,16 @@ def failure_context(tp: Any, state: State, step: Any) -> tuple[Atom, ...]:
 
 
 def failure_fact(tp: Any, plan: Sequence[Any], skill_step: int, refined_step: int,
-                 failure: Any, samples: int) -> FailureFact:
+                 failure: Any, samples: int, *, whole_grounding: bool = False) -> FailureFact:
     """The failure fact for step ``skill_step`` of ``plan`` (0-based) that failed, in
-    refining step ``refined_step``, for every sample of a ``samples``-per-step budget."""
+    refining step ``refined_step``, for every sample of a ``samples``-per-step budget.
+    ``whole_grounding`` names the hidden symbols too (a navigation step's origin: the
+    walk from elsewhere is another question); otherwise the declared arguments."""
     target = plan[skill_step]
     state = tp.state_after(plan[:skill_step])
     return FailureFact(
-        skill=target.skill, args=tuple(target.args),
+        skill=target.skill,
+        args=tuple(target.ground.args if whole_grounding else target.args),
         conditions=failure_context(tp, state, target), budget=samples,
         definite=bool(failure.diagnosis.get("definite")),
         provenance={"plan": [str(s) for s in plan], "step": skill_step,

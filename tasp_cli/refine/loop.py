@@ -178,8 +178,9 @@ class Loop:
             return 0
         facts = obstruction_facts(tp, plan, i, skill_step, failure, found)
         if not facts and failure.exhausted:
+            nav = self.lp.manifest.model.skills[target.skill].navigate is not None
             facts = [failure_fact(tp, plan, skill_step, i, failure,
-                                  self.ref.settings.samples_per_step)]
+                                  self.ref.settings.samples_per_step, whole_grounding=nav)]
         new = 0
         for fact in facts:
             before = len(tp.facts)

@@ -78,10 +78,10 @@ def check_failure_fact(task: Task, fact: FailureFact) -> FailureFact:
     if skill is None:
         raise UserError(f"failure fact: unknown skill '{fact.skill}'"
                         f"{did_you_mean(fact.skill, task.skill_params)}")
-    declared = task.skill_params[skill]
-    if len(fact.args) > len(declared):
-        raise UserError(f"failure fact: {skill} takes {len(declared)} argument(s), "
-                        f"got {len(fact.args)}")
+    arity = max(len(a.params) for a in task.actions_of(skill))
+    if len(fact.args) > arity:
+        raise UserError(f"failure fact: {skill} takes {arity} argument(s) (declared and "
+                        f"hidden), got {len(fact.args)}")
     for arg in fact.args:
         if arg != WILDCARD and arg not in task.objects:
             raise UserError(f"failure fact: unknown object '{arg}'"

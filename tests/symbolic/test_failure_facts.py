@@ -98,3 +98,16 @@ def test_facts_naming_what_the_task_lacks_are_rejected() -> None:
     fact = FailureFact("Spread", ("spreader", "cracker", "left"),
                        (("attached", "honey_pot", "right"),), budget=6, provenance={"step": 4})
     assert FailureFact.from_json(fact.to_json()) == fact
+
+
+def test_a_failed_walk_names_its_origin_so_another_origin_is_tried() -> None:
+    spot = Path(__file__).parents[2] / "problems" / "spot_erase_board.yaml"
+    tp = TaskProblem.from_file(spot, initial_poses=True)
+    first = tp.solve().plan[0]
+    assert first.ground.args == ("p_d1_a", "p_start")
+    tp.add_fact(FailureFact("GoTo", first.ground.args))        # declared + hidden origin
+    res = tp.solve()
+    walks = [s.ground.args for s in res.plan if s.skill == "GoTo"]
+    assert ("p_d1_a", "p_start") not in walks and any(w[0] == "p_d1_a" for w in walks)
+    with pytest.raises(UserError, match="takes 2 argument"):
+        tp.add_fact(FailureFact("GoTo", ("p_d1_a", "p_start", "p_c1")))

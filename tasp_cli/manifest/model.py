@@ -257,10 +257,15 @@ class Approach(Strict):
 
 
 class GraspPose(Strict):
-    """The tip pose in the grasped object's frame."""
+    """The tip pose in the grasped object's frame. A ``family`` name makes the choice of
+    pose a task-level symbol: the task planner picks the family, refinement samples only
+    that pose's symmetric alternatives, and a learned fact can name it ("Place(x, shelf)
+    is infeasible while x is held with top")."""
 
     xyz: Vec3 = Field(default=(0.0, 0.0, 0.0), description="tip position, m")
     rpy: Vec3 = Field(default=(0.0, 0.0, 0.0), description="tip orientation, rad")
+    family: Ident | None = Field(default=None, description="grasp family name (a task-level "
+                                 "symbol when given: top, side)")
 
 
 class GraspSet(Strict):

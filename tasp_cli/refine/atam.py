@@ -119,6 +119,8 @@ class Refiner:
         self.world = world
         self.settings = settings
         self.ctx = StepContext(world, lp, settings)
+        #: (skill, grasp family symbol) -> grasp pose indices (Vocabulary.grasp_poses)
+        self.grasp_poses: dict[tuple[str, str], tuple[int, ...]] = {}
         self.progress = progress or (lambda _msg: None)
         self.cache: dict[tuple[Any, ...], tuple[StepRefinement, Any]] = {}
         self.clock = _Clock(settings.time_limit)
@@ -161,6 +163,9 @@ class Refiner:
                 nxt = plan[i + 1] if i + 1 < len(plan) else None
                 return refine_navigation(self.ctx, to, skills[nxt.skill] if nxt else None,
                                          nxt.args if nxt else None, key)
+            self.ctx.grasp_only = next(
+                (self.grasp_poses[(step.skill, v)] for _, v in getattr(step, "symbols", ())
+                 if (step.skill, v) in self.grasp_poses), None)
             return refine_manipulation(self.ctx, skill, step.args, key, avoid)
         finally:
             self.clock.leave("motion", t0)

@@ -53,6 +53,9 @@ class StepContext:
         step_scale=3.0, validate_factor=6))
     #: each movable object's orientation when it last rested (placements keep it upright)
     rest: dict[str, Any] = field(default_factory=dict)
+    #: the grasp poses (indices in the skill's grasp set) the step being refined may
+    #: use: the family its task-level grasp symbol names (None: every pose)
+    grasp_only: tuple[int, ...] | None = None
     #: reach diagnoses already computed (refine/diagnose.py), by target
     diagnoses: dict[Any, Any] = field(default_factory=dict)
 
@@ -81,6 +84,9 @@ def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
     w, m = ctx.world, ctx.manifest
     if skill.grasps is not None:
         goals = env.grasp_goals(w, m, skill.grasps, binding)
+        if ctx.grasp_only is not None:       # the family the task plan chose
+            n = skill.grasps.symmetry.count
+            goals = [g for i, g in enumerate(goals) if i // n in ctx.grasp_only]
         order = rng.permutation(len(goals))
         return [goals[i] for i in order]
     targets = env.tip_targets(skill.envelope.initiation.tip if skill.envelope else None)

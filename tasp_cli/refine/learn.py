@@ -13,7 +13,10 @@ Which atoms go into C, and why:
 - where the robot stands (the navigation place predicate), unless the step's own
   preconditions fix it already (Erase(b1, e1, p_b1) requires being at p_b1);
 - where the step's own movable objects stand (``unmoved``, ``rests_on``, a placement
-  symbol): the same skill on the same object elsewhere is another question.
+  symbol): the same skill on the same object elsewhere is another question;
+- the grasp family the step's own held objects were taken with (``held_with``, when
+  the manifest names grasp families): a top grasp that keeps a later place from
+  fitting under a shelf.
 Left out: the pose and model of other changeable objects, because blame has just
 tested them (taking them out, switching their models) and none freed the step; and
 atoms the step's preconditions imply, which can never be false when it runs.
@@ -48,7 +51,8 @@ def failure_context(tp: Any, state: State, step: Any) -> tuple[Atom, ...]:
             continue
         held_other = atom[0] == vocab.attached and atom[1] not in args
         own_pose = atom[0] in poses and atom[1] in args
-        if held_other or own_pose or atom[0] == vocab.place_at:
+        own_grasp = atom[0] == vocab.held_with and atom[1] in args
+        if held_other or own_pose or own_grasp or atom[0] == vocab.place_at:
             out.append(atom)
     return tuple(out)
 

@@ -51,6 +51,7 @@ class Loop:
             clock.add("task_compile", first.compile_s)
         self.ref = Refiner(lp, world, settings, say)
         self.ref.clock = clock
+        self.ref.grasp_poses = dict(self.tp.vocab.grasp_poses)
         self.best: Outcome | None = None
         self.last_failure: Failure | None = None
         self.curve: list[dict[str, float]] = []
@@ -178,9 +179,13 @@ class Loop:
             return 0
         facts = obstruction_facts(tp, plan, i, skill_step, failure, found)
         if not facts and failure.exhausted:
-            nav = self.lp.manifest.model.skills[target.skill].navigate is not None
+            # a walk's origin and a grasp's family are the step's own hidden choices:
+            # the fact names them, so the other origin or family stays allowed
+            skill = self.lp.manifest.model.skills[target.skill]
+            whole = skill.navigate is not None or any(
+                k[0] == target.skill for k in tp.vocab.grasp_poses)
             facts = [failure_fact(tp, plan, skill_step, i, failure,
-                                  self.ref.settings.samples_per_step, whole_grounding=nav)]
+                                  self.ref.settings.samples_per_step, whole_grounding=whole)]
         new = 0
         for fact in facts:
             before = len(tp.facts)

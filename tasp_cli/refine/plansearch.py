@@ -84,7 +84,9 @@ def search(ref: Refiner, plan: Sequence[Any], round_: int
         prefix = tuple(str(s) for s in plan[: i + 1])
         seed_key = (round_, prefix, attempt[i])
         nxt = str(plan[i + 1]) if i + 1 < n else None
-        key = (*seed_key, nxt, snaps[i], frozenset(tried[i]))
+        # the step's hidden symbols (a grasp family) change what it may sample
+        key = (*seed_key, nxt, snaps[i], frozenset(tried[i]),
+               tuple(getattr(plan[i], "symbols", ())))
         w.restore(snaps[i])
         cached = ref.cache.get(key)
         if cached is not None:

@@ -60,13 +60,18 @@ class Vocabulary:
     rests_on: str | None = None
     #: the navigation skill's place predicate (``robot_at``), when there is one
     place_at: str | None = None
+    #: ``held_with(?o, ?family)``: the grasp family each held object was taken with,
+    #: when some grasp pose names a ``family``; ``grasp_poses`` maps (skill, family
+    #: symbol) to the indices of that skill's grasp poses in the family
+    held_with: str | None = None
+    grasp_poses: Mapping[tuple[str, str], tuple[int, ...]] = field(default_factory=dict)
 
     @property
     def kinematic(self) -> frozenset[str]:
         """Predicates that describe the geometric state (the kinematic projection): what
         a failure fact may be conditioned on."""
         names = {self.attached, self.rests_on, self.place_at, self.unmoved, self.at_pose,
-                 *self.state_predicates.values()}
+                 self.held_with, *self.state_predicates.values()}
         return frozenset(n for n in names if n)
 
 
@@ -169,6 +174,7 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
     if initial_poses:
         attached = builder.attachments()
         rests = builder.supports() if at_pose is None else None
+    held_with = builder.grasp_families()
     actions: list[Action] = []
     for sname, skill in m.skills.items():
         actions.extend(builder.skill_actions(sname, skill))
@@ -185,7 +191,8 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
     vocab = Vocabulary(state_predicates=state_preds, models=models,
                        at_pose=at_pose, symbols=symbols,
                        names=frozenset(namer.taken), initial=initial, unmoved=unmoved,
-                       attached=attached, rests_on=rests,
+                       attached=attached, rests_on=rests, held_with=held_with,
+                       grasp_poses=dict(builder.grasp_poses),
                        place_at=next((sk.navigate.at for sk in m.skills.values()
                                       if sk.navigate), None))
     return Compiled(task, vocab)
@@ -215,6 +222,13 @@ class _Builder:
         #: the support predicate and the surfaces it names
         self.rests: str | None = None
         self.supports_of: list[str] = []
+        #: grasp families: the held_with predicate, the family type, each skill's
+        #: family symbols (family name -> symbol) and (skill, symbol) -> pose indices
+        self.held_with: str | None = None
+        self.family_type = ""
+        self.families: dict[str, dict[str, str]] = {}
+        self.family_pre: dict[str, str] = {}
+        self.grasp_poses: dict[tuple[str, str], tuple[int, ...]] = {}
 
     def _is(self, t: str, sup: str) -> bool:
         return is_subtype({**self.types, ROOT: None}, t, sup)
@@ -244,6 +258,14 @@ class _Builder:
                             Lit(predicate=b, args=(ch.model,))]
             if isinstance(ch, (AttachChange, DetachChange)):
                 eff += self._kinematic_effects(skill, ch)
+            if isinstance(ch, AttachChange) and sname in self.families:
+                g = hidden("grasp", self.family_type)
+                pre.append(Lit(predicate=self.family_pre[sname], args=(g,)))
+                eff.append(Lit(predicate=self.held_with or "", args=(ch.attach, g)))
+            elif isinstance(ch, DetachChange) and self.held_with:
+                eff += [Lit(predicate=self.held_with, args=(ch.detach, sym), negated=True)
+                        for sym in sorted({v for f in self.families.values()
+                                           for v in f.values()})]
             if isinstance(ch, AttachChange) and self.unmoved:
                 eff.append(Lit(predicate=self.unmoved, args=(ch.attach,), negated=True))
             elif isinstance(ch, AttachChange) and self.pose:
@@ -316,6 +338,42 @@ class _Builder:
         if is_param(ref):
             return ref if param_name(ref) in skill.params else None
         return ref if ref in self.objects else None
+
+    def grasp_families(self) -> str | None:
+        """Grasp families as task-level symbols, for every attach skill whose grasp poses
+        name a ``family`` (poses without one get ``grasp<i>``): a symbol per family name,
+        a hidden ``?grasp`` on the skill limited to its families by a static predicate,
+        and ``held_with(?o, ?family)`` from the attach until the detach."""
+        m = self.lp.manifest.model
+        named = {s: sk for s, sk in m.skills.items() if sk.grasps is not None and
+                 any(gp.family for gp in sk.grasps.poses) and
+                 any(isinstance(ch, AttachChange)
+                     for ch in (sk.envelope.changes if sk.envelope else []))}
+        if not named:
+            return None
+        self.family_type = self.namer.fresh("grasp_family")
+        self.types[self.family_type] = None
+        symbols: dict[str, str] = {}
+        for sname, skill in sorted(named.items()):
+            assert skill.grasps is not None
+            fams: dict[str, list[int]] = {}
+            for i, gp in enumerate(skill.grasps.poses):
+                fams.setdefault(gp.family or f"grasp{i + 1}", []).append(i)
+            self.families[sname] = {}
+            for fam, idx in fams.items():
+                if fam not in symbols:
+                    symbols[fam] = self.namer.fresh(fam)
+                    self.objects[symbols[fam]] = self.family_type
+                sym = symbols[fam]
+                self.families[sname][fam] = sym
+                self.grasp_poses[(sname, sym)] = tuple(idx)
+            self.family_pre[sname] = self.namer.fresh(f"family_of_{sname.lower()}")
+            self.predicates[self.family_pre[sname]] = (self.family_type,)
+            self.init |= {(self.family_pre[sname], sym) for sym in self.families[sname].values()}
+        self.held_with = self.namer.fresh("held_with")
+        self.predicates[self.held_with] = (_lca(self.types, self._attach_types()),
+                                           self.family_type)
+        return self.held_with
 
     def attachments(self) -> str | None:
         """The ``attached`` predicate: binary over the task-level groups (the bimanual

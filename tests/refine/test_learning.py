@@ -59,3 +59,14 @@ def test_a_guard_on_its_goal_strip_goes_elsewhere_and_comes_back(tmp_path: Path)
     # the second fact was learned on the plan that set the guard straight back
     second = report.summary["facts"][1]["provenance"]["plan"]
     assert second[:2] == ["Pick(guard, ledge)", "Place(guard, ledge)"]
+
+
+def test_a_grasp_family_that_keeps_the_place_from_fitting_is_learned(tmp_path: Path) -> None:
+    report = plan(LEARN / "deep_tub.yaml", tmp_path / "out")
+    assert steps(report) == [("Pick", ("can", "crate")), ("Place", ("can", "tub"))]
+    facts = report.summary["facts"]
+    assert [(f["kind"], f["skill"], f["args"], f["conditions"]) for f in facts] == [
+        ("infeasible", "Place", ["can", "tub"], [["held_with", "can", "side"]])]
+    first = json.loads((report.bundle / "plan.json").read_text())["steps"][0]
+    assert first["targets"][0]["rpy"] == [3.1416, 0.0, 1.5708]       # the top family
+    assert "(pick can crate top)" in (report.bundle / "plan.pddl").read_text()

@@ -111,3 +111,25 @@ def test_a_failed_walk_names_its_origin_so_another_origin_is_tried() -> None:
     assert ("p_d1_a", "p_start") not in walks and any(w[0] == "p_d1_a" for w in walks)
     with pytest.raises(UserError, match="takes 2 argument"):
         tp.add_fact(FailureFact("GoTo", ("p_d1_a", "p_start", "p_c1")))
+
+
+def test_named_grasp_families_are_task_level_symbols() -> None:
+    tub = LEARN / "deep_tub.yaml"
+    tp = TaskProblem.from_file(tub, initial_poses=True)
+    v = tp.vocab
+    assert v.held_with == "held_with" and dict(v.grasp_poses) == {
+        ("Pick", "top"): (0,), ("Pick", "side"): (1,)}
+    first = tp.solve().plan
+    assert [s.skill for s in first] == ["Pick", "Place"]
+    family = dict(first[0].symbols)["grasp"]
+    other = "top" if family == "side" else "side"
+    tp.add_fact(FailureFact("Place", ("can", "tub"), (("held_with", "can", family),)))
+    again = tp.solve().plan
+    assert dict(again[0].symbols)["grasp"] == other
+    # a Pick fact names the family too: the other family stays allowed
+    tp.add_fact(FailureFact("Pick", ("can", "crate", other)))
+    assert tp.solve().status is SolveStatus.UNSOLVABLE
+    # without families nothing changes: no hidden grasp, no held_with
+    plain = TaskProblem.from_file(LEARN / "return_the_guard.yaml", initial_poses=True)
+    assert plain.vocab.held_with is None and "grasp" not in dict(
+        plain.solve().plan[0].symbols)

@@ -3,7 +3,7 @@
 atrium_high_sign: the sign to wipe hangs 3 m up; the task plan exists, but no base
 pose in front of the sign brings it within the arm's reach. tasp must end in exit 4
 with the reach figures (in text and in --format json), after a bounded number of step
-attempts, with no second refinement of the same plan. Real Fast Downward, OMPL and
+attempts, and never twice with the same budget. Real Fast Downward, OMPL and
 PyBullet, through the CLI.
 """
 
@@ -36,6 +36,9 @@ def test_unreachable_sign_ends_in_exit_4_with_the_reach(
     assert d["target"][2] == pytest.approx(3.0)
     assert d["nearest_reachable"][2] < 2.0
     st = data["statistics"]
-    # one task plan, refined once: GoTo, Pick, GoTo, then the Erase fails at once
-    assert st["task_plans"] == 1 and st["step_attempts"] <= 6 and st["backjumps"] == 0
+    # GoTo, Pick, GoTo, then the Erase fails at once (no sample rounds, no back-jump to
+    # the walk); the plan is refined once more only with the grown budget (the learned
+    # failure fact leaves no other plan, and facts are retried once without them)
+    assert st["task_plans"] <= 2 and st["budget_retries"] <= 1
+    assert st["step_attempts"] <= 8 and st["backjumps"] == 0
     assert "reaches at most" in err and "nearest reachable point" in err

@@ -92,6 +92,7 @@ def validate(
     from tasp_cli.manifest.load import LoadedProblem, load_any
 
     diags: list[Any] = []
+    warned: list[Any] = []        # warnings (severity "warning"): reported, exit 0
     console = _stderr()
     for path in files:
         try:
@@ -103,6 +104,12 @@ def validate(
                 for d in fresh:
                     console.print(d.format(), markup=False)
             continue
+        if isinstance(loaded, LoadedProblem):
+            warnings = _place_warnings(loaded)
+            warned.extend(warnings)
+            if fmt is Format.text:
+                for d in warnings:
+                    console.print(d.format(), markup=False)
         if fmt is Format.text:
             if isinstance(loaded, LoadedProblem):
                 what = (f"problem '{loaded.model.name}' ({len(loaded.model.objects)} objects, "
@@ -112,12 +119,19 @@ def validate(
                         f"({len(loaded.model.skills)} skills)")
             console.print(f"ok: {path}: {what}", markup=False)
     if fmt is Format.json:
-        _emit_json([d.to_json() for d in diags])
+        _emit_json([d.to_json() for d in [*diags, *warned]])
     if diags:
         if fmt is Format.text:
             n = len(diags)
             console.print(f"{n} error{'s' if n != 1 else ''} found", markup=False)
         raise typer.Exit(int(ExitCode.INVALID_INPUT))
+
+
+def _place_warnings(lp: Any) -> list[Any]:
+    """Warnings about places' nominal base poses (manifest/check_places.py)."""
+    from tasp_cli.manifest.check_places import place_warnings
+
+    return place_warnings(lp)
 
 
 @app.command()
@@ -383,7 +397,7 @@ def _refine(problem: Path, out: Path | None, seed: int, time_limit: float | None
         def progress(msg: str) -> None:
             status.update(msg)
             if msg.startswith(("task plan", "learned", "refinement failed", "back-jump",
-                               "giving up", "nothing learned")):
+                               "giving up", "nothing learned", "note:")):
                 console.print(msg, markup=False)
 
         try:

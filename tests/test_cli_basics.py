@@ -68,14 +68,16 @@ def test_validate_shipped_files(capsys: pytest.CaptureFixture[str]) -> None:
 def test_validate_shipped_files_json(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "validate", "--format", "json", *SHIPPED)
     assert code == 0
-    assert json.loads(out) == []
+    # the only warning: the sign mounted out of reach, on purpose (issue 11)
+    assert [(Path(d["file"]).name, d["code"], d["severity"]) for d in json.loads(out)] == [
+        ("atrium_high_sign.yaml", "near-out-of-reach", "warning")]
 
 
 def test_validate_broken_exit_code_and_json_shape(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "validate", "--format", "json", BROKEN / "m_several_errors.yaml",
                        *SHIPPED)
     assert code == 2
-    diags = json.loads(out)
+    diags = [d for d in json.loads(out) if d["severity"] != "warning"]
     assert isinstance(diags, list) and len(diags) == 3
     for d in diags:
         assert set(d) == JSON_KEYS

@@ -105,6 +105,10 @@ class Plan(_Model):
     facts: list[dict[str, Any]] = Field(
         default_factory=list, description="the facts refinement learned (obstruction and "
         "failure facts), each with its provenance: plan, step, reason, sample budget")
+    replaced_places: list[dict[str, Any]] = Field(
+        default_factory=list, description="navigation steps that stopped elsewhere than "
+        "their place's nominal base pose (the next step's base envelope chose the pose): "
+        "step, place, nominal, used, by (the skill), nominal_collides (bodies)")
 
 
 class InputFile(_Model):

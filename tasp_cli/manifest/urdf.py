@@ -22,6 +22,10 @@ class JointInfo:
     lower: float
     upper: float
     velocity: float
+    #: the joint frame in the parent link's frame, and the motion axis in the joint frame
+    xyz: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    axis: tuple[float, float, float] = (1.0, 0.0, 0.0)
 
     @property
     def movable(self) -> bool:
@@ -80,10 +84,26 @@ def read_urdf(path: Path) -> UrdfInfo:
             lower, upper = -math.inf, math.inf
         parent = j.find("parent")
         child = j.find("child")
+        origin, axis = j.find("origin"), j.find("axis")
         info.joints[j.get("name", "")] = JointInfo(
             name=j.get("name", ""), type=jtype,
             parent=parent.get("link", "") if parent is not None else "",
             child=child.get("link", "") if child is not None else "",
-            lower=lower, upper=upper, velocity=vel)
+            lower=lower, upper=upper, velocity=vel,
+            xyz=_vec(origin, "xyz", (0.0, 0.0, 0.0)), rpy=_vec(origin, "rpy", (0.0, 0.0, 0.0)),
+            axis=_vec(axis, "xyz", (1.0, 0.0, 0.0)))
     _CACHE[key] = info
     return info
+
+
+def _vec(el: object, attr: str, default: tuple[float, float, float]
+         ) -> tuple[float, float, float]:
+    """A three-number attribute (``xyz``, ``rpy``) of an element, or the default."""
+    text = el.get(attr) if el is not None else None  # type: ignore[attr-defined]
+    if not text:
+        return default
+    try:
+        x, y, z = (float(v) for v in text.split())
+    except ValueError:
+        return default
+    return (x, y, z)

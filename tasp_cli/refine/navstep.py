@@ -147,6 +147,7 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
                            blocked, ((lo2, hi2),))
     traj = res.trajectory
     assert traj is not None
+    replaced = _replaced(ctx, to, next_skill, res.path[-1], valid) if from_next else None
     seg = SegmentOut("navigate", tuple(traj.joint_names), traj.positions, traj.time_from_start)
     end = res.path[-1]
     w.set_positions(base, end)
@@ -159,4 +160,27 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
                   "world_xyz": [float(end[0]), float(end[1]), 0.0],
                   "world_quat": [0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)]}],
         initiation=dict(zip(base, map(float, start), strict=True)),
-        termination=dict(zip(base, map(float, end), strict=True)))
+        termination=dict(zip(base, map(float, end), strict=True)), replaced=replaced)
+
+
+def _replaced(ctx: StepContext, to: str, next_skill: Skill | None, end: np.ndarray,
+              valid: Any) -> dict[str, Any] | None:
+    """The record of a nominal base pose not used (the next step's base envelope chose
+    the pose), with what the nominal pose collides with, if anything."""
+    place = ctx.lp.model.places.get(to)
+    if place is None or place.base is None or next_skill is None:
+        return None
+    w = ctx.world
+    base = w.group_joints("base")
+    here = w.get_positions(base)
+    nominal = np.asarray(place.base, dtype=float)
+    hits: list[str] = []
+    if not valid(nominal):
+        for c in w.checker.contacts_at(base, nominal):
+            if c.body_b not in (w.robot_name, *w.attached()) and c.body_b not in hits:
+                hits.append(c.body_b)
+    w.set_positions(base, here)
+    skill = next(n for n, s in ctx.manifest.skills.items() if s is next_skill)
+    return {"place": to, "nominal": [round(float(v), 6) for v in nominal],
+            "used": [round(float(v), 6) for v in end], "by": skill,
+            "nominal_collides": sorted(hits)}

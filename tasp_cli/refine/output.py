@@ -99,7 +99,14 @@ def build_plan(lp: LoadedProblem, outcome: Outcome, seed: int) -> Plan:
     n, length = outcome.cost
     return Plan(problem=lp.model.name, robot=lp.manifest.model.robot.name, seed=seed,
                 steps=steps, cost={"steps": float(n), "motion_length": _r(length)},
-                facts=[json.loads(canonical_json(f.to_json())) for f in outcome.facts])
+                facts=[json.loads(canonical_json(f.to_json())) for f in outcome.facts],
+                replaced_places=replaced_places(outcome))
+
+
+def replaced_places(outcome: Outcome) -> list[dict[str, object]]:
+    """Navigation steps that did not stop at their place's nominal base pose."""
+    return [{"step": i + 1, **ref.replaced} for i, ref in enumerate(outcome.refinements)
+            if ref.replaced is not None]
 
 
 def plan_pddl(outcome: Outcome) -> str:

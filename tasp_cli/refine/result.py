@@ -90,6 +90,10 @@ class StepRefinement:
     #: which sample of the step's choice set this refinement took (a grasp's index in
     #: the grasp set, a placement's position): a back-jump here asks for another one
     choice: Sampled | None = None
+    #: a navigation that did not go to its place's nominal base pose: the place, the
+    #: nominal and the used pose, why (the next step's base envelope), and what the
+    #: nominal pose collides with (plan.json ``replaced_places``)
+    replaced: dict[str, Any] | None = None
 
     @property
     def motion_length(self) -> float:

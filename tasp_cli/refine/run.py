@@ -63,6 +63,15 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
                     "statistics": {**outcome.stats,
                                    "wall_s": round(time.perf_counter() - t0, 3)}}
         raise err
+    if progress is not None:
+        from tasp_cli.refine.output import replaced_places
+
+        for r in replaced_places(outcome):
+            why = (f"; the nominal pose collides with {', '.join(r['nominal_collides'])}"
+                   if r["nominal_collides"] else "")
+            progress(f"note: step {r['step']} stopped at ({_xy(r['used'])}), sampled from "
+                     f"{r['by']}'s base envelope, not at place '{r['place']}''s nominal "
+                     f"base pose ({_xy(r['nominal'])}){why}")
     extra: dict[str, bytes] = {}
     if req.storyboard:
         from tasp_cli.refine.output import build_plan
@@ -88,3 +97,7 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
         "cost_curve": outcome.cost_curve,
     }
     return PlanReport(bundle, summary)
+
+
+def _xy(pose: list[float]) -> str:
+    return ", ".join(f"{v:.3g}" for v in pose)

@@ -7,10 +7,11 @@ evidence under a sample budget, so before giving up it retries once without them
 with a larger budget.
 
 The refinement graph: its nodes are refined prefixes of task plans. After a failure
-at step k that taught something, the next plan is searched from the deepest node
-before k whose symbolic state the new facts leave valid (``TaskProblem.at_step``), and
-kept when it is no longer than the plan searched from the root (so plans never get
-longer for it); the refined prefix is reused from the step cache, not refined again.
+at step k that taught something, the plan from the root is searched first; when it
+does not already start with the failed plan's prefix up to k, the next plan is
+searched from the deepest node before k whose symbolic state the new facts leave
+valid (``TaskProblem.at_step``), and kept when it is no longer than the root's (so
+plans never get longer for it); the refined prefix is reused from the step cache.
 ``RefineSettings.replan`` = ``root`` replans from the root only (measured in
 docs/refinement.md).
 """
@@ -139,8 +140,12 @@ class Loop:
                 res.status is not SolveStatus.SOLVED:
             return res, tuple(res.plan)
         plan, step = frontier
+        root = tuple(res.plan)
+        shared = 0                 # the root's plan reuses this much of the refined prefix
+        while shared < min(len(root), len(plan)) and _same(root[shared], plan[shared]):
+            shared += 1
         tries = 0
-        for depth in range(min(step, len(plan)), 0, -1):
+        for depth in range(min(step, len(plan)), shared, -1):
             if tries >= NODE_TRIES:
                 break
             try:
@@ -149,7 +154,7 @@ class Loop:
                 continue
             tries += 1
             sub = self._search(node)
-            if sub.status is SolveStatus.SOLVED and depth + len(sub.plan) <= len(res.plan):
+            if sub.status is SolveStatus.SOLVED and depth + len(sub.plan) <= len(root):
                 full = (*plan[:depth], *sub.plan)
                 if self.tp.validate(full):
                     self.stats["replanned_from_node"] += 1
@@ -246,6 +251,11 @@ class Loop:
             return self.best
         return Outcome("refinement_failed", task=tp, facts=list(tp.facts),
                        failure=self.last_failure, stats=stats)
+
+
+def _same(a: Any, b: Any) -> bool:
+    """The same grounded step (hidden symbols included)."""
+    return str(a) == str(b) and tuple(a.symbols) == tuple(b.symbols)
 
 
 def refine_problem(lp: LoadedProblem, settings: RefineSettings,

@@ -175,6 +175,12 @@ def _target(ref: Refiner, plan: Sequence[Any], refs: Sequence[StepRefinement | N
     j = ref._backjump(plan, refs, i, failure)
     if j is not None and open_(j):
         return j, "which changed what is in the way"
+    w = ref.world
+    changeable = set(w.movable_or_articulated()) - set(w.attached())
+    if changeable.intersection(failure.colliders):
+        # something changeable no earlier step put there is in the way: that is for
+        # blame to find (an obstruction fact), not for re-sampling earlier choices
+        return None
     by_step: dict[int, Choice] = {}
     for c in failure.reads:
         by_step.setdefault(c.step, c)

@@ -36,9 +36,11 @@ class SelfContact:
 
 
 def _part(group: str) -> str:
+    """A joint group as people name it: "left" is the left arm, "right_arm" the right
+    arm, "robot" the links in no group."""
     words = group.replace("_", " ")
     return words if words.split()[-1] in ("arm", "robot", "base", "hand", "gripper") \
-        else f"{words} group"
+        else f"{words} arm"
 
 
 def group_of_link(world: World, link: str) -> str:

@@ -24,6 +24,7 @@ from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Ski
 from tasp_cli.motion import envelope as env
 from tasp_cli.motion.planner import PlannerSettings
 from tasp_cli.refine.arm import allowing, cartesian, from_motion, plan_free
+from tasp_cli.refine.diagnose import ik_diagnosis, out_of_reach, own_suffix
 from tasp_cli.refine.nominal import at_limit, hold_open, nominal, target_json
 from tasp_cli.refine.result import (
     EventOut,
@@ -32,6 +33,7 @@ from tasp_cli.refine.result import (
     StepFailure,
     StepRefinement,
 )
+from tasp_cli.refine.samples import avoid_radius, near_placement, sampled
 from tasp_cli.refine.seeding import sub_seed
 from tasp_cli.refine.settings import RefineSettings
 from tasp_cli.world.kinematics import ik
@@ -105,8 +107,8 @@ def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
         # far ones, and every unreachable draw costs a full IK with restarts (measured
         # on packed_blocks: half the plate is out of reach from either side)
         if avoid:
-            radius = _avoid_radius(w, obj)
-            poses = [(pos, quat) for pos, quat in poses if not _near_placement(
+            radius = avoid_radius(w, obj)
+            poses = [(pos, quat) for pos, quat in poses if not near_placement(
                 pos, avoid, radius)]
         root = _arm_root(w, group)
         dist = [float(np.hypot(*(pos[:2] - root[:2]))) for pos, _ in poses]
@@ -202,7 +204,7 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     rng = stream(ctx.settings.seed, *key, "init")
     goals = initiation_goals(ctx, skill, binding, rng, avoid)
     if avoid and skill.grasps is not None:
-        goals = [g for g in goals if sampled(ctx, skill, g) not in avoid]
+        goals = [g for g in goals if sampled(skill, g) not in avoid]
         if not goals:
             return StepFailure("every grasp was tried by an earlier refinement that a "
                                "later step could not use")
@@ -221,7 +223,7 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     for i, goal in enumerate(goals[: ctx.settings.samples_per_step]):
         out = _try(ctx, skill, binding, goal, (*key, i))
         if isinstance(out, StepRefinement):
-            out.choice = sampled(ctx, skill, goal)
+            out.choice = sampled(skill, goal)
             return out
         w.restore(snap)
         reasons.append(out.reason)
@@ -244,32 +246,6 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     return StepFailure(reason=_summary(reasons), colliders=tuple(colliders), query=query,
                        detail={"groups": groups} if groups else {}, self_contacts=tuple(own),
                        diagnosis=diagnosis)
-
-
-def sampled(ctx: StepContext, skill: Skill, goal: env.TipGoal) -> Sampled | None:
-    """The identity of a grasp or placement sample (None for a tip target, whose
-    samples are IK solutions of one target)."""
-    if skill.grasps is not None:
-        return Sampled("grasp", tuple(round(float(v), 3) for v in (*goal.pos, *goal.quat)))
-    detach = _change(skill, DetachChange)
-    if detach is not None and detach.onto is not None and not env.tip_targets(
-            skill.envelope.initiation.tip if skill.envelope else None):
-        # placements: the goal's xyz is the object's sampled world position
-        return Sampled("placement", tuple(round(float(v), 4) for v in goal.xyz))
-    return None
-
-
-def _avoid_radius(w: World, obj: str) -> float:
-    """Placements closer than this to an avoided one count as the same choice: half
-    the object's footprint (a re-sampled placement must leave the old spot)."""
-    lo, hi = w.aabb(obj)
-    return 0.5 * float(max(hi[0] - lo[0], hi[1] - lo[1]))
-
-
-def _near_placement(pos: Any, avoid: frozenset[Sampled], radius: float) -> bool:
-    p = np.asarray(pos, dtype=float)[:2]
-    return any(a.kind == "placement" and float(np.linalg.norm(np.asarray(a.value[:2]) - p))
-               < radius for a in avoid)
 
 
 def _full_surface(ctx: StepContext, skill: Skill, binding: dict[str, str]
@@ -317,7 +293,7 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
     touching = _touching(ctx, skill, binding, group)
     q_start = w.get_positions(joints)
     init_target = target_json(goal, w)   # before the head moves what the hands hold
-    far = _out_of_reach(ctx, skill, binding, goal)
+    far = out_of_reach(ctx, skill, binding, goal)
     if far is not None:
         return far
     with allowing(w, touching):
@@ -327,10 +303,10 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                      - {w.robot_name, *w.attached()})
         own = tuple(self_contacts(w, final.contacts))
         return StepFailure(f"no IK solution at the initiation target ({final.status.value})"
-                           + _own(own), tuple(hit),
+                           + own_suffix(own), tuple(hit),
                            detail={"groups": _other_groups(ctx, group, final.contacts)},
                            self_contacts=own,
-                           diagnosis=_ik_diagnosis(ctx, skill, binding, goal, final))
+                           diagnosis=ik_diagnosis(ctx, skill, binding, goal, final))
     q_init = final.q
     moves = bool(env.tip_targets(skill.envelope.termination.tip if skill.envelope else None))
     if moves and at_limit(w, joints, q_init):
@@ -354,9 +330,9 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                          - {w.robot_name, *w.attached()})
             own = tuple(self_contacts(w, pre_ik.contacts))
             return StepFailure(f"no IK solution at the pre-pose ({pre_ik.status.value})"
-                               + _own(own), tuple(hit),
+                               + own_suffix(own), tuple(hit),
                                detail={"groups": _other_groups(ctx, group, pre_ik.contacts)},
-                               self_contacts=own, diagnosis=_ik_diagnosis(ctx, skill, binding, pre,
+                               self_contacts=own, diagnosis=ik_diagnosis(ctx, skill, binding, pre,
                                                                 pre_ik))
         q_pre = pre_ik.q
     # Without a straight approach the head itself ends touching the skill's objects
@@ -368,7 +344,7 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         own = tuple(self_contacts(w, w.checker.contacts_at(joints, q_start))) \
             if head.status.value == "invalid_start" else ()
         w.set_positions(joints, q_start)
-        return StepFailure(f"head motion: {head.status.value}" + _own(own), tuple(head.blame),
+        return StepFailure(f"head motion: {head.status.value}" + own_suffix(own), tuple(head.blame),
                            self_contacts=own)
     segments.append(from_motion(head, "head"))
     if goal.approach is not None:
@@ -414,32 +390,6 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                           initiation=dict(zip(joints, map(float, q_init), strict=True)),
                           termination=dict(zip(joints, map(float, q_term), strict=True)),
                           changed=changed)
-
-
-def _out_of_reach(ctx: StepContext, skill: Skill, binding: dict[str, str],
-                  goal: env.TipGoal) -> StepFailure | None:
-    """A target beyond the arm's reach bound from where the arm stands fails at once
-    (no IK restarts spent on it), with the reach diagnosis."""
-    from tasp_cli.refine.diagnose import beyond_reach, reach
-
-    if not beyond_reach(ctx, goal):
-        return None
-    region = env.base_region(skill) if "base" in ctx.world.groups() else None
-    return StepFailure("no IK solution at the initiation target (unreachable)",
-                       diagnosis=reach(ctx, goal, region, binding))
-
-
-def _own(own: Sequence[SelfContact]) -> str:
-    """The robot's own parts in collision, for a failure's reason."""
-    return f": {'; '.join(c.describe() for c in own)}" if own else ""
-
-
-def _ik_diagnosis(ctx: StepContext, skill: Skill, binding: dict[str, str],
-                  goal: env.TipGoal, res: Any) -> dict[str, Any]:
-    from tasp_cli.refine.diagnose import ik_failure
-
-    region = env.base_region(skill) if "base" in ctx.world.groups() else None
-    return ik_failure(ctx, goal, res, region, binding)
 
 
 def _other_groups(ctx: StepContext, group: str, contacts: Any) -> list[str]:

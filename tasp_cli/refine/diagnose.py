@@ -15,13 +15,17 @@ Three kinds, each with the figures a user needs to fix the problem:
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from itertools import pairwise
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from tasp_cli.manifest.model import Skill
 from tasp_cli.motion import envelope as env
+from tasp_cli.refine.result import StepFailure
 from tasp_cli.world.scene import World
+from tasp_cli.world.selfcontact import SelfContact
 
 if TYPE_CHECKING:
     from tasp_cli.refine.cip import StepContext
@@ -116,6 +120,29 @@ def beyond_reach(ctx: StepContext, goal: env.TipGoal) -> bool:
     w = ctx.world
     d = float(np.linalg.norm(np.asarray(goal.pos, dtype=float) - _root(w, goal.group)))
     return d > arm_reach(w, goal.group, goal.tool) + _MARGIN
+
+
+def out_of_reach(ctx: StepContext, skill: Skill, binding: dict[str, str],
+                 goal: env.TipGoal) -> StepFailure | None:
+    """A target beyond the arm's reach bound from where the arm stands fails at once
+    (no IK restarts spent on it), with the reach diagnosis."""
+    if not beyond_reach(ctx, goal):
+        return None
+    region = env.base_region(skill) if "base" in ctx.world.groups() else None
+    return StepFailure("no IK solution at the initiation target (unreachable)",
+                       diagnosis=reach(ctx, goal, region, binding))
+
+
+def own_suffix(own: Sequence[SelfContact]) -> str:
+    """The robot's own parts in collision, for a failure's reason."""
+    return f": {'; '.join(c.describe() for c in own)}" if own else ""
+
+
+def ik_diagnosis(ctx: StepContext, skill: Skill, binding: dict[str, str],
+                 goal: env.TipGoal, res: Any) -> dict[str, Any]:
+    """The diagnosis of a failed IK query of a step (its base region if it has one)."""
+    region = env.base_region(skill) if "base" in ctx.world.groups() else None
+    return ik_failure(ctx, goal, res, region, binding)
 
 
 def ik_failure(ctx: StepContext, goal: env.TipGoal, res: Any, region: Any = None,

@@ -61,31 +61,73 @@ class Trace:
 def search(ref: Refiner, plan: Sequence[Any], round_: int
            ) -> tuple[list[StepRefinement] | None, int, StepFailure | None]:
     """(refinements, n, None) or (None, failing step, failure with reads/exhausted)."""
-    w = ref.world
-    root = w.snapshot()
-    n = len(plan)
-    named = deps.named_configurations(w, ref.lp)
-    snaps: list[Any] = [root] + [None] * n
-    refs: list[StepRefinement | None] = [None] * n
-    attempt = [0] * n
-    tried: list[set[Sampled]] = [set() for _ in range(n)]
-    inherited: dict[int, set[int]] = {}
-    done_from: dict[int, Any] = {}
-    trace = Trace(plan=tuple(str(s) for s in plan))
-    ref.trace = trace
-    rounds = max(1, ref.settings.samples_per_step // 3)
-    i, total = 0, 0
-    last_fail: tuple[int, StepFailure] = (0, StepFailure("not started"))
-    exhausted = False
-    while i < n:
-        ref.clock.check()
-        if total >= ref.settings.max_step_attempts:
-            break
+    return _Search(ref, plan, round_).run()
+
+
+class _Search:
+    """The state of refining one task plan: per step its start world, refinement,
+    attempt, samples to avoid; the steps a back-jump target inherited."""
+
+    def __init__(self, ref: Refiner, plan: Sequence[Any], round_: int) -> None:
+        self.ref, self.plan, self.round_ = ref, plan, round_
+        self.w = ref.world
+        n = self.n = len(plan)
+        self.named = deps.named_configurations(self.w, ref.lp)
+        self.snaps: list[Any] = [self.w.snapshot()] + [None] * n
+        self.refs: list[StepRefinement | None] = [None] * n
+        self.attempt = [0] * n
+        self.tried: list[set[Sampled]] = [set() for _ in range(n)]
+        self.inherited: dict[int, set[int]] = {}
+        self.done_from: dict[int, Any] = {}
+        self.trace = ref.trace = Trace(plan=tuple(str(s) for s in plan))
+        self.rounds = max(1, ref.settings.samples_per_step // 3)
+        self.total = 0
+        self.last_fail: tuple[int, StepFailure] = (0, StepFailure("not started"))
+
+    def run(self) -> tuple[list[StepRefinement] | None, int, StepFailure | None]:
+        ref, n = self.ref, self.n
+        i, exhausted = 0, False
+        while i < n:
+            ref.clock.check()
+            if self.total >= ref.settings.max_step_attempts:
+                break
+            res = self._step(i)
+            if isinstance(res, StepRefinement):
+                i += 1
+                continue
+            res = self._failed(i, res)
+            self.attempt[i] += 1
+            if self.attempt[i] < self.rounds and not res.diagnosis.get("definite"):
+                continue          # another sample round (a definite failure needs none)
+            jump = _target(ref, self.plan, self.refs, i, res, self.attempt, self.rounds,
+                           self.inherited)
+            if jump is None:
+                exhausted = True
+                break
+            i = self._jump(i, res, *jump)
+        self.trace.starts = list(self.snaps)
+        if i == n and n and ref.lp.model.goal_configuration:
+            final = ref._goal_configuration(self.round_)
+            if isinstance(final, StepFailure):
+                self.last_fail, i = (n - 1, final), n - 1
+            else:
+                last = self.refs[n - 1]
+                assert last is not None
+                self.refs[n - 1] = replace(last, segments=[*last.segments, *final])
+        self.w.restore(self.snaps[0])
+        if i == n:
+            return [r for r in self.refs if r is not None], n, None
+        k, failure = self.last_fail
+        return None, k, replace(failure, exhausted=exhausted)
+
+    def _step(self, i: int) -> StepRefinement | StepFailure:
+        """Refine step i from the world it starts from, or take it from the cache."""
+        ref, w, plan = self.ref, self.w, self.plan
         prefix = tuple(str(s) for s in plan[: i + 1])
-        seed_key = (round_, prefix, attempt[i])
-        nxt = str(plan[i + 1]) if i + 1 < n else None
-        key = (*seed_key, nxt, snaps[i], frozenset(tried[i]))
-        w.restore(snaps[i])
+        seed_key = (self.round_, prefix, self.attempt[i])
+        nxt = str(plan[i + 1]) if i + 1 < self.n else None
+        key = (*seed_key, nxt, self.snaps[i], frozenset(self.tried[i]))
+        w.restore(self.snaps[i])
         cached = ref.cache.get(key)
         if cached is not None:
             res: StepRefinement | StepFailure = cached[0]
@@ -93,72 +135,58 @@ def search(ref: Refiner, plan: Sequence[Any], round_: int
             w.restore(end)
         else:
             t_step = time.perf_counter()
-            res = ref.refine_step(plan, i, seed_key, frozenset(tried[i]))
+            res = ref.refine_step(plan, i, seed_key, frozenset(self.tried[i]))
             ref.step_time[prefix] = ref.step_time.get(prefix, 0.0) + \
                 time.perf_counter() - t_step
             ref.step_tries[prefix] = ref.step_tries.get(prefix, 0) + 1
-            total += 1
+            self.total += 1
             end = w.snapshot()
             if isinstance(res, StepRefinement):
                 ref.cache[key] = (res, end)
-                if i in done_from and done_from[i] != snaps[i]:
-                    trace.re_refined.append(i)
-                    ref.re_refined.append({"step": i + 1, "round": round_})
+                if i in self.done_from and self.done_from[i] != self.snaps[i]:
+                    self.trace.re_refined.append(i)
+                    ref.re_refined.append({"step": i + 1, "round": self.round_})
         if isinstance(res, StepRefinement):
-            done_from[i] = snaps[i]
-            refs[i] = res
-            snaps[i + 1] = end
+            self.done_from[i] = self.snaps[i]
+            self.refs[i] = res
+            self.snaps[i + 1] = end
             ref.steps_refined += 1
-            ref.progress(f"refined step {i + 1}/{n}: {plan[i]}")
-            i += 1
-            continue
-        reads = deps.read_by(w, plan[i].args, res,
-                             deps.setters(w, refs, i, named))
+            ref.progress(f"refined step {i + 1}/{self.n}: {plan[i]}")
+        return res
+
+    def _failed(self, i: int, res: StepFailure) -> StepFailure:
+        """The failure with what the step read; kept if it is the deepest so far."""
+        w = self.w
+        reads = deps.read_by(w, self.plan[i].args, res,
+                             deps.setters(w, self.refs, i, self.named))
         if res.diagnosis.get("definite"):
             # out of reach from every base pose the step may use, whatever the arm does
             # and however the tool is held: only moving what the target is on helps
             reads = tuple(c for c in reads if c.kind is ChoiceKind.POSE
                           and c.subject == res.diagnosis.get("relative_to"))
         res = replace(res, reads=reads)
-        if i >= last_fail[0] or last_fail[1].reason == "not started":
-            last_fail = (i, res)     # the deepest failure is the one that explains
-        attempt[i] += 1
-        if attempt[i] < rounds and not res.diagnosis.get("definite"):
-            continue          # another sample round (a definite failure needs none)
-        jump = _target(ref, plan, refs, i, res, attempt, rounds, inherited)
-        if jump is None:
-            exhausted = True
-            break
-        j, because = jump
-        rest = {c.step for c in reads} | inherited.pop(i, set())
-        inherited[j] = inherited.get(j, set()) | {k for k in rest if k < j}
-        ref.progress(f"back-jump: step {i + 1} failed ({res.reason}); back to step {j + 1}, "
-                     f"{because}")
-        trace.backjumps.append(BackJump(i, j, res.reason, because))
-        ref.jump_log.append({**trace.backjumps[-1].to_json(), "round": round_})
-        got = refs[j].choice if refs[j] is not None else None
-        if got is not None:
-            tried[j].add(got)
+        if i >= self.last_fail[0] or self.last_fail[1].reason == "not started":
+            self.last_fail = (i, res)     # the deepest failure is the one that explains
+        return res
+
+    def _jump(self, i: int, res: StepFailure, j: int, because: str) -> int:
+        """Back-jump from step i to step j: j re-samples avoiding what it took, the
+        steps after it start afresh, j inherits the rest of what i read."""
+        rest = {c.step for c in res.reads} | self.inherited.pop(i, set())
+        self.inherited[j] = self.inherited.get(j, set()) | {k for k in rest if k < j}
+        self.ref.progress(f"back-jump: step {i + 1} failed ({res.reason}); back to step "
+                          f"{j + 1}, {because}")
+        self.trace.backjumps.append(BackJump(i, j, res.reason, because))
+        self.ref.jump_log.append({**self.trace.backjumps[-1].to_json(), "round": self.round_})
+        ref_j = self.refs[j]
+        if ref_j is not None and ref_j.choice is not None:
+            self.tried[j].add(ref_j.choice)
         for k in range(j + 1, i + 1):
-            attempt[k] = 0
-            tried[k] = set()
-            refs[k] = None
-        attempt[j] += 1
-        i = j
-    trace.starts = list(snaps)
-    if i == n and n and ref.lp.model.goal_configuration:
-        final = ref._goal_configuration(round_)
-        if isinstance(final, StepFailure):
-            last_fail, i = (n - 1, final), n - 1
-        else:
-            last = refs[n - 1]
-            assert last is not None
-            refs[n - 1] = replace(last, segments=[*last.segments, *final])
-    w.restore(root)
-    if i == n:
-        return [r for r in refs if r is not None], n, None
-    k, failure = last_fail
-    return None, k, replace(failure, exhausted=exhausted)
+            self.attempt[k] = 0
+            self.tried[k] = set()
+            self.refs[k] = None
+        self.attempt[j] += 1
+        return j
 
 
 def _target(ref: Refiner, plan: Sequence[Any], refs: Sequence[StepRefinement | None],

@@ -13,7 +13,10 @@ Which atoms go into C, and why:
 - where the robot stands (the navigation place predicate), unless the step's own
   preconditions fix it already (Erase(b1, e1, p_b1) requires being at p_b1);
 - where the step's own movable objects stand (``unmoved``, ``rests_on``, a placement
-  symbol): the same skill on the same object elsewhere is another question.
+  symbol): the same skill on the same object elsewhere is another question;
+- the grasp family the step's own held objects were taken with (``held_with``, when
+  the manifest names grasp families): a top grasp that keeps a later place from
+  fitting under a shelf.
 Left out: the pose and model of other changeable objects, because blame has just
 tested them (taking them out, switching their models) and none freed the step; and
 atoms the step's preconditions imply, which can never be false when it runs.
@@ -48,20 +51,25 @@ def failure_context(tp: Any, state: State, step: Any) -> tuple[Atom, ...]:
             continue
         held_other = atom[0] == vocab.attached and atom[1] not in args
         own_pose = atom[0] in poses and atom[1] in args
-        if held_other or own_pose or atom[0] == vocab.place_at:
+        own_grasp = atom[0] == vocab.held_with and atom[1] in args
+        if held_other or own_pose or own_grasp or atom[0] == vocab.place_at:
             out.append(atom)
     return tuple(out)
 
 
 def failure_fact(tp: Any, plan: Sequence[Any], skill_step: int, refined_step: int,
-                 failure: Any, samples: int) -> FailureFact:
+                 failure: Any, samples: int, *, whole_grounding: bool = False) -> FailureFact:
     """The failure fact for step ``skill_step`` of ``plan`` (0-based) that failed, in
-    refining step ``refined_step``, for every sample of a ``samples``-per-step budget."""
+    refining step ``refined_step``, for every sample of a ``samples``-per-step budget.
+    ``whole_grounding`` names the hidden symbols too (a navigation step's origin: the
+    walk from elsewhere is another question); otherwise the declared arguments."""
     target = plan[skill_step]
     state = tp.state_after(plan[:skill_step])
     return FailureFact(
-        skill=target.skill, args=tuple(target.args),
+        skill=target.skill,
+        args=tuple(target.ground.args if whole_grounding else target.args),
         conditions=failure_context(tp, state, target), budget=samples,
+        definite=bool(failure.diagnosis.get("definite")),
         provenance={"plan": [str(s) for s in plan], "step": skill_step,
                     "step_refined": refined_step, "reason": failure.reason,
                     "samples_per_step": samples,

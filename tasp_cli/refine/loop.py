@@ -51,6 +51,7 @@ class Loop:
             clock.add("task_compile", first.compile_s)
         self.ref = Refiner(lp, world, settings, say)
         self.ref.clock = clock
+        self.ref.grasp_poses = dict(self.tp.vocab.grasp_poses)
         self.best: Outcome | None = None
         self.last_failure: Failure | None = None
         self.curve: list[dict[str, float]] = []
@@ -178,8 +179,13 @@ class Loop:
             return 0
         facts = obstruction_facts(tp, plan, i, skill_step, failure, found)
         if not facts and failure.exhausted:
+            # a walk's origin and a grasp's family are the step's own hidden choices:
+            # the fact names them, so the other origin or family stays allowed
+            skill = self.lp.manifest.model.skills[target.skill]
+            whole = skill.navigate is not None or any(
+                k[0] == target.skill for k in tp.vocab.grasp_poses)
             facts = [failure_fact(tp, plan, skill_step, i, failure,
-                                  self.ref.settings.samples_per_step)]
+                                  self.ref.settings.samples_per_step, whole_grounding=whole)]
         new = 0
         for fact in facts:
             before = len(tp.facts)
@@ -193,21 +199,26 @@ class Loop:
         return new
 
     def _revisit(self, why: str) -> bool:
-        """Once, before giving up: drop the facts (evidence under the budget they were
-        learned with) and retry with twice the samples per step and fresh samples."""
+        """Once, before giving up: drop the facts learned under a sample budget (evidence,
+        not proof) and retry with twice the samples per step and fresh samples. Definite
+        failure facts (proved impossible, refine/diagnose.py) are kept: no budget helps."""
         from tasp_cli.refine.cip import StepContext
         from tasp_cli.symbolic.task import TaskProblem
 
-        if self.revisited or not self.tp.facts:
+        kept = [f for f in self.tp.facts if getattr(f, "definite", False)]
+        if self.revisited or len(kept) == len(self.tp.facts):
             return False
         s = self.ref.settings
         grown = replace(s, samples_per_step=2 * s.samples_per_step,
                         max_step_attempts=2 * s.max_step_attempts)
-        self.say(f"{why}; retrying without the {len(self.tp.facts)} learned fact(s) with "
-                 f"{grown.samples_per_step} samples per step")
+        dropped = len(self.tp.facts) - len(kept)
+        self.say(f"{why}; retrying without the {dropped} fact(s) learned under the "
+                 f"sample budget, with {grown.samples_per_step} samples per step")
         self.revisited = True
         self.learned = list(self.tp.facts)
         self.tp = TaskProblem.from_loaded(self.lp, initial_poses=self.settings.learning)
+        for f in kept:
+            self.tp.add_fact(f)
         self.ref.settings = grown
         self.ref.ctx = StepContext(self.world, self.lp, grown)
         self.round_ += 1
@@ -219,7 +230,7 @@ class Loop:
 
     def _outcome(self) -> Outcome:
         tp, ref = self.tp, self.ref
-        if self.best is None and self.revisited and not tp.facts:
+        if self.best is None and self.revisited:
             for f in self.learned:             # report what was learned, even if revisited
                 tp.add_fact(f)
         stats = {"task_plans": self.plans_tried, "facts": len(tp.facts),

@@ -126,7 +126,9 @@ class _Search:
         prefix = tuple(str(s) for s in plan[: i + 1])
         seed_key = (self.round_, prefix, self.attempt[i])
         nxt = str(plan[i + 1]) if i + 1 < self.n else None
-        key = (*seed_key, nxt, self.snaps[i], frozenset(self.tried[i]))
+        # the step's hidden symbols (a grasp family) change what it may sample
+        key = (*seed_key, nxt, self.snaps[i], frozenset(self.tried[i]),
+               tuple(getattr(plan[i], "symbols", ())))
         w.restore(self.snaps[i])
         cached = ref.cache.get(key)
         if cached is not None:

@@ -24,13 +24,16 @@ from dataclasses import dataclass, field
 from tasp_cli.errors import UserError
 from tasp_cli.manifest.check import known_types
 from tasp_cli.manifest.check_problem import task_objects
-from tasp_cli.manifest.common import is_param, param_name, param_ref
+from tasp_cli.manifest.common import param_ref
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Skill
 from tasp_cli.manifest.names import is_subtype
 from tasp_cli.symbolic import abstraction
 from tasp_cli.symbolic.ir import ROOT, Action, Atom, Param, Task
+from tasp_cli.symbolic.kinematic import KinematicSymbols
+from tasp_cli.symbolic.kinematic import lca as _lca
+from tasp_cli.symbolic.kinematic import ref_type as _ref_type
 
 
 @dataclass(frozen=True)
@@ -60,13 +63,18 @@ class Vocabulary:
     rests_on: str | None = None
     #: the navigation skill's place predicate (``robot_at``), when there is one
     place_at: str | None = None
+    #: ``held_with(?o, ?family)``: the grasp family each held object was taken with,
+    #: when some grasp pose names a ``family``; ``grasp_poses`` maps (skill, family
+    #: symbol) to the indices of that skill's grasp poses in the family
+    held_with: str | None = None
+    grasp_poses: Mapping[tuple[str, str], tuple[int, ...]] = field(default_factory=dict)
 
     @property
     def kinematic(self) -> frozenset[str]:
         """Predicates that describe the geometric state (the kinematic projection): what
         a failure fact may be conditioned on."""
         names = {self.attached, self.rests_on, self.place_at, self.unmoved, self.at_pose,
-                 *self.state_predicates.values()}
+                 self.held_with, *self.state_predicates.values()}
         return frozenset(n for n in names if n)
 
 
@@ -88,22 +96,6 @@ class Namer:
             name, i = f"{base}_{i}", i + 1
         self.taken.add(name)
         return name
-
-
-def _lca(types: Mapping[str, str | None], names: Iterable[str]) -> str:
-    """The most specific common ancestor of ``names`` (the root if they share none)."""
-    def chain(t: str) -> list[str]:
-        out = [t]
-        while t != ROOT:
-            t = types.get(t) or ROOT
-            out.append(t)
-        return out
-
-    chains = [chain(t) for t in sorted(set(names))]
-    if not chains:
-        return ROOT
-    common = [t for t in chains[0] if all(t in c for c in chains[1:])]
-    return common[0] if common else ROOT
 
 
 def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
@@ -169,6 +161,7 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
     if initial_poses:
         attached = builder.attachments()
         rests = builder.supports() if at_pose is None else None
+    held_with = builder.grasp_families()
     actions: list[Action] = []
     for sname, skill in m.skills.items():
         actions.extend(builder.skill_actions(sname, skill))
@@ -185,19 +178,14 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
     vocab = Vocabulary(state_predicates=state_preds, models=models,
                        at_pose=at_pose, symbols=symbols,
                        names=frozenset(namer.taken), initial=initial, unmoved=unmoved,
-                       attached=attached, rests_on=rests,
+                       attached=attached, rests_on=rests, held_with=held_with,
+                       grasp_poses=dict(builder.grasp_poses),
                        place_at=next((sk.navigate.at for sk in m.skills.values()
                                       if sk.navigate), None))
     return Compiled(task, vocab)
 
 
-def _ref_type(skill: Skill, ref: str, objects: Mapping[str, str]) -> str:
-    if is_param(ref):
-        return skill.params.get(param_name(ref), ROOT)
-    return objects.get(ref, ROOT)
-
-
-class _Builder:
+class _Builder(KinematicSymbols):
     """Per-skill translation; holds the shared tables the skills add to."""
 
     def __init__(self, lp: LoadedProblem, types: dict[str, str | None],
@@ -215,6 +203,13 @@ class _Builder:
         #: the support predicate and the surfaces it names
         self.rests: str | None = None
         self.supports_of: list[str] = []
+        #: grasp families: the held_with predicate, the family type, each skill's
+        #: family symbols (family name -> symbol) and (skill, symbol) -> pose indices
+        self.held_with: str | None = None
+        self.family_type = ""
+        self.families: dict[str, dict[str, str]] = {}
+        self.family_pre: dict[str, str] = {}
+        self.grasp_poses: dict[tuple[str, str], tuple[int, ...]] = {}
 
     def _is(self, t: str, sup: str) -> bool:
         return is_subtype({**self.types, ROOT: None}, t, sup)
@@ -244,6 +239,14 @@ class _Builder:
                             Lit(predicate=b, args=(ch.model,))]
             if isinstance(ch, (AttachChange, DetachChange)):
                 eff += self._kinematic_effects(skill, ch)
+            if isinstance(ch, AttachChange) and sname in self.families:
+                g = hidden("grasp", self.family_type)
+                pre.append(Lit(predicate=self.family_pre[sname], args=(g,)))
+                eff.append(Lit(predicate=self.held_with or "", args=(ch.attach, g)))
+            elif isinstance(ch, DetachChange) and self.held_with:
+                eff += [Lit(predicate=self.held_with, args=(ch.detach, sym), negated=True)
+                        for sym in sorted({v for f in self.families.values()
+                                           for v in f.values()})]
             if isinstance(ch, AttachChange) and self.unmoved:
                 eff.append(Lit(predicate=self.unmoved, args=(ch.attach,), negated=True))
             elif isinstance(ch, AttachChange) and self.pose:
@@ -281,93 +284,6 @@ class _Builder:
             out.append(Action(name, sname, tuple(params), declared, tuple(pre + extra),
                               tuple(eff)))
         return out
-
-    def _kinematic_effects(self, skill: Skill, ch: AttachChange | DetachChange) -> list[Lit]:
-        """What an attach or detach does to ``attached`` and ``rests_on``. A detach does
-        not say which group let go, and an attach not where the object stood, so both
-        delete the atom for every group / surface: deleting a false atom is a no-op, and
-        no hidden parameter multiplies the groundings."""
-        out: list[Lit] = []
-        if isinstance(ch, AttachChange):
-            obj = ch.attach
-            if self.attached:
-                group = self._group_ref(skill, ch)
-                args = (obj, group) if self.hands and group else (obj,)
-                out.append(Lit(predicate=self.attached, args=args))
-            if self.rests:
-                out += [Lit(predicate=self.rests, args=(obj, s), negated=True)
-                        for s in self.supports_of]
-            return out
-        obj = ch.detach
-        if self.attached:
-            out += ([Lit(predicate=self.attached, args=(obj, g), negated=True)
-                     for g in self.hands] if self.hands else
-                    [Lit(predicate=self.attached, args=(obj,), negated=True)])
-        if self.rests and ch.onto:
-            out.append(Lit(predicate=self.rests, args=(obj, ch.onto)))
-        return out
-
-    def _group_ref(self, skill: Skill, ch: AttachChange) -> str | None:
-        """The attach's group when the task level can name it (a parameter typed as a
-        task-level group, or a group that is a task object), else None."""
-        ref = ch.group
-        if ref is None:
-            return None
-        if is_param(ref):
-            return ref if param_name(ref) in skill.params else None
-        return ref if ref in self.objects else None
-
-    def attachments(self) -> str | None:
-        """The ``attached`` predicate: binary over the task-level groups (the bimanual
-        hands) when some attach names one, else unary (the one arm holds ``o``)."""
-        m, p = self.lp.manifest.model, self.lp.model
-        attach_types = self._attach_types()
-        if not attach_types:
-            return None
-        named = [(skill, ch) for skill in m.skills.values()
-                 for ch in (skill.envelope.changes if skill.envelope else [])
-                 if isinstance(ch, AttachChange) and self._group_ref(skill, ch)]
-        self.attached = self.namer.fresh("attached")
-        obj_type = _lca(self.types, attach_types)
-        if named:
-            types = [_ref_type(skill, ch.group or "", self.objects) for skill, ch in named]
-            group_type = _lca(self.types, types)
-            self.hands = sorted(o for o, t in self.objects.items()
-                                if self._is(t, group_type) and o in m.robot.groups)
-            self.predicates[self.attached] = (obj_type, group_type)
-        else:
-            self.predicates[self.attached] = (obj_type,)
-        for o, held in sorted(p.robot.holding.items()):
-            if o in self.objects and (not self.hands or held.group in self.hands):
-                self.init.add((self.attached, o, held.group) if self.hands
-                              else (self.attached, o))
-        return self.attached
-
-    def supports(self) -> str | None:
-        """The ``rests_on`` predicate over the surfaces some detach puts objects onto,
-        true at the start where the geometry says so (``abstraction.rests_on``)."""
-        m, p = self.lp.manifest.model, self.lp.model
-        onto_types = [_ref_type(skill, ch.onto, self.objects)
-                      for skill in m.skills.values()
-                      for ch in (skill.envelope.changes if skill.envelope else [])
-                      if isinstance(ch, DetachChange) and ch.onto]
-        attach_types = self._attach_types()
-        if not onto_types or not attach_types:
-            return None
-        self.supports_of = sorted(o for o, obj in p.objects.items()
-                                  if obj.surface is not None and o in self.objects and
-                                  any(self._is(self.objects[o], t) for t in onto_types))
-        if not self.supports_of:
-            return None
-        self.rests = self.namer.fresh("rests_on")
-        self.predicates[self.rests] = (_lca(self.types, attach_types),
-                                       _lca(self.types, onto_types))
-        poses = abstraction.world_poses(p)
-        for o in self._takeable(attach_types):
-            for s in self.supports_of:
-                if abstraction.rests_on(p, poses, o, s):
-                    self.init.add((self.rests, o, s))
-        return self.rests
 
     # -------------------------------------------------------- navigation
 

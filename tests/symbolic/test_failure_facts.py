@@ -98,3 +98,38 @@ def test_facts_naming_what_the_task_lacks_are_rejected() -> None:
     fact = FailureFact("Spread", ("spreader", "cracker", "left"),
                        (("attached", "honey_pot", "right"),), budget=6, provenance={"step": 4})
     assert FailureFact.from_json(fact.to_json()) == fact
+
+
+def test_a_failed_walk_names_its_origin_so_another_origin_is_tried() -> None:
+    spot = Path(__file__).parents[2] / "problems" / "spot_erase_board.yaml"
+    tp = TaskProblem.from_file(spot, initial_poses=True)
+    first = tp.solve().plan[0]
+    assert first.ground.args == ("p_d1_a", "p_start")
+    tp.add_fact(FailureFact("GoTo", first.ground.args))        # declared + hidden origin
+    res = tp.solve()
+    walks = [s.ground.args for s in res.plan if s.skill == "GoTo"]
+    assert ("p_d1_a", "p_start") not in walks and any(w[0] == "p_d1_a" for w in walks)
+    with pytest.raises(UserError, match="takes 2 argument"):
+        tp.add_fact(FailureFact("GoTo", ("p_d1_a", "p_start", "p_c1")))
+
+
+def test_named_grasp_families_are_task_level_symbols() -> None:
+    tub = LEARN / "deep_tub.yaml"
+    tp = TaskProblem.from_file(tub, initial_poses=True)
+    v = tp.vocab
+    assert v.held_with == "held_with" and dict(v.grasp_poses) == {
+        ("Pick", "top"): (0,), ("Pick", "side"): (1,)}
+    first = tp.solve().plan
+    assert [s.skill for s in first] == ["Pick", "Place"]
+    family = dict(first[0].symbols)["grasp"]
+    other = "top" if family == "side" else "side"
+    tp.add_fact(FailureFact("Place", ("can", "tub"), (("held_with", "can", family),)))
+    again = tp.solve().plan
+    assert dict(again[0].symbols)["grasp"] == other
+    # a Pick fact names the family too: the other family stays allowed
+    tp.add_fact(FailureFact("Pick", ("can", "crate", other)))
+    assert tp.solve().status is SolveStatus.UNSOLVABLE
+    # without families nothing changes: no hidden grasp, no held_with
+    plain = TaskProblem.from_file(LEARN / "return_the_guard.yaml", initial_poses=True)
+    assert plain.vocab.held_with is None and "grasp" not in dict(
+        plain.solve().plan[0].symbols)

@@ -46,11 +46,21 @@ def made(world: World, ref: StepRefinement, step: int, named: Sequence[dict[str,
         joints = [j for j in world.group_joints(g) if j in ref.termination]
         if not joints or g == "base":
             continue
-        q = np.array([ref.termination[j] for j in joints])
+        q = _final(ref, joints)
         if not any(all(j in n for j in joints) and np.allclose(
                 q, [n[j] for j in joints], atol=_NAMED_TOL) for n in named):
             out.append(Choice(ChoiceKind.CONFIG, g, step))
     return out
+
+
+def _final(ref: StepRefinement, joints: Sequence[str]) -> np.ndarray:
+    """Where the step left ``joints``: the end of its last segment that moves them (the
+    tail back to a named configuration, when it has one), else its termination."""
+    for seg in reversed(ref.segments):
+        names = list(seg.joint_names)
+        if len(seg.positions) and all(j in names for j in joints):
+            return np.array([seg.positions[-1][names.index(j)] for j in joints])
+    return np.array([ref.termination[j] for j in joints])
 
 
 def setters(world: World, refs: Sequence[StepRefinement | None], upto: int,
@@ -61,9 +71,21 @@ def setters(world: World, refs: Sequence[StepRefinement | None], upto: int,
         r = refs[j]
         if r is None:
             continue
-        for c in made(world, r, j, named):
+        choices = made(world, r, j, named)
+        for c in choices:
             out[(c.kind, c.subject)] = c
+        # a group this step moved and left at a named configuration no longer depends
+        # on where an earlier step left it
+        left = {c.subject for c in choices if c.kind is ChoiceKind.CONFIG}
+        for g in _moved(world, r) - left:
+            out.pop((ChoiceKind.CONFIG, g), None)
     return out
+
+
+def _moved(world: World, ref: StepRefinement) -> set[str]:
+    joints = {j for seg in ref.segments for j in seg.joint_names}
+    return {g for g in world.groups() if g != "base" and
+            joints.intersection(world.group_joints(g))}
 
 
 def read_by(world: World, args: Sequence[str], failure: StepFailure | None,

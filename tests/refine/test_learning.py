@@ -54,8 +54,10 @@ def test_a_guard_on_its_goal_strip_goes_elsewhere_and_comes_back(tmp_path: Path)
              for f in report.summary["facts"] if f["kind"] != "infeasible"]
     assert facts == [("guard", "pose", "guard_pose0", "Pick", ("prize", "ledge")),
                      ("guard", "support", "ledge", "Pick", ("prize", "ledge"))]
-    # the third plan kept the refined Pick(guard, ledge) of the second: an inner node
-    assert report.summary["statistics"]["replanned_from_node"] >= 1
+    # the plan from the root starts with the second plan's refined Pick(guard, ledge),
+    # so no inner node is searched (tests/refine/test_graph.py has the case that needs
+    # one)
+    assert report.summary["statistics"]["replanned_from_node"] == 0
     # the second fact was learned on the plan that set the guard straight back
     second = report.summary["facts"][1]["provenance"]["plan"]
     assert second[:2] == ["Pick(guard, ledge)", "Place(guard, ledge)"]

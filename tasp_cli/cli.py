@@ -125,6 +125,7 @@ class SchemaKind(StrEnum):
     batch = "batch"
 
 
+
 @app.command()
 def schema(
     out: Annotated[Path | None, typer.Option("-o", "--out", help="Write to this file instead "
@@ -241,6 +242,10 @@ def plan(
                                           "on cheaper refinements.")] = False,
     no_learning: Annotated[bool, typer.Option("--no-learning", help="Do not learn "
                                               "obstruction facts (an ablation).")] = False,
+    replan: Annotated[str, typer.Option("--replan", metavar="graph|root", help="After a "
+                                        "failure, replan from the deepest refined node the "
+                                        "new facts leave valid (graph) or from the start "
+                                        "(root).")] = "graph",
     storyboard: Annotated[bool, typer.Option("--storyboard", help="Add storyboard.png: a "
                                              "picture of the world after each step.")]
     = False,
@@ -277,8 +282,10 @@ def plan(
     if time_limit == float("inf"):
         time_limit = None
     if not task_only:
+        if replan not in ("graph", "root"):
+            raise typer.BadParameter(f"'{replan}' is not graph or root", param_hint="--replan")
         _refine(reply, problem, out, planner, seed, time_limit, anytime, no_learning, fmt,
-                storyboard, force, start)
+                storyboard, force, start, replan)
         return
     result = solve_file(problem, planner, time_limit, since=start)
     from tasp_cli import hardstop
@@ -588,7 +595,8 @@ def learn_envelope_(
 
 def _refine(reply: Any, problem: Path, out: Path | None, planner: str, seed: int,
             time_limit: float | None, anytime: bool, no_learning: bool, fmt: Format,
-            storyboard: bool, force: bool = False, start: float | None = None) -> None:
+            storyboard: bool, force: bool = False, start: float | None = None,
+            replan: str = "graph") -> None:
     """The full TASP pipeline: one request, one library call, the bundle path out."""
     from tasp_cli.refine.run import PlanRequest, run
     from tasp_cli.refine.settings import RefineSettings
@@ -596,16 +604,17 @@ def _refine(reply: Any, problem: Path, out: Path | None, planner: str, seed: int
     console = _stderr()
     settings = RefineSettings(seed=seed, time_limit=time_limit, learning=not no_learning,
                               anytime_plans=4 if anytime else 0, planner=planner,
-                              clock_start=start)
+                              clock_start=start, replan=replan)
     req = PlanRequest(problem=problem, out=out, settings=settings, storyboard=storyboard,
                       force=force)
     with console.status("planning...") as status:
         def progress(msg: str) -> None:
             status.update(msg)
-            if msg.startswith(("task plan", "learned", "refinement failed")):
+            if msg.startswith(("task plan", "learned", "refinement failed", "back-jump",
+                               "giving up", "nothing learned", "note:")):
                 console.print(msg, markup=False)
 
-        report = run(req, progress)
+        report = run(req, progress)      # exit 4's diagnosis: the error's details
     st = report.summary["statistics"]
     reply.data = report.summary
     reply.message = (f"plan: {report.summary['length']} steps, {st['task_plans']} task "

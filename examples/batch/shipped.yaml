@@ -1,10 +1,11 @@
 # yaml-language-server: $schema=../../docs/batch.schema.json
-# Every shipped problem with 5 seeds, each bundle simulated without and with a 1 cm
-# perturbation:  tasp batch examples/batch/shipped.yaml -o out/shipped
+# The paper's scenarios and the benchmark problems with 5 seeds, each bundle simulated
+# without and with a 1 cm perturbation:  tasp batch examples/batch/shipped.yaml -o out/shipped
 tasp: 1
 name: shipped problems
 problems:
-  - ../../problems/*.yaml
+  - ../../problems/spot_*.yaml
+  - ../../problems/bimanual_peanut_butter.yaml
   - ../../problems/bench/*.yaml
 seeds: 0-4
 plan:

@@ -48,6 +48,9 @@ def validate_files(paths: Iterable[Path]) -> Iterator[FileResult]:
         fresh = [d for d in found if d not in seen]
         seen += fresh
         if isinstance(loaded, LoadedProblem):
+            from tasp_cli.manifest.check_places import place_warnings
+
+            fresh += place_warnings(loaded)     # places' nominal base poses (pure Python)
             yield FileResult(str(path), "problem", True,
                              f"problem '{loaded.model.name}' ({len(loaded.model.objects)} "
                              f"objects, manifest {loaded.manifest.path.name})", fresh)

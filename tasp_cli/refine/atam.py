@@ -28,7 +28,7 @@ from tasp_cli.refine.blame import find_obstructions
 from tasp_cli.refine.cip import StepContext, refine_manipulation
 from tasp_cli.refine.navstep import refine_navigation
 from tasp_cli.refine.prefetch import FirstPlan
-from tasp_cli.refine.result import StepFailure, StepRefinement
+from tasp_cli.refine.result import Sampled, StepFailure, StepRefinement
 from tasp_cli.refine.settings import RefineSettings
 
 Progress = Callable[[str], None]
@@ -42,15 +42,25 @@ class Failure:
     reason: str
     blamed: list[str] = field(default_factory=list)
     fixed: list[str] = field(default_factory=list)
+    #: why, as data (refine/diagnose.py): reach, collision or joint limit
+    diagnosis: dict[str, Any] = field(default_factory=dict)
 
     def describe(self) -> str:
+        from tasp_cli.refine.diagnose import describe
+
         who = f"step {self.step + 1}, {self.skill}({', '.join(self.args)})"
         extra = ""
         if self.blamed:
             extra = f"; in the way: {', '.join(self.blamed)}"
         elif self.fixed:
             extra = f"; blocked by fixed geometry: {', '.join(self.fixed)}"
-        return f"{who}: {self.reason}{extra}"
+        why = describe(self.diagnosis) if self.diagnosis.get("kind") != "collision" else ""
+        return f"{who}: {self.reason}{extra}" + (f" ({why})" if why else "")
+
+    def to_json(self) -> dict[str, Any]:
+        return {"step": self.step + 1, "skill": self.skill, "args": list(self.args),
+                "reason": self.reason, "blamed": list(self.blamed),
+                "fixed": list(self.fixed), "diagnosis": self.diagnosis}
 
 
 @dataclass
@@ -112,6 +122,8 @@ class Refiner:
         self.world = world
         self.settings = settings
         self.ctx = StepContext(world, lp, settings)
+        #: (skill, grasp family symbol) -> grasp pose indices (Vocabulary.grasp_poses)
+        self.grasp_poses: dict[tuple[str, str], tuple[int, ...]] = {}
         self.progress = progress or (lambda _msg: None)
         self.cache: dict[tuple[Any, ...], tuple[StepRefinement, Any]] = {}
         self.clock = _Clock(settings.time_limit, settings.clock_start)
@@ -119,6 +131,14 @@ class Refiner:
         #: seconds and refinement attempts per plan prefix (the last step is the step)
         self.step_time: dict[tuple[str, ...], float] = {}
         self.step_tries: dict[tuple[str, ...], int] = {}
+        #: back-jumps taken and steps refined again from another start state (all plans)
+        self.jump_log: list[dict[str, Any]] = []
+        #: the sample budget was grown once (retry_unlearned)
+        self.grown = False
+        self.re_refined: list[dict[str, Any]] = []
+        from tasp_cli.refine.plansearch import Trace
+
+        self.trace = Trace()
 
     def per_step(self, plan: Sequence[Any]) -> list[dict[str, Any]]:
         """Time and attempts spent on each step of ``plan`` (across backtracking and the
@@ -132,8 +152,9 @@ class Refiner:
         return out
 
     # ----------------------------------------------------------------- one step
-    def refine_step(self, plan: Sequence[Any], i: int, key: tuple[Any, ...]
-                    ) -> StepRefinement | StepFailure:
+    def refine_step(self, plan: Sequence[Any], i: int, key: tuple[Any, ...],
+                    avoid: frozenset[Sampled] = frozenset()) -> StepRefinement | StepFailure:
+        """One step from the world as it is; ``avoid``: samples not to take again."""
         skills = self.lp.manifest.model.skills
         step = plan[i]
         skill = skills[step.skill]
@@ -145,74 +166,47 @@ class Refiner:
                 nxt = plan[i + 1] if i + 1 < len(plan) else None
                 return refine_navigation(self.ctx, to, skills[nxt.skill] if nxt else None,
                                          nxt.args if nxt else None, key)
-            return refine_manipulation(self.ctx, skill, step.args, key)
+            self.ctx.grasp_only = next(
+                (self.grasp_poses[(step.skill, v)] for _, v in getattr(step, "symbols", ())
+                 if (step.skill, v) in self.grasp_poses), None)
+            return refine_manipulation(self.ctx, skill, step.args, key, avoid)
         finally:
             self.clock.leave("motion", t0)
 
     # ----------------------------------------------------------------- one plan
     def refine_plan(self, plan: Sequence[Any], round_: int
                     ) -> tuple[list[StepRefinement] | None, int, StepFailure | None]:
-        """Refine every step; (refinements, -, None) or (None, failing step, failure)."""
-        w = self.world
-        root = w.snapshot()
-        n = len(plan)
-        snaps: list[Any] = [root] + [None] * n
-        refs: list[StepRefinement | None] = [None] * n
-        attempt = [0] * n
-        rounds = max(1, self.settings.samples_per_step // 3)
-        i, total, last_fail = 0, 0, (0, StepFailure("not started"))
-        while i < n:
-            self.clock.check()
-            if total >= self.settings.max_step_attempts:
-                break
-            key = (round_, tuple(str(s) for s in plan[: i + 1]), attempt[i])
-            w.restore(snaps[i])
-            cached = self.cache.get(key)
-            if cached is not None:
-                res: StepRefinement | StepFailure = cached[0]
-                w.restore(cached[1])
-            else:
-                t_step = time.perf_counter()
-                res = self.refine_step(plan, i, key)
-                self.step_time[key[1]] = self.step_time.get(key[1], 0.0) + \
-                    time.perf_counter() - t_step
-                self.step_tries[key[1]] = self.step_tries.get(key[1], 0) + 1
-                total += 1
-                if isinstance(res, StepRefinement):
-                    self.cache[key] = (res, w.snapshot())
-            if isinstance(res, StepRefinement):
-                refs[i] = res
-                snaps[i + 1] = w.snapshot()
-                self.steps_refined += 1
-                self.progress(f"refined step {i + 1}/{n}: {plan[i]}")
-                i += 1
-                continue
-            last_fail = (i, res)
-            attempt[i] += 1
-            if attempt[i] < rounds:
-                continue
-            j = self._backjump(plan, refs, i, res)
-            if j is None or attempt[j] + 1 >= 2 * rounds:
-                break
-            self.progress(f"step {i + 1} failed ({res.reason}); back to step {j + 1}")
-            attempt[i] = 0
-            attempt[j] += 1
-            i = j
-        if i == n and n and self.lp.model.goal_configuration:
-            final = self._goal_configuration(round_)
-            if isinstance(final, StepFailure):
-                last_fail, i = (n - 1, final), n - 1
-            else:
-                last = refs[n - 1]
-                assert last is not None
-                refs[n - 1] = StepRefinement(
-                    segments=[*last.segments, *final], events=last.events,
-                    targets=last.targets, initiation=last.initiation,
-                    termination=last.termination, changed=last.changed)
-        w.restore(root)
-        if i == n:
-            return [r for r in refs if r is not None], n, None
-        return None, last_fail[0], last_fail[1]
+        """Refine every step: (refinements, n, None), or (None, failing step, failure).
+
+        The failure carries what the failing step read (``reads``: the earlier choices
+        it depends on) and whether it failed after every sample and back-jump its
+        budget allowed (``exhausted``); ``self.trace`` holds the back-jumps taken and
+        the steps re-refined (refine/plansearch.py)."""
+        from tasp_cli.refine.plansearch import search
+
+        return search(self, plan, round_)
+
+    def retry_unlearned(self, failure: StepFailure) -> bool:
+        """Whether to refine the same task plan again after a failure that taught
+        nothing: never with the same budget. A target out of reach for certain is not
+        retried; otherwise the sample budget grows once (twice the samples per step,
+        fresh samples; the step-attempt cap stays), and the second such failure is
+        final (exit 4)."""
+        from dataclasses import replace
+
+        if failure.diagnosis.get("definite"):
+            self.progress("giving up: the target is out of the arm's reach from every "
+                          "base pose the step may use")
+            return False
+        if self.grown:
+            return False
+        s = self.settings
+        self.settings = replace(s, samples_per_step=2 * s.samples_per_step)
+        self.ctx.settings = self.settings
+        self.grown = True
+        self.progress(f"nothing learned: refining again with a larger budget "
+                      f"({self.settings.samples_per_step} samples per step)")
+        return True
 
     def _goal_configuration(self, round_: int) -> list[Any] | StepFailure:
         """The final motion of each group to the problem's goal configuration (the arm
@@ -307,13 +301,12 @@ class Refiner:
                              nxt.args if nxt else None, key)
 
     def _replay(self, plan: Sequence[Any], i: int, round_: int) -> bool:
-        """Bring the world to the state before step i using cached refinements."""
-        for k in range(i):
-            hit = [v for key, v in self.cache.items()
-                   if key[0] == round_ and key[1] == tuple(str(s) for s in plan[: k + 1])]
-            if not hit:
-                return False
-            self.world.restore(hit[-1][1])
+        """Bring the world to the state step i last started from (refine_plan's)."""
+        t = self.trace
+        if t.plan[: i + 1] != tuple(str(s) for s in plan[: i + 1]) or \
+                len(t.starts) <= i or t.starts[i] is None:
+            return False
+        self.world.restore(t.starts[i])
         return True
 
 
@@ -325,130 +318,7 @@ def _groups_moved(r: StepRefinement) -> set[str]:
 
 def refine_problem(lp: LoadedProblem, settings: RefineSettings,
                    progress: Progress | None = None, first: FirstPlan | None = None) -> Outcome:
-    """The whole TASP loop on a loaded problem (see the module docstring). `first` is
-    the compiled task with its first search already started (refine/prefetch.py)."""
-    from tasp_cli.symbolic.obstruction import ObstructionFact, pose_symbol
-    from tasp_cli.symbolic.results import SolveStatus
-    from tasp_cli.symbolic.task import TaskProblem
-    from tasp_cli.world.scene import World
+    """The whole TASP loop on a loaded problem: refine/loop.py (kept here for callers)."""
+    from tasp_cli.refine.loop import refine_problem as run
 
-    say = progress or (lambda _m: None)
-    clock = _Clock(settings.time_limit, settings.clock_start)
-    if first is None:
-        t0 = time.perf_counter()
-        tp = TaskProblem.from_loaded(lp, initial_poses=settings.learning)
-        clock.add("task_compile", time.perf_counter() - t0)
-    else:
-        tp = first.task
-        clock.add("task_compile", first.compile_s)
-    best: Outcome | None = None
-    last_failure: Failure | None = None
-    curve: list[dict[str, float]] = []
-    plans_tried = 0
-    round_ = 0
-    revisited = False
-    learned: list[Any] = []
-    budget = settings.max_task_plans + (settings.anytime_plans if best is None else 0)
-    with World.from_problem(lp) as world:
-        ref = Refiner(lp, world, settings, say)
-        ref.clock = clock
-        while plans_tried < budget:
-            clock.check()
-            if first is not None and not first.taken and first.task is tp:
-                res, searched_s = first.result()     # searched while the world was built
-                clock.add("task_planning", searched_s)
-            else:
-                t1 = time.perf_counter()
-                res = tp.solve(settings.planner, time_limit=clock.remaining())
-                clock.add("task_planning", time.perf_counter() - t1)
-            if res.status is SolveStatus.TIMEOUT:
-                raise TimeLimitError(f"time limit reached while task planning: {res.reason}")
-            if res.status is not SolveStatus.SOLVED:
-                if plans_tried == 0 and not tp.facts:
-                    raise res.no_plan_error()
-                if tp.facts and not revisited:
-                    # Facts are evidence learned under a sample budget, not proof: before
-                    # giving up, revisit the branch that does not assume them, with fresh
-                    # samples (probabilistic completeness).
-                    say("no task plan respects the learned facts; retrying without them "
-                        "with fresh samples")
-                    revisited = True
-                    learned = list(tp.facts)
-                    tp = TaskProblem.from_loaded(lp, initial_poses=settings.learning)
-                    round_ += 1
-                    continue
-                break
-            plans_tried += 1
-            plan = res.plan
-            say(f"task plan {plans_tried}: {len(plan)} steps, {len(tp.facts)} facts")
-            refs, i, failure = ref.refine_plan(plan, round_)
-            if refs is not None:
-                out = Outcome("solved", plan, refs, tp, list(tp.facts))
-                curve.append({"plan": plans_tried, "steps": len(plan),
-                              "action_cost": round(out.cost[0], 6),
-                              "motion_length": round(out.cost[1], 4),
-                              "elapsed_s": round(time.perf_counter() - clock.t0, 3)})
-                if best is None or out.cost < best.cost:
-                    best = out
-                if settings.anytime_plans <= 0 or plans_tried >= budget:
-                    break
-                round_ += 1           # look for a cheaper refinement with fresh samples
-                continue
-            assert failure is not None
-            skill_step = i + 1 if failure.blame_next and i + 1 < len(plan) else i
-            found, fixed = [], []
-            if settings.learning:
-                skill_step, found, fixed = ref.blame(plan, i, failure, round_)
-            target = plan[skill_step]
-            seen = [c for c in failure.colliders if c in world.movable_or_articulated()]
-            last_failure = Failure(skill_step, target.skill, tuple(target.args),
-                                   failure.reason, [o.obstructer for o in found] or (
-                                       seen if not settings.learning else []),
-                                   fixed or [c for c in failure.colliders
-                                             if c not in world.movable_or_articulated()])
-            say(f"refinement failed at {last_failure.describe()}")
-            new = 0
-            state = tp.state_after(plan[:i]) if any(o.kind == "pose" for o in found) else None
-            for o in found:
-                where = o.state
-                if o.kind == "pose":
-                    # a movable is conditioned on the pose symbol it is at (its initial
-                    # pose while unmoved, a placement symbol); where the task cannot
-                    # name its pose, back-jumping to the step that put it there is
-                    # what helps instead
-                    sym = pose_symbol(tp.vocab, state or (), o.obstructer)
-                    if sym is None:
-                        continue
-                    where = sym
-                fact = ObstructionFact(
-                    obstructer=o.obstructer, state=where, kind=o.kind, skill=target.skill,
-                    args=tuple(target.args),
-                    provenance={"plan": [str(s) for s in plan], "step": skill_step,
-                                "step_refined": i, "reason": failure.reason,
-                                "freed_by": o.freed_by, "contacts": o.evidence.get(
-                                    "colliders", []), "query": [list(map(list, q)) for q in
-                                                                failure.query],
-                                **{k: o.evidence[k] for k in ("test", "with_out", "pose")
-                                   if k in o.evidence}})
-                before = len(tp.facts)
-                tp.add_fact(fact)
-                if len(tp.facts) > before:
-                    new += 1
-                    say(f"learned: {fact}")
-            if new == 0:
-                round_ += 1           # nothing learned: fresh samples next time
-                if round_ > 2:
-                    break
-    if best is None and revisited and not tp.facts:
-        for f in learned:                 # report what was learned, even if revisited
-            tp.add_fact(f)
-    stats = {"task_plans": plans_tried, "facts": len(tp.facts),
-             "steps_refined": ref.steps_refined,
-             "phases_s": {k: round(v, 4) for k, v in sorted(clock.phases.items())}}
-    if best is not None:
-        best.stats = {**stats, "per_step": ref.per_step(best.plan)}
-        best.cost_curve = curve
-        best.facts = list(tp.facts)
-        return best
-    return Outcome("refinement_failed", task=tp, facts=list(tp.facts), failure=last_failure,
-                   stats=stats)
+    return run(lp, settings, progress, first)

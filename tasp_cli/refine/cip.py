@@ -24,12 +24,21 @@ from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Ski
 from tasp_cli.motion import envelope as env
 from tasp_cli.motion.planner import PlannerSettings
 from tasp_cli.refine.arm import allowing, cartesian, from_motion, plan_free
+from tasp_cli.refine.diagnose import ik_diagnosis, out_of_reach, own_suffix
 from tasp_cli.refine.nominal import at_limit, hold_open, nominal, target_json
-from tasp_cli.refine.result import EventOut, SegmentOut, StepFailure, StepRefinement
+from tasp_cli.refine.result import (
+    EventOut,
+    Sampled,
+    SegmentOut,
+    StepFailure,
+    StepRefinement,
+)
+from tasp_cli.refine.samples import avoid_radius, near_placement, sampled
 from tasp_cli.refine.seeding import sub_seed
 from tasp_cli.refine.settings import RefineSettings
 from tasp_cli.world.kinematics import ik
 from tasp_cli.world.scene import World
+from tasp_cli.world.selfcontact import SelfContact, self_contacts
 from tasp_cli.world.transforms import compose, invert
 
 
@@ -46,6 +55,11 @@ class StepContext:
         step_scale=3.0, validate_factor=6))
     #: each movable object's orientation when it last rested (placements keep it upright)
     rest: dict[str, Any] = field(default_factory=dict)
+    #: the grasp poses (indices in the skill's grasp set) the step being refined may
+    #: use: the family its task-level grasp symbol names (None: every pose)
+    grasp_only: tuple[int, ...] | None = None
+    #: reach diagnoses already computed (refine/diagnose.py), by target
+    diagnoses: dict[Any, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         from dataclasses import replace
@@ -65,11 +79,16 @@ def _aabb_of(goal: env.TipGoal, r: float = 0.3) -> tuple[tuple[float, ...], tupl
 
 
 def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
-                     rng: np.random.Generator) -> list[env.TipGoal]:
-    """Candidate initiation targets, in the order they will be tried."""
+                     rng: np.random.Generator, avoid: frozenset[Sampled] = frozenset()
+                     ) -> list[env.TipGoal]:
+    """Candidate initiation targets, in the order they will be tried (none of the
+    samples in ``avoid``)."""
     w, m = ctx.world, ctx.manifest
     if skill.grasps is not None:
         goals = env.grasp_goals(w, m, skill.grasps, binding)
+        if ctx.grasp_only is not None:       # the family the task plan chose
+            n = skill.grasps.symmetry.count
+            goals = [g for i, g in enumerate(goals) if i // n in ctx.grasp_only]
         order = rng.permutation(len(goals))
         return [goals[i] for i in order]
     targets = env.tip_targets(skill.envelope.initiation.tip if skill.envelope else None)
@@ -93,6 +112,10 @@ def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
         # nearest the arm's root first: an arm reaches near placements more often than
         # far ones, and every unreachable draw costs a full IK with restarts (measured
         # on packed_blocks: half the plate is out of reach from either side)
+        if avoid:
+            radius = avoid_radius(w, obj)
+            poses = [(pos, quat) for pos, quat in poses if not near_placement(
+                pos, avoid, radius)]
         root = _arm_root(w, group)
         dist = [float(np.hypot(*(pos[:2] - root[:2]))) for pos, _ in poses]
         poses = [poses[k] for k in sorted(range(len(poses)), key=lambda k: (dist[k], k))][:n]
@@ -172,14 +195,25 @@ def _supports(w: World, obj: str, gap: float = 0.003) -> list[str]:
 
 
 def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
-                        key: tuple[Any, ...]) -> StepRefinement | StepFailure:
-    """Try up to ``samples_per_step`` initiation samples; the first full CIP wins."""
+                        key: tuple[Any, ...], avoid: frozenset[Sampled] = frozenset()
+                        ) -> StepRefinement | StepFailure:
+    """Try up to ``samples_per_step`` initiation samples; the first full CIP wins.
+
+    ``avoid``: samples an earlier refinement of this step took from the same start
+    state, which a later step could not live with (a back-jump): grasps are skipped,
+    placements within the object's half width of one are skipped, so the re-sampled
+    step really takes another choice instead of one a few millimetres away."""
     from tasp_cli.refine.seeding import stream
 
     w = ctx.world
     binding = env.bind(skill, args)
     rng = stream(ctx.settings.seed, *key, "init")
-    goals = initiation_goals(ctx, skill, binding, rng)
+    goals = initiation_goals(ctx, skill, binding, rng, avoid)
+    if avoid and skill.grasps is not None:
+        goals = [g for g in goals if sampled(skill, g) not in avoid]
+        if not goals:
+            return StepFailure("every grasp was tried by an earlier refinement that a "
+                               "later step could not use")
     if not goals:
         full = _full_surface(ctx, skill, binding)
         if full is not None:
@@ -188,15 +222,23 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     colliders: list[str] = []
     reasons: list[str] = []
     groups: list[str] = []
+    own: list[SelfContact] = []
+    diagnosis: dict[str, Any] = {}
+    definite: list[bool] = []
     snap = w.snapshot()
     for i, goal in enumerate(goals[: ctx.settings.samples_per_step]):
         out = _try(ctx, skill, binding, goal, (*key, i))
         if isinstance(out, StepRefinement):
+            out.choice = sampled(skill, goal)
             return out
         w.restore(snap)
         reasons.append(out.reason)
         colliders += [c for c in out.colliders if c not in colliders]
         groups += [g for g in out.detail.get("groups", []) if g not in groups]
+        own += [c for c in out.self_contacts if c not in own]
+        definite.append(bool(out.diagnosis.get("definite")))
+        if out.diagnosis and not diagnosis:
+            diagnosis = dict(out.diagnosis)
     if len(goals) < ctx.settings.samples_per_step:
         # the surface had room for fewer placements than asked: what stands on it is in
         # the way too (a back-jump can move the latest of them)
@@ -204,8 +246,12 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
         if full is not None:
             colliders += [c for c in full.colliders if c not in colliders]
     query = tuple(_aabb_of(g) for g in goals[:4])
+    if diagnosis.get("kind") == "reach":
+        # out of reach for certain only if every sample was (no other sample may work)
+        diagnosis["definite"] = bool(definite) and all(definite)
     return StepFailure(reason=_summary(reasons), colliders=tuple(colliders), query=query,
-                       detail={"groups": groups} if groups else {})
+                       detail={"groups": groups} if groups else {}, self_contacts=tuple(own),
+                       diagnosis=diagnosis)
 
 
 def _full_surface(ctx: StepContext, skill: Skill, binding: dict[str, str]
@@ -253,14 +299,20 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
     touching = _touching(ctx, skill, binding, group)
     q_start = w.get_positions(joints)
     init_target = target_json(goal, w)   # before the head moves what the hands hold
+    far = out_of_reach(ctx, skill, binding, goal)
+    if far is not None:
+        return far
     with allowing(w, touching):
         final = _ik(ctx, goal, key, ignore=named)
     if not final.ok:
         hit = sorted({n for c in final.contacts for n in (c.body_a, c.body_b)}
                      - {w.robot_name, *w.attached()})
-        return StepFailure(f"no IK solution at the initiation target ({final.status.value})",
-                           tuple(hit), detail={"groups": _other_groups(ctx, group,
-                                                                       final.contacts)})
+        own = tuple(self_contacts(w, final.contacts))
+        return StepFailure(f"no IK solution at the initiation target ({final.status.value})"
+                           + own_suffix(own), tuple(hit),
+                           detail={"groups": _other_groups(ctx, group, final.contacts)},
+                           self_contacts=own,
+                           diagnosis=ik_diagnosis(ctx, skill, binding, goal, final))
     q_init = final.q
     moves = bool(env.tip_targets(skill.envelope.termination.tip if skill.envelope else None))
     if moves and at_limit(w, joints, q_init):
@@ -268,8 +320,11 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
     if moves and at_limit(w, joints, q_init):
         # how a held tool is held decides that: the step that last moved this arm (the
         # grasp) is where a back-jump can help
+        from tasp_cli.refine.diagnose import joint_limit
+
         return StepFailure("the initiation puts a joint at its limit (no room for the skill)",
-                           detail={"groups": [group]} if goal.tool else {})
+                           detail={"groups": [group]} if goal.tool else {},
+                           diagnosis=joint_limit(w, joints, q_init))
     segments: list[SegmentOut] = []
     q_pre = q_init
     if goal.approach is not None:
@@ -279,8 +334,12 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         if not pre_ik.ok:
             hit = sorted({n for c in pre_ik.contacts for n in (c.body_a, c.body_b)}
                          - {w.robot_name, *w.attached()})
-            return StepFailure(f"no IK solution at the pre-pose ({pre_ik.status.value})",
-                               tuple(hit))
+            own = tuple(self_contacts(w, pre_ik.contacts))
+            return StepFailure(f"no IK solution at the pre-pose ({pre_ik.status.value})"
+                               + own_suffix(own), tuple(hit),
+                               detail={"groups": _other_groups(ctx, group, pre_ik.contacts)},
+                               self_contacts=own, diagnosis=ik_diagnosis(ctx, skill, binding, pre,
+                                                                pre_ik))
         q_pre = pre_ik.q
     # Without a straight approach the head itself ends touching the skill's objects
     # (a hand on a lid): those contacts, and only those, are allowed along it.
@@ -288,7 +347,11 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         head = plan_free(w, joints, q_start, q_pre,
                          seed=sub_seed(ctx.settings.seed, *key, "head"), settings=ctx.planner)
     if not head.solved:
-        return StepFailure(f"head motion: {head.status.value}", tuple(head.blame))
+        own = tuple(self_contacts(w, w.checker.contacts_at(joints, q_start))) \
+            if head.status.value == "invalid_start" else ()
+        w.set_positions(joints, q_start)
+        return StepFailure(f"head motion: {head.status.value}" + own_suffix(own), tuple(head.blame),
+                           self_contacts=own)
     segments.append(from_motion(head, "head"))
     if goal.approach is not None:
         w.set_positions(joints, q_pre)

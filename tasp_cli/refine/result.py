@@ -4,9 +4,12 @@ failure that says why and what was in the way. Results carry a status, never Non
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any
 
 import numpy as np
+
+from tasp_cli.world.selfcontact import SelfContact
 
 
 @dataclass(frozen=True)
@@ -33,6 +36,44 @@ class EventOut:
     pose: tuple[tuple[float, ...], tuple[float, ...]] | None = None
 
 
+class ChoiceKind(StrEnum):
+    """The continuous choices a refined step fixes and later steps read."""
+
+    GRASP = "grasp"          # how a held object is held (the step that attached it)
+    POSE = "pose"            # where an object stands (the step that placed it)
+    CONFIG = "config"        # where a joint group was left, when not a named configuration
+    BASE = "base"            # where the mobile base stopped
+
+
+@dataclass(frozen=True, order=True)
+class Choice:
+    """One continuous choice made by one plan step (0-based ``step``)."""
+
+    kind: ChoiceKind
+    subject: str             # the object (grasp, pose) or the joint group (config, base)
+    step: int
+
+    def describe(self) -> str:
+        what = {ChoiceKind.GRASP: f"the grasp of {self.subject}",
+                ChoiceKind.POSE: f"the placement of {self.subject}",
+                ChoiceKind.CONFIG: f"the configuration of {self.subject}",
+                ChoiceKind.BASE: "the base pose"}[self.kind]
+        return f"{what} (step {self.step + 1})"
+
+    def to_json(self) -> dict[str, Any]:
+        return {"kind": self.kind.value, "subject": self.subject, "step": self.step + 1}
+
+
+@dataclass(frozen=True)
+class Sampled:
+    """The identity of the sample a step took: a grasp (the tip pose it asks, rounded to
+    a millimetre and a milliradian-ish quaternion), or a placement (the object's
+    position). Back-jumps collect these so a re-sampled step takes another."""
+
+    kind: str                        # "grasp" | "placement"
+    value: tuple[float, ...]
+
+
 @dataclass
 class StepRefinement:
     """A refined CIP: its segments in order, the scene events between them, the targets
@@ -46,6 +87,13 @@ class StepRefinement:
     #: objects this step placed at a sampled pose: a later step blocked by one of them
     #: back-jumps here to sample another placement
     changed: tuple[str, ...] = ()
+    #: which sample of the step's choice set this refinement took (a grasp's index in
+    #: the grasp set, a placement's position): a back-jump here asks for another one
+    choice: Sampled | None = None
+    #: a navigation that did not go to its place's nominal base pose: the place, the
+    #: nominal and the used pose, why (the next step's base envelope), and what the
+    #: nominal pose collides with (plan.json ``replaced_places``)
+    replaced: dict[str, Any] | None = None
 
     @property
     def motion_length(self) -> float:
@@ -67,3 +115,12 @@ class StepFailure:
     query: tuple[tuple[tuple[float, ...], tuple[float, ...]], ...] = ()
     blame_next: bool = False
     detail: dict[str, Any] = field(default_factory=dict)
+    #: the robot's own parts (or what it holds) that collided, named
+    self_contacts: tuple[SelfContact, ...] = ()
+    #: set by ``Refiner.refine_plan``: the earlier continuous choices this step read
+    #: (its dependencies), and whether it failed after every sample and every back-jump
+    #: its budget allowed (not merely at the step-attempt cap)
+    reads: tuple[Choice, ...] = ()
+    exhausted: bool = False
+    #: a structured why for exit 4 (reach, collision, joint limit), see refine/diagnose.py
+    diagnosis: dict[str, Any] = field(default_factory=dict)

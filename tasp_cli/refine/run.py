@@ -73,9 +73,21 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
                        "args": list(f.args) if f else [], "reason": f.reason if f else "",
                        "blamed": list(f.blamed) if f else [],
                        "fixed": list(f.fixed) if f else [],
+                       "diagnosis": f.diagnosis if f else {},
                        "facts": [_fact_json(x) for x in outcome.facts],
-                       "learning": req.settings.learning}
+                       "learning": req.settings.learning,
+                       "statistics": {**outcome.stats,
+                                      "wall_s": round(time.perf_counter() - t0, 3)}}
         raise err
+    if progress is not None:
+        from tasp_cli.refine.output import replaced_places
+
+        for r in replaced_places(outcome):
+            why = (f"; the nominal pose collides with {', '.join(r['nominal_collides'])}"
+                   if r["nominal_collides"] else "")
+            progress(f"note: step {r['step']} stopped at ({_xy(r['used'])}), sampled from "
+                     f"{r['by']}'s base envelope, not at place '{r['place']}''s nominal "
+                     f"base pose ({_xy(r['nominal'])}){why}")
     extra: dict[str, bytes] = {}
     if req.storyboard:
         from tasp_cli.refine.output import build_plan
@@ -116,3 +128,7 @@ def _fact_json(fact: Any) -> dict[str, Any]:
     step = prov.pop("step", None)
     out["found_at_step"] = step + 1 if isinstance(step, int) else None
     return {**out, "provenance": prov}
+
+
+def _xy(pose: list[float]) -> str:
+    return ", ".join(f"{v:.3g}" for v in pose)

@@ -24,13 +24,16 @@ from dataclasses import dataclass, field
 from tasp_cli.errors import UserError
 from tasp_cli.manifest.check import known_types
 from tasp_cli.manifest.check_problem import task_objects
-from tasp_cli.manifest.common import is_param, param_name, param_ref
+from tasp_cli.manifest.common import param_ref
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Skill
 from tasp_cli.manifest.names import is_subtype
 from tasp_cli.symbolic import abstraction
 from tasp_cli.symbolic.ir import ROOT, Action, Atom, Param, Task
+from tasp_cli.symbolic.kinematic import KinematicSymbols
+from tasp_cli.symbolic.kinematic import lca as _lca
+from tasp_cli.symbolic.kinematic import ref_type as _ref_type
 
 
 @dataclass(frozen=True)
@@ -56,6 +59,27 @@ class Vocabulary:
     #: leaves out, the facts it would give: what explains an unreachable goal
     kinds: Mapping[str, str] = field(default_factory=dict)
     underived: Mapping[str, frozenset[Atom]] = field(default_factory=dict)
+    #: ``attached(?o, ?group)`` (or ``attached(?o)`` when no attach names a task-level
+    #: group): what each hand holds, maintained by the attach and detach changes
+    attached: str | None = None
+    #: ``rests_on(?o, ?surface)``: the surface a movable object stands on, set by every
+    #: detach ``onto`` and cleared by every attach (refinement only, see compile_problem)
+    rests_on: str | None = None
+    #: the navigation skill's place predicate (``robot_at``), when there is one
+    place_at: str | None = None
+    #: ``held_with(?o, ?family)``: the grasp family each held object was taken with,
+    #: when some grasp pose names a ``family``; ``grasp_poses`` maps (skill, family
+    #: symbol) to the indices of that skill's grasp poses in the family
+    held_with: str | None = None
+    grasp_poses: Mapping[tuple[str, str], tuple[int, ...]] = field(default_factory=dict)
+
+    @property
+    def kinematic(self) -> frozenset[str]:
+        """Predicates that describe the geometric state (the kinematic projection): what
+        a failure fact may be conditioned on."""
+        names = {self.attached, self.rests_on, self.place_at, self.unmoved, self.at_pose,
+                 self.held_with, *self.state_predicates.values()}
+        return frozenset(n for n in names if n)
 
 
 @dataclass(frozen=True)
@@ -76,22 +100,6 @@ class Namer:
             name, i = f"{base}_{i}", i + 1
         self.taken.add(name)
         return name
-
-
-def _lca(types: Mapping[str, str | None], names: Iterable[str]) -> str:
-    """The most specific common ancestor of ``names`` (the root if they share none)."""
-    def chain(t: str) -> list[str]:
-        out = [t]
-        while t != ROOT:
-            t = types.get(t) or ROOT
-            out.append(t)
-        return out
-
-    chains = [chain(t) for t in sorted(set(names))]
-    if not chains:
-        return ROOT
-    common = [t for t in chains[0] if all(t in c for c in chains[1:])]
-    return common[0] if common else ROOT
 
 
 def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
@@ -157,6 +165,11 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
     unmoved = None
     if at_pose is None and initial_poses:
         unmoved, initial = builder.unmoved_poses()
+    attached = rests = None
+    if initial_poses:
+        attached = builder.attachments()
+        rests = builder.supports() if at_pose is None else None
+    held_with = builder.grasp_families()
     actions: list[Action] = []
     for sname, skill in m.skills.items():
         actions.extend(builder.skill_actions(sname, skill))
@@ -173,17 +186,15 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
     vocab = Vocabulary(state_predicates=state_preds, models=models,
                        at_pose=at_pose, symbols=symbols,
                        names=frozenset(namer.taken), initial=initial, unmoved=unmoved,
-                       kinds={n: s.kind for n, s in specs.items() if s}, underived=underived)
+                       kinds={n: s.kind for n, s in specs.items() if s}, underived=underived,
+                       attached=attached, rests_on=rests, held_with=held_with,
+                       grasp_poses=dict(builder.grasp_poses),
+                       place_at=next((sk.navigate.at for sk in m.skills.values()
+                                      if sk.navigate), None))
     return Compiled(task, vocab)
 
 
-def _ref_type(skill: Skill, ref: str, objects: Mapping[str, str]) -> str:
-    if is_param(ref):
-        return skill.params.get(param_name(ref), ROOT)
-    return objects.get(ref, ROOT)
-
-
-class _Builder:
+class _Builder(KinematicSymbols):
     """Per-skill translation; holds the shared tables the skills add to."""
 
     def __init__(self, lp: LoadedProblem, types: dict[str, str | None],
@@ -195,6 +206,19 @@ class _Builder:
         self.pose: dict[str, str] = {}  # placement predicates and type, when enabled
         self.initial: dict[str, str] = {}  # initial pose symbol -> its movable object
         self.unmoved: str | None = None    # the initial-pose predicate, when enabled
+        #: the attachment predicate and the task-level groups it names (empty: unary)
+        self.attached: str | None = None
+        self.hands: list[str] = []
+        #: the support predicate and the surfaces it names
+        self.rests: str | None = None
+        self.supports_of: list[str] = []
+        #: grasp families: the held_with predicate, the family type, each skill's
+        #: family symbols (family name -> symbol) and (skill, symbol) -> pose indices
+        self.held_with: str | None = None
+        self.family_type = ""
+        self.families: dict[str, dict[str, str]] = {}
+        self.family_pre: dict[str, str] = {}
+        self.grasp_poses: dict[tuple[str, str], tuple[int, ...]] = {}
 
     def _is(self, t: str, sup: str) -> bool:
         return is_subtype({**self.types, ROOT: None}, t, sup)
@@ -222,7 +246,17 @@ class _Builder:
                 if a != b:
                     eff += [Lit(predicate=a, args=(ch.model,), negated=True),
                             Lit(predicate=b, args=(ch.model,))]
-            elif isinstance(ch, AttachChange) and self.unmoved:
+            if isinstance(ch, (AttachChange, DetachChange)):
+                eff += self._kinematic_effects(skill, ch)
+            if isinstance(ch, AttachChange) and sname in self.families:
+                g = hidden("grasp", self.family_type)
+                pre.append(Lit(predicate=self.family_pre[sname], args=(g,)))
+                eff.append(Lit(predicate=self.held_with or "", args=(ch.attach, g)))
+            elif isinstance(ch, DetachChange) and self.held_with:
+                eff += [Lit(predicate=self.held_with, args=(ch.detach, sym), negated=True)
+                        for sym in sorted({v for f in self.families.values()
+                                           for v in f.values()})]
+            if isinstance(ch, AttachChange) and self.unmoved:
                 eff.append(Lit(predicate=self.unmoved, args=(ch.attach,), negated=True))
             elif isinstance(ch, AttachChange) and self.pose:
                 at, free = self.pose["at_pose"], self.pose["slot_free"]

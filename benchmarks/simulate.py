@@ -1,14 +1,18 @@
 """Benchmark execution-time adjustment: `tasp simulate --perturb` over many seeds.
 
-Each scenario is planned once (seed 0) into a temporary bundle; then each seed runs
-`tasp simulate BUNDLE --perturb SIGMA --seed N --format json` as its own process (in
-parallel, one worker per core), with no rendering. Per scenario: the success rate
-(every step succeeded and the goal holds), where the failures happened, and wall
-times. Target: at least 90 % at 2 cm for both scenarios. `--out FILE` writes every run
-as JSON.
+Each scenario is planned once (`--seed 0`) into a temporary bundle; then each seed runs
+`tasp simulate BUNDLE --perturb SIGMA --seed N --format json` as its own process (one
+worker per job), with no rendering. Per scenario and perturbation: the success rate
+(every step succeeded and the goal holds), the failing step classes (step status and
+skill, with the reasons), and the wall time per run, against the targets in TARGETS.
 
-    python benchmarks/simulate.py [--seeds 20] [--sigma 0.02] [--jobs 2] [--out FILE]
-    python benchmarks/simulate.py --bundle out/spot --bundle out/bi   # bundles you made
+    python benchmarks/simulate.py [--seeds 20] [--jobs 2] [--out FILE]
+    python benchmarks/simulate.py --scenario spot --sigma 0.03 --seeds 10
+    python benchmarks/simulate.py --bundle out/spot --sigma 0.02   # a bundle you made
+    python benchmarks/simulate.py --smoke            # CI: 2 seeds of each scenario
+
+Exit status: 0 every measured (scenario, sigma) with a target meets it (always 0 with
+`--smoke`, whose figures are reported, never asserted), 1 otherwise.
 """
 
 from __future__ import annotations
@@ -17,7 +21,6 @@ import argparse
 import collections
 import concurrent.futures
 import json
-import os
 import statistics
 import subprocess
 import sys
@@ -27,9 +30,19 @@ from pathlib import Path
 from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
-SCENARIOS = {"spot": ROOT / "problems" / "spot_erase_board.yaml",
-             "bimanual": ROOT / "problems" / "bimanual_peanut_butter.yaml"}
-TARGET = 0.9
+PROBLEMS = ROOT / "problems"
+SCENARIOS = {"spot": PROBLEMS / "spot_erase_board.yaml",
+             "bimanual": PROBLEMS / "bimanual_peanut_butter.yaml",
+             "kuka_cook": PROBLEMS / "bench" / "kuka_cook.yaml",
+             "packed_blocks": PROBLEMS / "bench" / "packed_blocks.yaml"}
+#: Success-rate targets per scenario and perturbation sigma (m) (issue 16).
+TARGETS: dict[str, dict[float, float]] = {
+    "spot": {0.02: 0.95, 0.03: 0.90},
+    "bimanual": {0.02: 0.95, 0.03: 0.90},
+    "kuka_cook": {0.02: 0.95, 0.03: 0.90},
+    "packed_blocks": {0.01: 0.90},
+}
+DEFAULT_TARGET = 0.9
 
 
 def plan(problem: Path, out: Path) -> Path:
@@ -39,6 +52,7 @@ def plan(problem: Path, out: Path) -> Path:
 
 
 def run_once(bundle: Path, seed: int, sigma: float) -> dict[str, Any]:
+    """One simulated run as its own process; the report's outcome and where it failed."""
     t0 = time.perf_counter()
     proc = subprocess.run([sys.executable, "-m", "tasp_cli.cli", "simulate", str(bundle),
                            "--perturb", str(sigma), "--seed", str(seed), "--format", "json"],
@@ -49,6 +63,7 @@ def run_once(bundle: Path, seed: int, sigma: float) -> dict[str, Any]:
         report = json.loads(proc.stdout)
     except json.JSONDecodeError:
         rec["error"] = proc.stderr.strip().splitlines()[-1:] if proc.stderr else []
+        rec["class"] = "crash"
         return rec
     rec["status"] = report["status"]
     rec["message"] = report["message"]
@@ -57,54 +72,91 @@ def run_once(bundle: Path, seed: int, sigma: float) -> dict[str, Any]:
         st = report["steps"][failed]
         rec["failed"] = {"step": failed + 1, "skill": st["skill"], "status": st["status"],
                          "reason": st["reason"]}
+        rec["class"] = f"{st['skill'].split('(')[0]} {st['status']}"
+    elif report["status"] != "success":
+        rec["class"] = report["status"]
     rec["replanned"] = sum(len(s["replanned"]) for s in report["steps"])
     return rec
 
 
-def summarize(name: str, runs: list[dict[str, Any]]) -> dict[str, Any]:
+def summarize(name: str, sigma: float, runs: list[dict[str, Any]]) -> dict[str, Any]:
     ok = [r for r in runs if r["exit"] == 0]
+    classes = collections.Counter(r["class"] for r in runs if "class" in r)
     where = collections.Counter(f"step {r['failed']['step']} {r['failed']['skill']}"
                                 for r in runs if "failed" in r)
-    return {"scenario": name, "runs": len(runs), "success": len(ok),
-            "success_rate": round(len(ok) / len(runs), 3),
-            "meets_target": len(ok) / len(runs) >= TARGET,
+    walls = [r["wall_s"] for r in runs]
+    target = TARGETS.get(name, {}).get(sigma)
+    rate = len(ok) / len(runs)
+    return {"scenario": name, "sigma": sigma, "runs": len(runs), "success": len(ok),
+            "success_rate": round(rate, 3), "target": target,
+            "meets_target": None if target is None else rate >= target,
+            "failure_classes": dict(classes.most_common()),
             "failures_at": dict(where.most_common()),
-            "wall_median_s": round(statistics.median(r["wall_s"] for r in runs), 3)}
+            "failed_seeds": {r["seed"]: r.get("message", r.get("error")) for r in runs
+                             if r["exit"] != 0},
+            "wall_median_s": round(statistics.median(walls), 3),
+            "wall_min_s": round(min(walls), 3), "wall_max_s": round(max(walls), 3)}
+
+
+def print_table(results: list[dict[str, Any]], seeds: list[int]) -> None:
+    print(f"tasp simulate --perturb SIGMA over seeds {seeds[0]}..{seeds[-1]}")
+    print(f"{'scenario':<15}{'sigma':>6}{'success':>10}{'rate':>7}{'target':>8}"
+          f"{'median s':>10}  failures")
+    for r in results:
+        fails = "; ".join(f"{k} x{v}" for k, v in r["failure_classes"].items()) or "-"
+        tgt = "-" if r["target"] is None else f"{r['target']:.0%}"
+        print(f"{r['scenario']:<15}{r['sigma']:>6.3f}{r['success']:>6}/{r['runs']:<3}"
+              f"{r['success_rate']:>7.0%}{tgt:>8}{r['wall_median_s']:>10.1f}  {fails}")
+
+
+def parse_args() -> argparse.Namespace:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=20, help="seeds 1..N (default 20)")
+    ap.add_argument("--sigma", type=float, action="append", default=[],
+                    help="perturbation, m (repeatable; default: each scenario's targets)")
+    ap.add_argument("--scenario", action="append", choices=sorted(SCENARIOS), default=[],
+                    help="a shipped scenario (repeatable; default all)")
+    ap.add_argument("--jobs", type=int, default=1, help="parallel runs (default 1)")
+    ap.add_argument("--bundle", type=Path, action="append", default=[],
+                    help="simulate this bundle (repeatable) instead of planning the shipped "
+                    "scenarios; needs --sigma")
+    ap.add_argument("--smoke", action="store_true",
+                    help="2 seeds, the first sigma of each scenario; never fails on figures")
+    ap.add_argument("--out", type=Path, help="write the summary and every run as JSON")
+    return ap.parse_args()
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=int, default=20)
-    ap.add_argument("--sigma", type=float, default=0.02, help="perturbation, m")
-    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--bundle", type=Path, action="append", default=[],
-                    help="simulate this bundle (repeatable) instead of planning the shipped "
-                    "scenarios")
-    ap.add_argument("--out", type=Path, help="write every run as JSON")
-    args = ap.parse_args()
+    args = parse_args()
+    if args.bundle and not args.sigma:
+        print("--bundle needs --sigma", file=sys.stderr)
+        return 2
+    seeds = list(range(1, (2 if args.smoke else args.seeds) + 1))
+    names = args.scenario or list(SCENARIOS)
+    results: list[dict[str, Any]] = []
+    all_runs: dict[str, list[dict[str, Any]]] = {}
     with tempfile.TemporaryDirectory(prefix="tasp-bench-sim-") as tmp:
         if args.bundle:
             bundles = {b.name: b for b in args.bundle}
         else:
-            bundles = {n: plan(p, Path(tmp) / n) for n, p in SCENARIOS.items()}
-        results = []
-        all_runs: dict[str, list[dict[str, Any]]] = {}
+            bundles = {n: plan(SCENARIOS[n], Path(tmp) / n) for n in names}
         for name, bundle in bundles.items():
-            with concurrent.futures.ProcessPoolExecutor(max_workers=args.jobs) as pool:
-                runs = list(pool.map(run_once, [bundle] * args.seeds, range(args.seeds),
-                                     [args.sigma] * args.seeds))
-            all_runs[name] = runs
-            results.append(summarize(name, runs))
-    print(f"tasp simulate --perturb {args.sigma} over {args.seeds} seeds")
-    print(f"{'scenario':<12}{'success':>10}{'rate':>8}{'median s':>10}  failures")
-    for r in results:
-        fails = "; ".join(f"{k} x{v}" for k, v in r["failures_at"].items()) or "-"
-        print(f"{r['scenario']:<12}{r['success']:>6}/{r['runs']:<3}{r['success_rate']:>8.0%}"
-              f"{r['wall_median_s']:>10.1f}  {fails}")
+            sigmas = args.sigma or sorted(TARGETS.get(name, {0.02: DEFAULT_TARGET}))
+            if args.smoke:
+                sigmas = sigmas[:1]
+            for sigma in sigmas:
+                with concurrent.futures.ProcessPoolExecutor(max_workers=args.jobs) as pool:
+                    runs = list(pool.map(run_once, [bundle] * len(seeds), seeds,
+                                         [sigma] * len(seeds)))
+                all_runs[f"{name}@{sigma}"] = runs
+                results.append(summarize(name, sigma, runs))
+    print_table(results, seeds)
     if args.out:
-        args.out.write_text(json.dumps({"sigma": args.sigma, "seeds": args.seeds,
-                                        "summary": results, "runs": all_runs}, indent=2))
-    return 0 if all(r["meets_target"] for r in results) else 1
+        args.out.write_text(json.dumps({"seeds": seeds, "summary": results, "runs": all_runs},
+                                       indent=2))
+    if args.smoke:
+        return 0
+    return 0 if all(r["meets_target"] is not False for r in results) else 1
 
 
 if __name__ == "__main__":

@@ -66,6 +66,9 @@ class Goal:
     pose: PoseT
     tol_xyz: float
     tol_rpy: float
+    #: rotation taking a direction in the tip frame into this target's frame, when the
+    #: target is a held object's (a placement) and the manifest's approach is the tip's
+    approach_in: np.ndarray | None = None
 
     def error(self, pose: PoseT) -> tuple[float, float]:
         return (float(np.linalg.norm(pose[0] - self.pose[0])),
@@ -123,16 +126,48 @@ class Adjuster:
 
     def free(self, paths: Sequence[Path], named: frozenset[str]) -> bool:
         """Can the planned paths be kept? Yes if they are free in the belief world, and
-        also if what they hit is where the plan said it is: then the plan itself is at
-        fault (a tampered trajectory), and executing it fails with the reason instead of
-        being quietly re-planned. Only a world that moved justifies re-planning."""
+        also if what they hit is where the plan said it is, held as the plan held it:
+        then the plan itself is at fault (a tampered trajectory), and executing it fails
+        with the reason instead of being quietly re-planned. Only a world that moved
+        justifies re-planning, and a held object sitting otherwise in the hand than
+        planned (a physical grasp is never exactly the planned one) is such a move."""
         snap = self.w.snapshot()
         try:
             for path in paths:
                 hit = check_path(self.w, path.joints, path.points, named)
-                if hit is not None and any(n in self.moved() for n in hit[1]):
+                if hit is None:
+                    continue
+                if any(n in self.moved() for n in hit[1]):
+                    return False
+                if self._regrasped() and not self._hits_as_planned(path, named):
                     return False
             return True
+        finally:
+            self.w.restore(snap)
+
+    def _regrasped(self) -> dict[str, tuple[str, PoseT]]:
+        """Held objects the belief holds otherwise than the plan: name -> (group, the
+        plan's grasp)."""
+        if self.plan_world is None:
+            return {}
+        planned = self.plan_world.attached()
+        out: dict[str, tuple[str, PoseT]] = {}
+        for name, group in self.w.attached().items():
+            if planned.get(name) != group:
+                continue
+            a, b = self.w.grasp_of(name), self.plan_world.grasp_of(name)
+            if float(np.linalg.norm(a[0] - b[0])) > MOVED or angle_between(a[1], b[1]) > MOVED:
+                out[name] = (group, b)
+        return out
+
+    def _hits_as_planned(self, path: Path, named: frozenset[str]) -> bool:
+        """Does the path collide with every held object in its planned grasp?"""
+        snap = self.w.snapshot()
+        try:
+            for name, (group, grasp) in self._regrasped().items():
+                self.w.detach(name)
+                self.w.attach(name, group, grasp)
+            return check_path(self.w, path.joints, path.points, named) is not None
         finally:
             self.w.restore(snap)
 
@@ -175,6 +210,8 @@ class Adjuster:
         q_now = self.w.get_positions(joints)
         q_init = np.array([step.initiation[j] for j in joints])
         approach = approach_offset(skill)
+        if approach is not None and goal.approach_in is not None:
+            approach = tuple(float(v) for v in goal.approach_in @ np.asarray(approach))
         still_in = goal.holds(self.tool_at(goal, q_init))
         at_start = bool(planned) and planned[0].joints == joints and \
             float(np.max(np.abs(planned[0].points[0] - q_now))) < SAME_Q

@@ -324,12 +324,12 @@ class SimContext:
             if ch["kind"] in kinds:
                 apply_change(self, ch)
 
-    def door_env(self, name: str) -> Any:
+    def door_env(self, name: str, *, closed: str, open_: str) -> Any:
         from tasp_cli.simulate.wholebody import RobotDoorEnv
 
         if self.group is None:
             raise ValueError("a door skill needs an arm group")
-        return RobotDoorEnv(self, name, self.group)
+        return RobotDoorEnv(self, name, self.group, closed=closed, open_=open_)
 
     def servo(self, tool: tuple[str, str] | None = None, *, free_roll: bool = False,
               posture: float = 0.0, base: bool = True, centre: bool = False) -> Any:

@@ -85,9 +85,12 @@ class Executor(Protocol):
 class WorldView:
     """What a classifier may read: coverage, run memory, models, grasps, skill params."""
 
-    def __init__(self, run: RunState, manifest: Any) -> None:
+    def __init__(self, run: RunState, manifest: Any, predicate: str = "") -> None:
         self._run, self._manifest = run, manifest
         self.state = run.memory
+        #: the predicate being decided, as the manifest names it (a classifier reads its
+        #: skill's params through it, so it need not know the name)
+        self.predicate = predicate
 
     def coverage(self, surface: str) -> float:
         return self._run.coverage.fraction(surface)
@@ -161,7 +164,7 @@ class SimExecutor:
         return as_outcome(result)
 
     def classify(self, predicate: str, entry: str, args: list[str]) -> bool:
-        return bool(self.loaded[entry](WorldView(self.run, self.manifest), *args))
+        return bool(self.loaded[entry](WorldView(self.run, self.manifest, predicate), *args))
 
     def resting(self, obj: str, on: str) -> bool:
         sim = self.run.sim

@@ -103,6 +103,30 @@ class Runner:
         return Goal(target.group or group, tool, pose, target.tol_xyz,  # type: ignore[arg-type]
                     target.tol_rpy)
 
+    def placement_goal(self, goal: Goal, call: SkillCall) -> Goal:
+        """A placing step's tip target as a target for the object it puts down.
+
+        The plan put the tip where the planned grasp puts the object at its placement;
+        a physical grasp is never exactly the planned one (the jaws close where they
+        meet the object), so reaching the planned tip pose would set the object down
+        off its placement, by as much as the grasp is off, into its neighbours. The
+        object's own target (the tip target composed with the planned grasp), reached
+        through the grasp the robot perceives, puts it where the plan cleared room."""
+        placed = [c["object"] for c in call.changes if c["kind"] == "detach" and c.get("onto")]
+        plan_w = self.replay.world
+        if goal.tool is not None or len(placed) != 1:
+            return goal
+        obj = placed[0]
+        if self.belief.attached().get(obj) != goal.group or \
+                plan_w.attached().get(obj) != goal.group:
+            return goal
+        grasp = plan_w.grasp_of(obj)
+        from tasp_cli.world.transforms import quat_to_matrix
+
+        rot = quat_to_matrix(grasp[1]).T
+        return Goal(goal.group, (obj, ""), compose(goal.pose, grasp), goal.tol_xyz,
+                    goal.tol_rpy, approach_in=rot)
+
     # ------------------------------------------------------------------ manipulation
     def _manipulation(self, step: Step, skill: Skill, rep: StepReport) -> None:
         start_obs = self.observe()
@@ -110,6 +134,8 @@ class Runner:
         call.observation = start_obs
         tips = [t for t in step.targets if t.kind == "tip" and t.relative_to != "initiation"]
         goal = self.goal_of(tips[0], call.group or "") if tips else None
+        if goal is not None:
+            goal = self.placement_goal(goal, call)
         call.goals = [goal] if goal else []
         if goal is not None:
             plan = self.adjust.head(step, skill, goal, call.named)

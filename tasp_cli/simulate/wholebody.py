@@ -180,12 +180,13 @@ class TipServo:
 class RobotDoorEnv:
     """``DoorEnvLike`` over the whole robot: planar tip velocities in the hinge frame."""
 
-    def __init__(self, ctx: SimContext, door: str, group: str) -> None:
+    def __init__(self, ctx: SimContext, door: str, group: str, *, closed: str,
+                 open_: str) -> None:
         from tasp_cli.skills.door_sim import DoorEnv, DoorSpec
 
         self.ctx = ctx
         self.door = door
-        spec = DoorSpec.from_problem(ctx.sim.problem, door)
+        spec = DoorSpec.from_problem(ctx.sim.problem, door, closed=closed, open_=open_)
         with DoorEnv(spec) as probe:
             self.geometry: Any = probe.geometry
         self.hinge = ctx.sim.object_pose(door)

@@ -18,22 +18,26 @@ from typing import Any
 
 import numpy as np
 
-from tasp_cli.skills.protocol import SkillContext, SkillOutcome
+from tasp_cli.skills.protocol import SkillContext, SkillOutcome, model_change
 from tasp_cli.world.transforms import as_pose, compose, invert, yaw_quat
 
 
 @dataclass(frozen=True)
 class VendorDoorOpener:
-    """Open a hinged door by its handle. ``speed`` is the door's angular speed (rad/s)
-    the routine aims for; ``tol`` how close to the open state counts as open (rad)."""
+    """Open a hinged door by its handle, from its ``closed`` static model to its ``open``
+    one (the models' names, as the skill's model change gives them). ``speed`` is the
+    door's angular speed (rad/s) the routine aims for; ``tol`` how close to the open
+    state counts as open (rad)."""
 
     door: str
+    closed: str
+    open: str
     speed: float = 0.4
     tol: float = 0.03
     increment: float = 0.02
 
     def run(self, robot: Any) -> SkillOutcome:
-        env = robot.door_env(self.door)
+        env = robot.door_env(self.door, closed=self.closed, open_=self.open)
         g = env.geometry
         theta, _ = env.door_state()
         if not robot.grip(robot.group, self.door):
@@ -71,12 +75,15 @@ def _swing(pose: Any, hinge: Any, angle: float) -> Any:
 
 
 def open_door(ctx: SkillContext) -> SkillOutcome:
-    """The manifest's ``sim:`` entry point for OpenDoor: run the vendor routine."""
-    door = ctx.args.get("door")
-    if door is None:
-        return SkillOutcome.failure("OpenDoor needs a 'door' argument")
-    routine = VendorDoorOpener(door, **{k: float(v) for k, v in ctx.params.items()
-                                        if k in ("speed", "tol")})
+    """The manifest's ``sim:`` entry point for OpenDoor: run the vendor routine on the
+    object of the skill's model change, from its ``from`` model to its ``to`` model."""
+    try:
+        change = model_change(ctx, ctx.skill)
+    except ValueError as exc:
+        return SkillOutcome.failure(str(exc))
+    routine = VendorDoorOpener(change["object"], change["from"], change["to"],
+                               **{k: float(v) for k, v in ctx.params.items()
+                                  if k in ("speed", "tol")})
     return routine.run(ctx)
 
 

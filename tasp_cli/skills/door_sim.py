@@ -71,9 +71,16 @@ class DoorSpec:
     obstacles: tuple[Box, ...] = ()
 
     @classmethod
-    def from_problem(cls, lp: LoadedProblem, door: str, *, closed: str = "closed",
-                     open_: str = "open", frame: str = "handle") -> DoorSpec:
+    def from_problem(cls, lp: LoadedProblem, door: str, *, closed: str, open_: str,
+                     frame: str | None = None) -> DoorSpec:
         """Read door ``door`` of a loaded problem; obstacles are its fixed boxes.
+
+        ``closed`` and ``open_`` name the door's static models (and ``sim_model``
+        states) that play those roles, as a skill's model change says (``from`` and
+        ``to``); nothing here assumes their names. ``frame`` is the frame of the
+        ``open_`` model the stand-in tool starts at (the skill's initiation frame); None
+        when the robot's own tip drives the door and no stand-in is needed (the handle
+        is then the hinge's origin).
 
         Obstacles are the box shapes of fixed objects posed in the world frame (walls,
         the board) that reach the tool's height; other shapes are left out, so a problem
@@ -86,12 +93,20 @@ class DoorSpec:
         if obj.pose.relative_to != "world":
             raise ValueError(f"{door}: the door world needs the hinge posed in 'world'")
         sim = obj.sim_model
-        model = obj.models[open_]
-        fr = model.frames.get(frame) or obj.frames.get(frame)
-        if fr is None:
-            raise ValueError(f"{door}: static model {open_} has no frame {frame!r}")
+        for role, name in (("closed", closed), ("open", open_)):
+            if name not in sim.states:
+                raise ValueError(f"{door}: its sim_model has no state {name!r} (the "
+                                 f"{role} state of the skill's model change); states: "
+                                 f"{', '.join(sim.states)}")
+        handle = (0.0, 0.0, 0.0)
+        if frame is not None:
+            model = obj.models[open_]
+            fr = model.frames.get(frame) or obj.frames.get(frame)
+            if fr is None:
+                raise ValueError(f"{door}: static model {open_} has no frame {frame!r}")
+            handle = tuple(map(float, fr.xyz))
         hinge = pose_from(obj.pose.xyz, obj.pose.orientation_rpy())
-        tip_z = hinge[0][2] + fr.xyz[2]
+        tip_z = hinge[0][2] + handle[2]
         boxes = []
         for name, o in objects.items():
             if o.articulated or o.movable or o.pose.relative_to != "world":
@@ -109,7 +124,7 @@ class DoorSpec:
                                      tuple(map(float, quat))))
         return cls(lp.resolve(sim.urdf), sim.joint, float(sim.states[closed]),
                    float(sim.states[open_]), tuple(map(float, hinge[0])),
-                   tuple(map(float, hinge[1])), tuple(map(float, fr.xyz)), tuple(boxes))
+                   tuple(map(float, hinge[1])), handle, tuple(boxes))
 
 
 def slab_geometry(cid: int, body: int, link: int) -> tuple[float, float, float]:

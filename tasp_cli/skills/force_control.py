@@ -398,10 +398,28 @@ class _Wiper:
 def wipe(ctx: SkillContext) -> SkillOutcome:
     if ctx.tool is None or ctx.group is None:
         return SkillOutcome.failure("force control needs a held tool frame and an arm")
-    board = ctx.args.get("board") or next(iter(ctx.args.values()))
+    board = _surface(ctx)
+    if board is None:
+        return SkillOutcome.failure("force control cannot tell which object is the surface: "
+                                    "name its parameter in the implementation's params "
+                                    "(surface: PARAM)")
     wiper = _Wiper(ctx, board)
     wiper.loop.covered = ctx.coverage(board)
     return wiper.run()
+
+
+def _surface(ctx: SkillContext) -> str | None:
+    """The object the tool works on: the parameter ``params.surface`` names, else the one
+    object bound to the skill that is neither the held tool nor a place (the skill's
+    types decide, never the parameter's name)."""
+    key = ctx.params.get("surface")
+    if key is not None:
+        return ctx.args.get(str(key))
+    held = ctx.tool[0] if ctx.tool else None
+    named = getattr(ctx, "named", None)
+    found = sorted({v for v in ctx.args.values()
+                    if v != held and (named is None or v in named)})
+    return found[0] if len(found) == 1 else None
 
 
 def _same_base(a: np.ndarray | None, b: np.ndarray | None) -> bool:

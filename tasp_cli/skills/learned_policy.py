@@ -42,7 +42,7 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from tasp_cli.skills.protocol import Policy, SkillContext, SkillOutcome
+from tasp_cli.skills.protocol import Policy, SkillContext, SkillOutcome, model_change
 
 Array = NDArray[np.float64]
 
@@ -292,19 +292,23 @@ def resolve_weights(name: str | Path) -> Path:
 def close_door(ctx: SkillContext) -> SkillOutcome:
     """The manifest's ``sim:`` entry point for CloseDoor (``learned_policy`` class).
 
-    Uses of the :class:`~tasp_cli.skills.protocol.SkillContext`: ``args["door"]``,
+    Uses of the :class:`~tasp_cli.skills.protocol.SkillContext`: ``changes`` (the
+    skill's one model change names the door, its open model (``from``) and its closed
+    one (``to``)),
     ``params`` (``weights``: a file name, looked up relative to the manifest through
     ``resolve_file`` first, then among the shipped ones; ``max_steps``; optional ``dt``
     in s, default 0.05), ``rng``, and ``door_env(door)``: a :class:`DoorEnvLike` that
     drives this robot's tip, already in the start state (the door where it is, the tip
     where the head motion left it). The outcome's data are JSON-safe scalars.
     """
-    door = ctx.args.get("door")
-    if door is None:
-        return SkillOutcome.failure("CloseDoor needs a 'door' argument")
+    try:
+        change = model_change(ctx, ctx.skill)
+    except ValueError as exc:
+        return SkillOutcome.failure(str(exc))
+    door = change["object"]
     params = dict(ctx.params or {})
     policy = MLPPolicy.load(_weights(ctx, str(params.get("weights", "close_door.npz"))))
-    env = ctx.door_env(door)
+    env = ctx.door_env(door, closed=change["to"], open_=change["from"])
     ok, info = run_close_door(env, policy, int(params.get("max_steps", 400)), ctx.rng,
                               dt=float(params.get("dt", 0.05)))
     theta = float(info["final_theta"])

@@ -176,8 +176,10 @@ class SkillContext(Protocol):
         """Apply the step's nominal effects of these kinds to the world (static models
         switched, parts released): for objects without a sim model."""
         ...
-    def door_env(self, name: str) -> Any:
-        """A ``DoorEnvLike`` (tasp_cli.skills.learned_policy) driving this robot."""
+    def door_env(self, name: str, *, closed: str, open_: str) -> Any:
+        """A ``DoorEnvLike`` (tasp_cli.skills.learned_policy) driving this robot;
+        ``closed`` and ``open_`` name the door's static models in those roles (read them
+        from the skill's model change: :func:`model_change`)."""
         ...
     def servo(self, tool: tuple[str, str] | None = None, *, free_roll: bool = False,
               posture: float = 0.0, base: bool = True, centre: bool = False) -> Any:
@@ -189,3 +191,16 @@ class SkillContext(Protocol):
         the joint ranges), so the base walks instead of the arm stretching; ``base``
         False leaves the base out."""
         ...
+
+
+def model_change(ctx: SkillContext, skill: str) -> dict[str, Any]:
+    """The one static-model change of the step's nominal effects (``{"kind": "model",
+    "object", "from", "to"}``): what an articulation skill acts on and between which
+    models, read from the manifest rather than assumed from parameter or model names.
+    Raises ValueError, naming ``skill``, when the envelope has none or several."""
+    found = [c for c in ctx.changes if c.get("kind") == "model"]
+    if len(found) != 1:
+        raise ValueError(f"{skill} needs exactly one static-model change in its envelope "
+                         "(changes: [{model: PARAM, from: MODEL, to: MODEL}]); it has "
+                         f"{len(found)}")
+    return found[0]

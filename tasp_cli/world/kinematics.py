@@ -97,13 +97,16 @@ def fk(world: World, link: str, joints: list[str] | None = None,
 
 
 def tool_offset(world: World, group: str, tool: tuple[str, str] | None) -> PoseT:
-    """The tool frame in the tip frame: grasp (object in tip) * frame (in object)."""
+    """The tool frame in the tip frame: grasp (object in tip) * frame (in object); an
+    empty frame name is the object's own origin."""
     if tool is None:
         return as_pose((0, 0, 0))
     obj, frame = tool
     if world.attached().get(obj) != group:
         raise ValueError(f"tool frame '{frame}' is on '{obj}', which group '{group}' does "
                          "not hold")
+    if not frame:
+        return world.grasp_of(obj)
     return compose(world.grasp_of(obj), world.frame_local(obj, frame))
 
 

@@ -102,6 +102,8 @@ def test_skill_results_become_outcomes() -> None:
 
 
 class View:
+    predicate = "smudged"   # the classifiers look their threshold up by the view's name
+
     def __init__(self, coverage: float, threshold: float | None) -> None:
         self._c, self._t = coverage, threshold
 
@@ -109,6 +111,7 @@ class View:
         return self._c
 
     def param(self, predicate: str, name: str, default: Any) -> Any:
+        assert predicate == self.predicate
         return default if self._t is None else self._t
 
 

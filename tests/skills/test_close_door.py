@@ -40,7 +40,7 @@ def lp() -> LoadedProblem:
 
 @pytest.fixture(scope="module")
 def spec(lp: LoadedProblem) -> DoorSpec:
-    return DoorSpec.from_problem(lp, "d1")
+    return DoorSpec.from_problem(lp, "d1", closed="closed", open_="open", frame="handle")
 
 
 @pytest.fixture(scope="module")
@@ -146,14 +146,24 @@ def test_entry_point_with_a_skill_context(env: DoorEnv) -> None:
     def resolve_file(rel: str) -> Path:
         raise FileNotFoundError(rel)
 
-    ctx = SimpleNamespace(args={"door": "d1", "at": "p_d1_b"},
+    asked: list[tuple[str, str, str]] = []
+
+    def door_env(name: str, *, closed: str, open_: str) -> DoorEnv:
+        asked.append((name, closed, open_))
+        return env
+
+    # the door and its models come from the skill's model change, not from names
+    ctx = SimpleNamespace(skill="CloseDoor", args={"portal": "d1", "at": "p_d1_b"},
+                          changes=[{"kind": "model", "object": "d1", "from": "open",
+                                    "to": "closed"}],
                           params={"weights": "close_door.npz", "max_steps": MAX_STEPS},
                           rng=np.random.default_rng(0), resolve_file=resolve_file,
-                          door_env=lambda name: env)
+                          door_env=door_env)
     outcome = close_door(ctx)
     assert outcome.status is Status.SUCCESS, outcome.message
     assert json.dumps(outcome.data)  # JSON-safe for the executor's report
     assert abs(outcome.data["final_joint"] - outcome.data["closed_value"]) < CLOSED_TOL
+    assert asked == [("d1", "closed", "open")]
 
 
 def test_training_runs_end_to_end_on_a_tiny_budget(tmp_path: Path) -> None:

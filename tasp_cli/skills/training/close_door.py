@@ -281,6 +281,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, required=True, help="weights file (.npz)")
     ap.add_argument("--problem", type=Path, default=PROBLEM)
     ap.add_argument("--door", default="d1")
+    ap.add_argument("--open-model", default="open",
+                    help="the door's static model CloseDoor starts in")
+    ap.add_argument("--closed-model", default="closed",
+                    help="the door's static model CloseDoor ends in")
+    ap.add_argument("--frame", default="handle",
+                    help="the open model's frame the tool starts at")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--demos", type=int, default=50)
     ap.add_argument("--rounds", type=int, default=3)
@@ -291,7 +297,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = ap.parse_args(argv)
     from tasp_cli.manifest.load import load_problem
 
-    spec = DoorSpec.from_problem(load_problem(args.problem), args.door)
+    spec = DoorSpec.from_problem(load_problem(args.problem), args.door,
+                                 closed=args.closed_model, open_=args.open_model,
+                                 frame=args.frame)
     policy, meta = train(spec, seed=args.seed, demos=args.demos, rounds=args.rounds,
                          rollouts=args.rollouts, epochs=args.epochs,
                          final_epochs=args.final_epochs, eval_seeds=args.eval_seeds,

@@ -145,6 +145,13 @@ class Adjuster:
         finally:
             self.w.restore(snap)
 
+    def _movables_in_contact(self) -> frozenset[str]:
+        """Movable objects the robot or what it holds touches in the belief now."""
+        held = set(self.w.attached())
+        movable = set(self.w.movable_or_articulated())
+        names = {n for c in self.w.checker.contacts() for n in (c.body_a, c.body_b)}
+        return frozenset(n for n in names if n in movable and n not in held)
+
     def _regrasped(self) -> dict[str, tuple[str, PoseT]]:
         """Held objects the belief holds otherwise than the plan: name -> (group, the
         plan's grasp)."""
@@ -313,6 +320,10 @@ class Adjuster:
         paths: list[Path] = []
         q = q_now
         tail = skill.tail
+        # what the belief has the hand inside where the skill left it (its margin of
+        # observation noise around movable objects) the retreat may leave: the truth
+        # check of every executed motion still stops a real collision
+        named = named | self._movables_in_contact()
         if tail and tail.retreat and tail.retreat.distance > 0:
             d = np.asarray(tail.retreat.direction, dtype=float)
             d = d / (np.linalg.norm(d) or 1.0) * tail.retreat.distance

@@ -95,6 +95,10 @@ def simulate(req: SimulateRequest, progress: Progress | None = None) -> RunRepor
     return report
 
 
+#: The belief's extra padding of movable objects, in observation-noise sigmas.
+BELIEF_MARGIN = 2.0
+
+
 def _execute(b: Bundle, lp: Any, req: SimulateRequest, loaded: dict[str, Any],
              report: RunReport, stack: contextlib.ExitStack, progress: Progress | None) -> None:
     from tasp_cli.simulate.adjust import Adjuster
@@ -110,8 +114,13 @@ def _execute(b: Bundle, lp: Any, req: SimulateRequest, loaded: dict[str, Any],
 
     sim = stack.enter_context(PhysicsWorld(lp))
     mirror = stack.enter_context(World.from_problem(unpadded(lp)))
-    # the belief plans with the manifest's padding, the margin refinement planned with
+    # the belief plans with the manifest's padding, the margin refinement planned with,
+    # and keeps room for its own observation noise around the movable objects it sees
     belief = stack.enter_context(World.from_problem(lp))
+    margin = BELIEF_MARGIN * req.perturbation.obs_sigma
+    if margin > 0:
+        belief.checker.keep_clear([n for n, o in lp.model.objects.items() if o.movable],
+                                  margin)
     replay = PlanReplay(lp)
     stack.callback(replay.close)
     moved = displace(sim, req.perturbation,

@@ -139,7 +139,9 @@ class Runner:
         call.goals = [goal] if goal else []
         if goal is not None:
             plan = self.adjust.head(step, skill, goal, call.named)
-            for alt in self._alternatives(step, skill, call, goal) if not plan.ok else []:
+            alts = (self._alternatives(step, skill, call, goal) + placement_shifts(goal)
+                    if not plan.ok else [])
+            for alt in alts:
                 again = self.adjust.head(step, skill, alt, call.named)
                 if again.ok:   # another grasp of the same set: still inside the envelope
                     plan, goal = again, alt
@@ -315,6 +317,30 @@ class Runner:
             if t.kind == "tip" and t.relative_to in objects:
                 return t.relative_to
         return None
+
+
+#: How far a placement may be moved when the planned one cannot be reached (m): a
+#: physical grasp is off the planned one by up to a centimetre or two, which can put
+#: the hand where the plan left the object only a centimetre of room.
+PLACEMENT_SHIFTS = (0.015, 0.03)
+
+
+def placement_shifts(goal: Goal, turns: int = 8) -> list[Goal]:
+    """A placement target moved on its support, nearest first: ``turns`` directions at
+    the first distance, the four axes at the next. The envelope of a placing skill is
+    any resting pose on the support (``on``), so these are other poses of it; the skill
+    checks that the object rests on the support."""
+    if goal.tool is None or goal.tool[1]:
+        return []
+    out: list[Goal] = []
+    for k, r in enumerate(PLACEMENT_SHIFTS):
+        n = turns if k == 0 else 4
+        for j in range(n):
+            a = 2 * np.pi * j / n
+            pos = goal.pose[0] + np.array([r * np.cos(a), r * np.sin(a), 0.0])
+            out.append(Goal(goal.group, goal.tool, (pos, goal.pose[1]), goal.tol_xyz,
+                            goal.tol_rpy, approach_in=goal.approach_in))
+    return out
 
 
 def moved_base(goal: np.ndarray, ref_plan: PoseT, ref_now: PoseT) -> np.ndarray:

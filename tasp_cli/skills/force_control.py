@@ -49,8 +49,19 @@ CLEARANCE = 0.12
 STEP_IN = 0.1
 #: Spacing of the reachability check when planning strokes, m.
 PLAN_STEP = 0.04
+#: How far the search for contact may shift the commanded depth along the surface
+#: normal beyond DEPTH, m (the tool's face is only where the perceived grasp puts it),
+#: and the shift per search step.
+SEARCH = 0.04
+SEARCH_STEP = 0.004
+#: Control steps out of the force band in a row before the wipe stops to re-acquire
+#: contact where it is.
+OUT_OF_BAND = 4
 
 Point = tuple[float, float]
+
+#: Why a relocation did not start: nothing moved, so the wipe leaves that stroke out.
+NO_WAY = "the arm cannot back off the surface to change configuration"
 
 
 @dataclass
@@ -68,9 +79,13 @@ class Stroke:
 class _Loop:
     q: np.ndarray
     depth: float = DEPTH[0]
+    bias: float = 0.0          # the contact search's shift of the depth (m, + into it)
     steps: int = 0
     in_band: int = 0
     missed: int = 0
+    out_run: int = 0           # control steps out of the band in a row
+    reacquired: int = 0
+    skipped: int = 0           # strokes left out (no way off or back onto the surface)
     force_sum: float = 0.0
     covered: float = 0.0
 
@@ -115,7 +130,8 @@ class _Wiper:
         return float(local[1]), float(local[2])
 
     def pose_at(self, pt: Point, depth: float) -> Any:
-        return compose(self.surface, as_pose((self.face - depth, pt[0], pt[1])))[0], \
+        d = depth + self.loop.bias
+        return compose(self.surface, as_pose((self.face - d, pt[0], pt[1])))[0], \
             self.start[1]
 
     def ik(self, pt: Point, depth: float, seed: np.ndarray) -> np.ndarray | None:
@@ -258,31 +274,57 @@ class _Wiper:
         self.loop.force_sum += force
         if self.band[0] <= force <= self.band[1]:
             self.loop.in_band += 1
+            self.loop.out_run = 0
             self.loop.covered = self.ctx.mark_coverage(self.tool[0], self.board)
+            return ""
+        self.loop.out_run += 1
+        if self.loop.out_run >= OUT_OF_BAND:   # lost contact (or pressing too hard)
+            self.loop.reacquired += 1
+            self.loop.out_run = 0
+            return self.press(pt, self.loop.q)
         return ""
 
     def press(self, pt: Point, seed: np.ndarray) -> str:
         """Press in place until the force is in its band (each reading after a physics
-        step: contact forces exist only once the physics has solved them)."""
-        for _ in range(int(2 * self.rate)):
+        step: contact forces exist only once the physics has solved them). When the
+        commanded depth saturates without reaching the band, the surface is not where
+        the tool believes it is: the search shifts the depth along the surface normal
+        (into it with too little force, out of it with too much), up to SEARCH."""
+        for _ in range(int(4 * self.rate)):
             if why := self.go(pt, seed):
                 return why
-            if self.band[0] <= self.regulate() <= self.band[1]:
+            force = self.regulate()
+            if self.band[0] <= force <= self.band[1]:
                 return ""
+            low, high = force < self.band[0], force > self.band[1]
+            if low and self.loop.depth >= DEPTH[1] and self.loop.bias < SEARCH:
+                self.loop.bias = min(SEARCH, self.loop.bias + SEARCH_STEP)
+            elif high and self.loop.depth <= DEPTH[0] and self.loop.bias > -SEARCH:
+                self.loop.bias = max(-SEARCH, self.loop.bias - SEARCH_STEP)
         return ""
 
     def _lift(self, pt: Point, q: np.ndarray, depth: float) -> list[np.ndarray]:
         """Joint values backing the tool off the surface from ``depth`` at ``pt``, 1 cm
-        at a time, to CLEARANCE (or as far as the arm continuously goes)."""
+        at a time, to CLEARANCE (or as far as the arm continuously goes). Off the
+        surface a wider turn per centimetre is allowed than along it (no contact to
+        keep; the motion is still interpolated and checked) when the arm, at the edge
+        of its reach, needs one."""
         n = max(2, math.ceil((CLEARANCE + depth) / 0.01))
-        out: list[np.ndarray] = []
-        for k in range(1, n + 1):
-            sol = self.ik(pt, depth - (CLEARANCE + depth) * k / n, q)
-            if sol is None or float(np.max(np.abs(sol - q))) > JUMP:
+        best: list[np.ndarray] = []
+        for jump in (JUMP, 2 * JUMP):
+            out: list[np.ndarray] = []
+            qq = q
+            for k in range(1, n + 1):
+                sol = self.ik(pt, depth - (CLEARANCE + depth) * k / n, qq)
+                if sol is None or float(np.max(np.abs(sol - qq))) > jump:
+                    break
+                out.append(sol)
+                qq = sol
+            if len(out) > len(best):
+                best = out
+            if len(best) == n:
                 break
-            out.append(sol)
-            q = sol
-        return out
+        return best
 
     def relocate(self, here: Point, there: Point, q_there: np.ndarray, depth: float,
                  base: np.ndarray | None = None) -> str:
@@ -296,7 +338,7 @@ class _Wiper:
         down = self._lift(there, q_there, depth)
         self.plan_base = None
         if len(up) < 3 or len(down) < 3:
-            return "the arm cannot back off the surface to change configuration"
+            return NO_WAY
         m = ctx.move(self.joints, np.array([self.loop.q, *up]))
         if m.ok and base is not None and self.base_joints:
             now = ctx.positions(self.base_joints)
@@ -314,40 +356,24 @@ class _Wiper:
 
     # ------------------------------------------------------------------ the skill
     def run(self) -> SkillOutcome:
-        strokes = self.plan()
+        strokes = self._strokes = self.plan()
         if not strokes:
             return self._fail(f"no arm configuration reaches {self.board} with the tool "
                               "square to it")
         loop = self.loop
         here = self.plane(self.start)
+        done: Stroke | None = None       # the last stroke wiped
         for i, st in enumerate(strokes):
-            fresh = True
-            if i == 0:
-                lead = _densify([here, st.points[0]], self.step)
-                got = self.track(lead, loop.q, DEPTH[0])
-                if len(got) == len(lead) and float(np.max(np.abs(got[-1] - st.seeds[0]))
-                                                   ) <= JUMP:
-                    for pt, s in zip(lead, got, strict=True):
-                        if why := self.go(pt, s):
-                            return self._fail(why)
-                elif why := self.relocate(here, st.points[0], st.seeds[0], DEPTH[0], st.base):
-                    return self._fail(why)
-            elif st.joined and _same_base(st.base, strokes[i - 1].base):
-                fresh = False
-                for pt in _densify([here, st.points[0]], self.step)[1:]:
-                    if why := self.wipe_at(pt, loop.q):
-                        return self._fail(why)
-            else:
-                target = st.base if st.base is not None else self.base0
-                moved = not _same_base(strokes[i - 1].base, st.base)
-                if why := self.relocate(here, st.points[0], st.seeds[0], DEPTH[0],
-                                        target if moved else None):
-                    return self._fail(why)
-            if fresh and (why := self.press(st.points[0], st.seeds[0])):
+            why = self._reach(i, st, done, here)
+            if why == NO_WAY:            # nothing moved: leave the stroke out
+                loop.skipped += 1
+                continue
+            if why:
                 return self._fail(why)
             for pt, s in zip(st.points, st.seeds, strict=True):
                 if why := self.wipe_at(pt, s):
                     return self._fail(why)
+            done = st
             # where the tool is, not where the stroke meant to end: points the arm could
             # not follow are skipped (missed), and a lift from a stale point asks IK for a
             # pose far from the arm's (seen 28 cm away under perturbation)
@@ -359,9 +385,55 @@ class _Wiper:
         data = self._data()
         if loop.covered < self.goal:
             return SkillOutcome.failure(f"covered {loop.covered:.0%} of {self.board}, below "
-                                        f"{self.goal:.0%}", **data)
+                                        f"{self.goal:.0%}: {self._shortfall()}", **data)
         return SkillOutcome.success(f"covered {loop.covered:.0%} of {self.board} at a mean "
                                     f"{data['mean_force']} N", **data)
+
+    def _reach(self, i: int, st: Stroke, done: Stroke | None, here: Point) -> str:
+        """Bring the tool to the start of stroke ``i`` and press: along the surface when
+        it joins the stroke wiped last, else off the surface and back (NO_WAY when the
+        arm cannot leave or reach the surface there: nothing moved)."""
+        loop = self.loop
+        if done is None:
+            lead = _densify([here, st.points[0]], self.step)
+            got = self.track(lead, loop.q, DEPTH[0])
+            if len(got) == len(lead) and float(np.max(np.abs(got[-1] - st.seeds[0]))) <= JUMP:
+                for pt, s in zip(lead, got, strict=True):
+                    if why := self.go(pt, s):
+                        return why
+            elif why := self.relocate(here, st.points[0], st.seeds[0], DEPTH[0], st.base):
+                return why
+        elif st.joined and done is self._previous(st) and _same_base(st.base, done.base):
+            for pt in _densify([here, st.points[0]], self.step)[1:]:
+                if why := self.wipe_at(pt, loop.q):
+                    return why
+            return ""
+        else:
+            target = st.base if st.base is not None else self.base0
+            moved = not _same_base(done.base, st.base)
+            if why := self.relocate(here, st.points[0], st.seeds[0], DEPTH[0],
+                                    target if moved else None):
+                return why
+        return self.press(st.points[0], st.seeds[0])
+
+    def _previous(self, st: Stroke) -> Stroke | None:
+        k = self._strokes.index(st)
+        return self._strokes[k - 1] if k > 0 else None
+
+    def _shortfall(self) -> str:
+        """Why the coverage stopped short, from what the loop counted."""
+        loop = self.loop
+        parts = []
+        if loop.skipped:
+            parts.append(f"{loop.skipped} stroke(s) left out (the arm could not leave or "
+                         "reach the surface there)")
+        if loop.missed:
+            parts.append(f"{loop.missed} point(s) out of the arm's reach")
+        n = max(1, loop.steps)
+        if loop.in_band < n:
+            parts.append(f"the force out of its band {1 - loop.in_band / n:.0%} of the time "
+                         f"({loop.reacquired} re-acquisition(s))")
+        return "; ".join(parts) or "the planned strokes do not cover enough of it"
 
     def finish(self, here: Point) -> str:
         """Leave the tool where the termination envelope says the skill ends (the base
@@ -389,7 +461,9 @@ class _Wiper:
         n = max(1, self.loop.steps)
         return {"coverage": round(self.loop.covered, 3), "rows": self.rows,
                 "mean_force": round(self.loop.force_sum / n, 2),
-                "in_band": round(self.loop.in_band / n, 3), "missed": self.loop.missed}
+                "in_band": round(self.loop.in_band / n, 3), "missed": self.loop.missed,
+                "reacquired": self.loop.reacquired, "skipped": self.loop.skipped,
+                "depth_bias": round(self.loop.bias, 4)}
 
     def _fail(self, why: str) -> SkillOutcome:
         return SkillOutcome.failure(why, **self._data())

@@ -20,7 +20,7 @@ from __future__ import annotations
 import contextlib
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -83,6 +83,20 @@ class CollisionChecker:
     def __init__(self, world: World) -> None:
         self.world = world
         self._fns: dict[tuple[str, ...], Callable[[Sequence[float]], bool]] = {}
+        #: body -> the clearance (m) the robot and what it holds keep from it while
+        #: nothing holds it (see :meth:`keep_clear`); empty in planning
+        self.margins: dict[int, float] = {}
+
+    def keep_clear(self, names: Iterable[str], margin: float) -> None:
+        """Have the robot and what it holds keep ``margin`` from these objects while
+        they are not held: a clearance between pairs, which padding (one body's
+        growth, the same against everything, held or not) cannot express. Execution
+        uses it for the objects it has only observed."""
+        w = self.world
+        for name in names:
+            for geo in w._objects.get(name).bodies.values():
+                self.margins[geo.body] = float(margin)
+        self._fns.clear()
 
     # ------------------------------------------------------------------ hot path
     def validity_fn(self, joints: Sequence[str]) -> Callable[[Sequence[float]], bool]:
@@ -95,6 +109,8 @@ class CollisionChecker:
         mult, place = p.multiplyTransforms, p.resetBasePositionAndOrientation
         column = np.asarray
         tol = -TOL
+        if self.margins:
+            return self._valid_with_margins(idx, att)
 
         def valid(values: Sequence[float]) -> bool:
             # one C call builds the [[v], ...] pybullet wants (a comprehension over a
@@ -117,6 +133,52 @@ class CollisionChecker:
 
         return valid
 
+    def _valid_with_margins(self, idx: list[int], att: list[Any]
+                            ) -> Callable[[Sequence[float]], bool]:
+        """The validity loop, then the clearances of :attr:`margins`."""
+        w = self.world
+        cid, robot, tol = w.client, w.robot, -TOL
+
+        def valid(values: Sequence[float]) -> bool:
+            p.resetJointStatesMultiDof(robot, idx, np.asarray(values, dtype=float)
+                                       .reshape(-1, 1).tolist(), physicsClientId=cid)
+            for body, tip, gp, gq in att:
+                ls = p.getLinkState(robot, tip, computeForwardKinematics=1,
+                                    physicsClientId=cid)
+                pos, orn = p.multiplyTransforms(ls[4], ls[5], gp, gq)
+                p.resetBasePositionAndOrientation(body, pos, orn, physicsClientId=cid)
+            p.performCollisionDetection(physicsClientId=cid)
+            for a in (robot, *(x[0] for x in att)):
+                for c in p.getContactPoints(bodyA=a, physicsClientId=cid):
+                    if c[8] < tol:
+                        return False
+            return not self.too_close()
+
+        return valid
+
+    def too_close(self) -> list[tuple[int, int, int, int, float]]:
+        """Pairs (robot or held body, link, margin body, link, distance) closer than the
+        margin body's clearance, contacts the pair filter allows left out."""
+        w = self.world
+        cid, robot = w.client, w.robot
+        held = set(w.held_bodies())
+        movers = {robot, *held}
+        out = []
+        for body, margin in self.margins.items():
+            if body in held:
+                continue
+            boxes = [p.getAABB(body, k, physicsClientId=cid)
+                     for k in range(-1, p.getNumJoints(body, physicsClientId=cid))]
+            lo = np.min([b[0] for b in boxes], axis=0)
+            hi = np.max([b[1] for b in boxes], axis=0)
+            near = p.getOverlappingObjects([v - margin for v in lo], [v + margin for v in hi],
+                                           physicsClientId=cid) or []
+            for a in {b for b, _ in near if b in movers}:
+                for c in p.getClosestPoints(a, body, margin, physicsClientId=cid):
+                    if c[8] < margin and not w.pairs.allowed((a, c[3]), (body, c[4])):
+                        out.append((a, c[3], body, c[4], float(c[8])))
+        return out
+
     def is_valid(self, joints: Sequence[str], values: Sequence[float]) -> bool:
         """Set ``joints`` to ``values`` (held objects follow) and say whether the robot is
         free of collisions with the world, itself and what it holds."""
@@ -132,6 +194,7 @@ class CollisionChecker:
         w = self.world
         cid, robot = w.client, w.robot
         held = w.held_bodies()
+        margins = self.margins
         p.performCollisionDetection(physicsClientId=cid)
         deepest: dict[tuple[int, int, int, int], float] = {}
         for a in [robot, *held]:
@@ -147,6 +210,9 @@ class CollisionChecker:
                     la, lb = lb, la
                 key = (ba, la, bb, lb)
                 deepest[key] = max(deepest.get(key, 0.0), -c[8])
+        for ba, la, bb, lb, dist in self.too_close() if margins else ():
+            key = (ba, la, bb, lb)
+            deepest[key] = max(deepest.get(key, 0.0), self.margins[bb] - dist)
         out = []
         for (ba, la, bb, lb), depth in deepest.items():
             na, nb = w.name_of(ba), w.name_of(bb)

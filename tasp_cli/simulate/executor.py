@@ -46,6 +46,7 @@ class SkillCall:
     goals: list[Goal] = field(default_factory=list)
     termination: Any = None                # where the envelope says the tool ends
     observation: Observation | None = None  # what the step was planned against
+    head: list[Any] = field(default_factory=list)   # the head motions followed
     trajectory: str | None = None          # the manifest's implementation.trajectory
 
 

@@ -25,6 +25,7 @@ from tasp_cli.simulate import checks
 from tasp_cli.simulate.adjust import Adjuster, Goal, Path
 from tasp_cli.simulate.executor import Executor, SkillCall
 from tasp_cli.simulate.mirror import sync
+from tasp_cli.simulate.placing import placement_goal, placement_shifts
 from tasp_cli.simulate.replay import PlanReplay, reference
 from tasp_cli.simulate.report import RunReport, StepReport
 from tasp_cli.skills.protocol import Status
@@ -103,30 +104,6 @@ class Runner:
         return Goal(target.group or group, tool, pose, target.tol_xyz,  # type: ignore[arg-type]
                     target.tol_rpy)
 
-    def placement_goal(self, goal: Goal, call: SkillCall) -> Goal:
-        """A placing step's tip target as a target for the object it puts down.
-
-        The plan put the tip where the planned grasp puts the object at its placement;
-        a physical grasp is never exactly the planned one (the jaws close where they
-        meet the object), so reaching the planned tip pose would set the object down
-        off its placement, by as much as the grasp is off, into its neighbours. The
-        object's own target (the tip target composed with the planned grasp), reached
-        through the grasp the robot perceives, puts it where the plan cleared room."""
-        placed = [c["object"] for c in call.changes if c["kind"] == "detach" and c.get("onto")]
-        plan_w = self.replay.world
-        if goal.tool is not None or len(placed) != 1:
-            return goal
-        obj = placed[0]
-        if self.belief.attached().get(obj) != goal.group or \
-                plan_w.attached().get(obj) != goal.group:
-            return goal
-        grasp = plan_w.grasp_of(obj)
-        from tasp_cli.world.transforms import quat_to_matrix
-
-        rot = quat_to_matrix(grasp[1]).T
-        return Goal(goal.group, (obj, ""), compose(goal.pose, grasp), goal.tol_xyz,
-                    goal.tol_rpy, approach_in=rot)
-
     # ------------------------------------------------------------------ manipulation
     def _manipulation(self, step: Step, skill: Skill, rep: StepReport) -> None:
         start_obs = self.observe()
@@ -135,29 +112,12 @@ class Runner:
         tips = [t for t in step.targets if t.kind == "tip" and t.relative_to != "initiation"]
         goal = self.goal_of(tips[0], call.group or "") if tips else None
         if goal is not None:
-            goal = self.placement_goal(goal, call)
+            goal = placement_goal(goal, call, self.belief, self.replay.world)
         call.goals = [goal] if goal else []
         if goal is not None:
-            plan = self.adjust.head(step, skill, goal, call.named)
-            alts = (self._alternatives(step, skill, call, goal) + placement_shifts(goal)
-                    if not plan.ok else [])
-            for alt in alts:
-                again = self.adjust.head(step, skill, alt, call.named)
-                if again.ok:   # another grasp of the same set: still inside the envelope
-                    plan, goal = again, alt
-                    call.goals = [goal]
-                    break
-            if not plan.ok:
-                return _fail(rep, Status.EXECUTION_FAILURE, f"head of step {step.index + 1} "
-                             f"({step.skill}): {plan.failure}")
-            if plan.replanned:
-                rep.replanned.append("head")
-            attach = any(c["kind"] == "attach" for c in call.changes)
-            for k, path in enumerate(plan.paths):
-                if attach and call.group and k == max(0, len(plan.paths) - 1):
-                    self.ex.open_gripper(call.group, call)
-                if not self._follow(path, call, rep):
-                    return None
+            goal = self._head(step, skill, call, goal, rep)
+            if goal is None:
+                return None
         # the checks of a step use the poses it was planned against, not a fresh (and
         # differently noisy) look: only the joints are read again
         obs = self.ex.observe()
@@ -182,7 +142,11 @@ class Runner:
         segs = [Path.of(s) for s in step.segments if s.kind == "skill"]
         call.segment = segs[0] if segs else None
         out = self.ex.run_skill(call)
+        if not out.ok and goal is not None and tips:
+            out = self._regrasp(step, skill, call, tips[0], out, rep)
         rep.data.update(out.data)
+        if rep.status is not Status.SUCCESS:
+            return None
         if not out.ok:
             return _fail(rep, out.status, f"{step.skill} failed: {out.message}")
         obs = self.ex.observe()
@@ -209,6 +173,58 @@ class Runner:
                 if not self._follow(path, call, rep):
                     return None
         return None
+
+    def _head(self, step: Step, skill: Skill, call: SkillCall, goal: Goal,
+              rep: StepReport) -> Goal | None:
+        """Keep or re-plan the head (another grasp of the set, another placement on the
+        support when the planned one cannot be reached) and follow it; the goal it
+        reached, or None with the failure in ``rep``."""
+        plan = self.adjust.head(step, skill, goal, call.named)
+        alts = (self._alternatives(step, skill, call, goal) + placement_shifts(goal)
+                if not plan.ok else [])
+        for alt in alts:
+            again = self.adjust.head(step, skill, alt, call.named)
+            if again.ok:   # another grasp of the same set: still inside the envelope
+                plan, goal = again, alt
+                call.goals = [goal]
+                break
+        if not plan.ok:
+            _fail(rep, Status.EXECUTION_FAILURE, f"head of step {step.index + 1} "
+                  f"({step.skill}): {plan.failure}")
+            return None
+        if plan.replanned:
+            rep.replanned.append("head")
+        attach = any(c["kind"] == "attach" for c in call.changes)
+        for k, path in enumerate(plan.paths):
+            if attach and call.group and k == max(0, len(plan.paths) - 1):
+                self.ex.open_gripper(call.group, call)
+            if not self._follow(path, call, rep):
+                return None
+        call.head = plan.paths
+        return goal
+
+    def _regrasp(self, step: Step, skill: Skill, call: SkillCall, target: Any,
+                 failed: Any, rep: StepReport) -> Any:
+        """A grasp that closed on nothing, or on one side of the object: the object is
+        not where the head was planned for (pushed on the way in, or seen off). Open the
+        hand, back out along the approach just made, look again, re-plan the head to
+        the object as seen now and try the grasp once more."""
+        attach = [c["object"] for c in call.changes if c["kind"] == "attach"]
+        head = call.head
+        if len(attach) != 1 or call.group is None or not head:
+            return failed
+        if attach[0] in self.ex.observe().held:
+            return failed
+        self.ex.open_gripper(call.group, call)
+        last = head[-1]
+        if not self._follow(Path(last.kind, last.joints, last.points[::-1]), call, rep):
+            return failed
+        call.observation = self.observe()
+        goal = self._head(step, skill, call, self.goal_of(target, call.group), rep)
+        if goal is None:
+            return failed
+        rep.replanned.append("regrasp")
+        return self.ex.run_skill(call)
 
     def _alternatives(self, step: Step, skill: Skill, call: SkillCall, goal: Goal,
                       most: int = 4) -> list[Goal]:
@@ -317,30 +333,6 @@ class Runner:
             if t.kind == "tip" and t.relative_to in objects:
                 return t.relative_to
         return None
-
-
-#: How far a placement may be moved when the planned one cannot be reached (m): a
-#: physical grasp is off the planned one by up to a centimetre or two, which can put
-#: the hand where the plan left the object only a centimetre of room.
-PLACEMENT_SHIFTS = (0.015, 0.03)
-
-
-def placement_shifts(goal: Goal, turns: int = 8) -> list[Goal]:
-    """A placement target moved on its support, nearest first: ``turns`` directions at
-    the first distance, the four axes at the next. The envelope of a placing skill is
-    any resting pose on the support (``on``), so these are other poses of it; the skill
-    checks that the object rests on the support."""
-    if goal.tool is None or goal.tool[1]:
-        return []
-    out: list[Goal] = []
-    for k, r in enumerate(PLACEMENT_SHIFTS):
-        n = turns if k == 0 else 4
-        for j in range(n):
-            a = 2 * np.pi * j / n
-            pos = goal.pose[0] + np.array([r * np.cos(a), r * np.sin(a), 0.0])
-            out.append(Goal(goal.group, goal.tool, (pos, goal.pose[1]), goal.tol_xyz,
-                            goal.tol_rpy, approach_in=goal.approach_in))
-    return out
 
 
 def moved_base(goal: np.ndarray, ref_plan: PoseT, ref_now: PoseT) -> np.ndarray:

@@ -10,8 +10,9 @@ model:
   until the fingers stall on the object, and succeeds only if the object is held
   between two parts of the hand, then welds it to the tip where the fingers left it
   (a poor grasp stays poor: the tool frame of a skewed eraser is skewed);
-- :func:`place` lets go, opens the hand, and lets the object settle by physics; it
-  succeeds if the object comes to rest upright on the support.
+- :func:`place` lets go, opens the hand, and lets the object settle by physics (if the
+  open hand still touches it, the hand lifts 2 cm and it settles again); it succeeds if
+  the object comes to rest upright on the support.
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ from tasp_cli.skills.protocol import SkillContext, SkillOutcome
 
 #: An object resting upright may tilt at most this much from how it was carried, rad.
 MAX_TILT = 0.35
+#: How far the hand lifts off an object it still touches after letting go, m.
+LIFT = 0.02
 
 
 def navigate(ctx: SkillContext) -> SkillOutcome:
@@ -68,6 +71,13 @@ def place(ctx: SkillContext) -> SkillOutcome:
     ctx.detach(obj)
     ctx.gripper(group, close=False)
     settled = ctx.settle([obj])
+    if not settled and ctx.hand_contacts(group, obj):
+        # the opened hand still touches it (a grasp that left it skewed between the
+        # jaws): lift the hand clear, straight up, and let it settle again
+        tip = ctx.tool_pose(group)
+        ctx.move_tool(group, (tip[0] + [0.0, 0.0, LIFT], tip[1]))
+        ctx.release_object(obj)
+        settled = ctx.settle([obj])
     after = ctx.object_pose(obj)
     tilt = _tilt_between(before[1], after[1])
     if not settled:

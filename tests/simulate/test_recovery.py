@@ -1,0 +1,76 @@
+"""Execution recovers from what the plan could not know (issue 16): an object pushed
+on the way in is looked at again and re-grasped; a wipe whose tool is not where the
+robot believes finds the surface along its normal and re-acquires contact."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from sim_helpers import PROBLEMS, plan
+
+from tasp_cli.simulate import executor as executor_mod
+from tasp_cli.simulate.executor import SimExecutor
+from tasp_cli.simulate.run import simulate
+from tasp_cli.simulate.settings import SimulateRequest
+from tasp_cli.world.transforms import as_pose, compose
+
+
+@pytest.fixture(scope="module")
+def kuka_bundle(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return plan(PROBLEMS / "bench" / "kuka_cook.yaml", tmp_path_factory.mktemp("kuka") / "b")
+
+
+@pytest.mark.parametrize("push", [(0.06, 0.0), (0.0, -0.06)])
+def test_an_object_pushed_before_the_grasp_is_seen_again_and_regrasped(
+        kuka_bundle: Path, monkeypatch: pytest.MonkeyPatch, push: tuple[float, float]) -> None:
+    """The first grasp's object is moved 6 cm in the physics after the head was planned
+    and followed (as a push on the way in would): the jaws close beside it, the runner
+    backs out, observes, re-plans the head and grasps it where it is."""
+    run_skill = SimExecutor.run_skill
+    pushed: list[str] = []
+
+    def pushing(self: SimExecutor, call: Any) -> Any:
+        attach = [c["object"] for c in call.changes if c["kind"] == "attach"]
+        if attach and not pushed:
+            pushed.append(attach[0])
+            sim = self.run.sim
+            pos, quat = sim.object_pose(attach[0])
+            sim._place(sim.objects[attach[0]], (pos + np.array([*push, 0.0]), quat))
+        return run_skill(self, call)
+
+    monkeypatch.setattr(SimExecutor, "run_skill", pushing)
+    report = simulate(SimulateRequest(kuka_bundle))
+    assert pushed, "the bundle has a grasping step"
+    assert report.success, report.summary()
+    first = report.steps[0]
+    assert "regrasp" in first.replanned
+    assert first.reason == f"{pushed[0]} grasped"
+
+
+@pytest.mark.slow
+def test_a_wipe_whose_tool_is_off_searches_for_the_surface(
+        spot_bundle: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The robot perceives the held eraser 2.5 cm further along its felt's normal than
+    it is (beyond what the force loop's depth range makes up): the wipe presses, finds no
+    force, shifts along the surface normal until the force is in its band, and covers
+    the board."""
+    observe = executor_mod.observe
+
+    def off(sim: Any, pert: Any, rng: Any) -> Any:
+        obs = observe(sim, pert, rng)
+        if pert is executor_mod.EXACT:   # the mirror's view: the truth
+            return obs
+        for name, (group, local) in list(obs.held.items()):
+            if name == "e1":   # the scenario's eraser; its felt's +x is the object's -z
+                obs.held[name] = (group, compose(local, as_pose((0.0, 0.0, -0.025))))
+        return obs
+
+    monkeypatch.setattr(executor_mod, "observe", off)
+    report = simulate(SimulateRequest(spot_bundle))
+    assert report.success, report.summary()
+    erase = report.steps[-1]
+    assert erase.data["depth_bias"] >= 0.01   # the search went 1 cm or more further in
+    assert erase.data["coverage"] >= 0.9

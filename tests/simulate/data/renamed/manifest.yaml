@@ -58,7 +58,7 @@ skills:
   GoTo:
     description: Navigate the base to a place (grid A* over the footprint).
     params: {to: location}
-    navigate: {to: ?to, at: robot_at}
+    navigate: {to: $to, at: robot_at}
     implementation:
       class: motion_planned
       sim: tasp_cli.skills.motion_planned:navigate
@@ -68,16 +68,16 @@ skills:
     params: {obj: movable, src: support, at: location}
     pre:
       - hand_empty()
-      - robot_at(?at)
-      - near(?at, ?src)
-      - on(?obj, ?src)
-      - accessible(?src)
+      - robot_at($at)
+      - near($at, $src)
+      - on($obj, $src)
+      - accessible($src)
     effects:
-      - holding(?obj)
+      - holding($obj)
       - not hand_empty()
-      - not on(?obj, ?src)
+      - not on($obj, $src)
     grasps:
-      object: ?obj
+      object: $obj
       poses:
         # from the top: tip +x down, jaws closing across the 5 cm width; the object rests
         # on the fixed lower jaw, 2 cm below the tip
@@ -86,7 +86,7 @@ skills:
       approach: {direction: [1.0, 0.0, 0.0], distance: 0.1}
       tol: {xyz: 0.005, rpy: 0.05}
     envelope:
-      changes: [{attach: ?obj, group: arm}]
+      changes: [{attach: $obj, group: arm}]
     tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.15}, then: stow}
     implementation:
       class: motion_planned
@@ -96,16 +96,16 @@ skills:
     description: Put the held object down at a placement sampled on a support.
     params: {obj: movable, dst: support, at: location}
     pre:
-      - holding(?obj)
-      - robot_at(?at)
-      - near(?at, ?dst)
-      - accessible(?dst)
+      - holding($obj)
+      - robot_at($at)
+      - near($at, $dst)
+      - accessible($dst)
     effects:
-      - not holding(?obj)
+      - not holding($obj)
       - hand_empty()
-      - on(?obj, ?dst)
+      - on($obj, $dst)
     envelope:
-      changes: [{detach: ?obj, onto: ?dst}]
+      changes: [{detach: $obj, onto: $dst}]
     head: {approach: {direction: [1.0, 0.0, 0.0], distance: 0.08}}
     tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.15}, then: stow}
     implementation:
@@ -117,17 +117,17 @@ skills:
     params: {cupboard: cupboard, at: location}
     pre:
       - hand_empty()
-      - robot_at(?at)
-      - near(?at, ?cupboard)
-    effects: [accessible(?cupboard)]
+      - robot_at($at)
+      - near($at, $cupboard)
+    effects: [accessible($cupboard)]
     envelope:
       initiation:
-        tip: {relative_to: ?cupboard, frame: knob, rpy: [0.0, 0.0, 3.1416],
+        tip: {relative_to: $cupboard, frame: knob, rpy: [0.0, 0.0, 3.1416],
               tol: {xyz: 0.01, rpy: 0.1}}
       termination:
         tip: {relative_to: initiation, xyz: [-0.35, 0.0, 0.0], tol: {xyz: 0.02, rpy: 0.1}}
-      sweep: [{relative_to: ?cupboard, box: [0.4, 0.8, 0.25], xyz: [0.2, 0.0, 0.65]}]
-      changes: [{model: ?cupboard, from: in, to: out}]
+      sweep: [{relative_to: $cupboard, box: [0.4, 0.8, 0.25], xyz: [0.2, 0.0, 0.65]}]
+      changes: [{model: $cupboard, from: in, to: out}]
     head: {approach: {direction: [1.0, 0.0, 0.0], distance: 0.1}}
     # the pull ends with the hand close to the body: let go upwards
     tail: {retreat: {direction: [0.0, 0.0, 1.0], distance: 0.08}, then: stow}
@@ -142,14 +142,14 @@ skills:
     params: {portal: hinged, at: location}
     pre:
       - hand_empty()
-      - robot_at(?at)
-      - near(?at, ?portal)
+      - robot_at($at)
+      - near($at, $portal)
     envelope:
       initiation:
-        tip: {relative_to: ?portal, frame: knob, rpy: [0.0, 0.0, 0.0],
+        tip: {relative_to: $portal, frame: knob, rpy: [0.0, 0.0, 0.0],
               tol: {xyz: 0.02, rpy: 0.15}}
-      sweep: [{relative_to: ?portal, box: [0.89, 0.89, 1.9], xyz: [0.505, 0.475, 1.0]}]
-      changes: [{model: ?portal, from: shut, to: ajar}]
+      sweep: [{relative_to: $portal, box: [0.89, 0.89, 1.9], xyz: [0.505, 0.475, 1.0]}]
+      changes: [{model: $portal, from: shut, to: ajar}]
     tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.1}, then: stow}
     implementation:
       class: builtin
@@ -160,14 +160,14 @@ skills:
     params: {portal: hinged, at: location}
     pre:
       - hand_empty()
-      - robot_at(?at)
-      - near(?at, ?portal)
+      - robot_at($at)
+      - near($at, $portal)
     envelope:
       initiation:
-        tip: {relative_to: ?portal, frame: knob, rpy: [0.0, 0.0, -1.5708],
+        tip: {relative_to: $portal, frame: knob, rpy: [0.0, 0.0, -1.5708],
               tol: {xyz: 0.03, rpy: 0.2}}
-      sweep: [{relative_to: ?portal, box: [0.89, 0.89, 1.9], xyz: [0.505, 0.475, 1.0]}]
-      changes: [{model: ?portal, from: ajar, to: shut}]
+      sweep: [{relative_to: $portal, box: [0.89, 0.89, 1.9], xyz: [0.505, 0.475, 1.0]}]
+      changes: [{model: $portal, from: ajar, to: shut}]
     tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.1}, then: stow}
     implementation:
       class: learned_policy
@@ -178,27 +178,27 @@ skills:
     description: Wipe the board with the held eraser under force control.
     params: {panel: slate, wiper: movable, at: location}
     pre:
-      - holding(?wiper)
-      - smudged(?panel)
-      - robot_at(?at)
-      - near(?at, ?panel)
-    effects: [not smudged(?panel)]
+      - holding($wiper)
+      - smudged($panel)
+      - robot_at($at)
+      - near($at, $panel)
+    effects: [not smudged($panel)]
     envelope:
       initiation:
         base:
-          relative_to: ?panel
+          relative_to: $panel
           x: [0.75, 0.95]
           y: [-0.15, 0.15]
-          yaw: {face: ?panel, tol: 0.2}
+          yaw: {face: $panel, tol: 0.2}
         tip:
-          relative_to: ?panel
-          tool: {object: ?wiper, frame: face}
+          relative_to: $panel
+          tool: {object: $wiper, frame: face}
           xyz: [0.0, 0.2, 0.0]
           rpy: [0.0, 0.0, 3.1416]
           tol: {xyz: 0.01, rpy: 0.05}
       termination:
         tip: {relative_to: initiation, xyz: [0.0, 0.4, 0.0], tol: {xyz: 0.02, rpy: 0.1}}
-      sweep: [{relative_to: ?panel, box: [0.12, 0.7, 0.45], xyz: [0.06, 0.0, 0.0]}]
+      sweep: [{relative_to: $panel, box: [0.12, 0.7, 0.45], xyz: [0.06, 0.0, 0.0]}]
     tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.15}, then: stow}
     implementation:
       class: force_control

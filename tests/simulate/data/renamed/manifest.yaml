@@ -3,7 +3,7 @@
 # changed: parameters (portal, panel, wiper, cupboard), types, predicates, skill names;
 # the problem beside it renames the static models (ajar/shut, out/in) and objects.
 # It must plan and simulate like the original (tests/simulate/test_names.py).
-# Spot with arm: the mobile manipulator of the TASP paper (DESIGN.md section 2).
+# Spot with arm: the mobile manipulator of the TASP paper (its first scenario).
 # Seven black-box skills of five implementation classes. Envelope frames:
 #   board b1: origin on the writing surface, +x out of the board into the room;
 #   door: origin at the hinge, frames per static model; chest: origin at its front.
@@ -40,10 +40,10 @@ predicates:
   near: [location, object]
   hand_empty: []
   holding: [movable]
-  on:
+  'on':
     args: [movable, support]
     kind: derived
-    relation: on
+    relation: 'on'
     description: the object rests on or in the support (derived from the poses)
   accessible:
     args: [support]

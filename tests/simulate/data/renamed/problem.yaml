@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=../../../../docs/tasp.schema.json
-# problems/spot_erase_board.yaml with its objects, models and places renamed (see
-# manifest.yaml).
+# problems/spot_erase_board.yaml with its objects, models, frames and places renamed
+# (see manifest.yaml).
 # The TASP paper's mobile-manipulation task: erase the board in room B with the eraser
 # that lies in a closed drawer in room A. The door gate swings into room B; when open it
 # occupies the floor in front of the board. Nothing here says so: the planner finds out.
@@ -117,7 +117,7 @@ init:
   - near(p_gate_b, gate)
   - near(p_stand, stand)
   - near(p_slate1, slate1)
-derive: [on]
+derive: ['on']
 
 goal:
   - not smudged(slate1)

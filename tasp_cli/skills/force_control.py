@@ -1,12 +1,18 @@
 """The ``force_control`` skill class: Erase, pressing a held tool on a surface.
 
 :func:`wipe` presses the held tool's frame (the eraser's felt, the step's ``tool``)
-onto the surface named ``board`` at a target ``normal_force`` (N) and sweeps it over
-the surface in rows, boustrophedon, while an admittance loop on the measured normal force
-(summed from the contact points between tool and surface) sets how deep the tool is
-commanded into the surface. The simulator marks cells covered only while the force is
-in ``force_band``; the skill succeeds when the covered fraction reaches ``coverage``,
-then moves the tool to where its termination envelope says it ends.
+onto the surface (the object ``params.surface`` names the parameter of, else the one
+bound object that is neither the tool nor a place) at a target ``normal_force`` (N) and
+sweeps it over the surface in rows, boustrophedon, while an admittance loop on the
+measured normal force (summed from the contact points between tool and surface) sets how
+deep the tool is commanded into the surface. The simulator marks cells covered only
+while the force is in ``force_band``; the skill succeeds when the covered fraction
+reaches ``coverage``, then moves the tool to where its termination envelope says it ends.
+
+Why a contact search: the tool's face is where the perceived grasp puts it, which may
+be centimetres off; when the force leaves its band for a few control steps the wipe
+presses again where it is, and when the commanded depth saturates without reaching the
+band it shifts along the surface normal (up to SEARCH) until the force is in band.
 
 Why strokes: a 6-DoF arm holding a tool square to a 0.8 m board runs into its wrist
 limits somewhere on it, and which IK branch reaches which part depends on where the

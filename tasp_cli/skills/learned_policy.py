@@ -298,8 +298,9 @@ def close_door(ctx: SkillContext) -> SkillOutcome:
     ``params`` (``weights``: a file name, looked up relative to the manifest through
     ``resolve_file`` first, then among the shipped ones; ``max_steps``; optional ``dt``
     in s, default 0.05), ``rng``, and ``door_env(door, closed=, open_=)``: a
-    :class:`DoorEnvLike` that drives this robot's tip, already in the start state (the door where it is, the tip
-    where the head motion left it). The outcome's data are JSON-safe scalars.
+    :class:`DoorEnvLike` that drives this robot's tip, already in the start state (the
+    door where it is, the tip where the head motion left it). The outcome's data are
+    JSON-safe scalars.
     """
     try:
         change = model_change(ctx, ctx.skill)

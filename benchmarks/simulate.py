@@ -109,6 +109,11 @@ def print_table(results: list[dict[str, Any]], seeds: list[int]) -> None:
               f"{r['success_rate']:>7.0%}{tgt:>8}{r['wall_median_s']:>10.1f}  {fails}")
 
 
+def write(out: Path, seeds: list[int], results: list[dict[str, Any]],
+          runs: dict[str, list[dict[str, Any]]]) -> None:
+    out.write_text(json.dumps({"seeds": seeds, "summary": results, "runs": runs}, indent=2))
+
+
 def parse_args() -> argparse.Namespace:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=20, help="seeds 1..N (default 20)")
@@ -150,10 +155,9 @@ def main() -> int:
                                          [sigma] * len(seeds)))
                 all_runs[f"{name}@{sigma}"] = runs
                 results.append(summarize(name, sigma, runs))
+                if args.out:   # after each (scenario, sigma): a long sweep cut short keeps
+                    write(args.out, seeds, results, all_runs)   # what it measured
     print_table(results, seeds)
-    if args.out:
-        args.out.write_text(json.dumps({"seeds": seeds, "summary": results, "runs": all_runs},
-                                       indent=2))
     if args.smoke:
         return 0
     return 0 if all(r["meets_target"] is not False for r in results) else 1

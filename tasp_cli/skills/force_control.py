@@ -203,7 +203,10 @@ class _Wiper(StrokePlanner):
             if self.band[0] <= force <= self.band[1]:
                 return ""
             low, high = force < self.band[0], force > self.band[1]
-            if low and self.loop.depth >= DEPTH[1] and self.loop.bias < SEARCH:
+            # only a tool touching nothing is off the surface: one partly on it (at an
+            # edge) pushed further in would run the hand into what the surface hangs on
+            if low and self.loop.depth >= DEPTH[1] and self.loop.bias < SEARCH and \
+                    not self.ctx.in_contact(self.tool[0], self.board):
                 self.loop.bias = min(SEARCH, self.loop.bias + SEARCH_STEP)
             elif high and self.loop.depth <= DEPTH[0] and self.loop.bias > -SEARCH:
                 self.loop.bias = max(-SEARCH, self.loop.bias - SEARCH_STEP)

@@ -203,10 +203,7 @@ class _Wiper(StrokePlanner):
             if self.band[0] <= force <= self.band[1]:
                 return ""
             low, high = force < self.band[0], force > self.band[1]
-            # only a tool touching nothing is off the surface: one partly on it (at an
-            # edge) pushed further in would run the hand into what the surface hangs on
-            if low and self.loop.depth >= DEPTH[1] and self.loop.bias < SEARCH and \
-                    not self.ctx.in_contact(self.tool[0], self.board):
+            if low and self.loop.depth >= DEPTH[1] and self.loop.bias < SEARCH:
                 self.loop.bias = min(SEARCH, self.loop.bias + SEARCH_STEP)
             elif high and self.loop.depth <= DEPTH[0] and self.loop.bias > -SEARCH:
                 self.loop.bias = max(-SEARCH, self.loop.bias - SEARCH_STEP)

@@ -47,6 +47,7 @@ class SkillCall:
     goals: list[Goal] = field(default_factory=list)
     termination: Any = None                # where the envelope says the tool ends
     observation: Observation | None = None  # what the step was planned against
+    head: list[Any] = field(default_factory=list)   # the head motions followed
     trajectory: str | None = None          # the manifest's implementation.trajectory
 
 
@@ -86,9 +87,12 @@ class Executor(Protocol):
 class WorldView:
     """What a classifier may read: coverage, run memory, models, grasps, skill params."""
 
-    def __init__(self, run: RunState, manifest: Any) -> None:
+    def __init__(self, run: RunState, manifest: Any, predicate: str = "") -> None:
         self._run, self._manifest = run, manifest
         self.state = run.memory
+        #: the predicate being decided, as the manifest names it (a classifier reads its
+        #: skill's params through it, so it need not know the name)
+        self.predicate = predicate
 
     def coverage(self, surface: str) -> float:
         return self._run.coverage.fraction(surface)
@@ -160,7 +164,7 @@ class SimExecutor:
         return guarded(call.entry, lambda: as_outcome(fn(ctx)))
 
     def classify(self, predicate: str, entry: str, args: list[str]) -> bool:
-        view = WorldView(self.run, self.manifest)
+        view = WorldView(self.run, self.manifest, predicate)
         return guarded(entry, lambda: bool(self.loaded[entry](view, *args)))
 
     def resting(self, obj: str, on: str) -> bool:

@@ -27,6 +27,7 @@ from tasp_cli.simulate.adjust import Adjuster, Goal, Path
 from tasp_cli.simulate.executor import Executor, SkillCall
 from tasp_cli.simulate.explore import Exploration
 from tasp_cli.simulate.mirror import sync
+from tasp_cli.simulate.placing import placement_goal, placement_shifts
 from tasp_cli.simulate.replay import PlanReplay, reference
 from tasp_cli.simulate.report import RunReport, StepReport
 from tasp_cli.skills.boundary import SkillCrash
@@ -121,28 +122,15 @@ class Runner:
         call.observation = start_obs
         tips = [t for t in step.targets if t.kind == "tip" and t.relative_to != "initiation"]
         goal = self.goal_of(tips[0], call.group or "") if tips else None
+        if goal is not None:
+            goal = placement_goal(goal, call, self.belief, self.replay.world)
         if goal is not None and self.explore is not None and self.explore.covers(step.skill):
             goal = self.explore.tip(goal)
         call.goals = [goal] if goal else []
         if goal is not None:
-            plan = self.adjust.head(step, skill, goal, call.named)
-            for alt in self._alternatives(step, skill, call, goal) if not plan.ok else []:
-                again = self.adjust.head(step, skill, alt, call.named)
-                if again.ok:   # another grasp of the same set: still inside the envelope
-                    plan, goal = again, alt
-                    call.goals = [goal]
-                    break
-            if not plan.ok:
-                return _fail(rep, Status.EXECUTION_FAILURE, f"head of step {step.index + 1} "
-                             f"({step.skill}): {plan.failure}")
-            if plan.replanned:
-                rep.replanned.append("head")
-            attach = any(c["kind"] == "attach" for c in call.changes)
-            for k, path in enumerate(plan.paths):
-                if attach and call.group and k == max(0, len(plan.paths) - 1):
-                    self.ex.open_gripper(call.group, call)
-                if not self._follow(path, call, rep):
-                    return None
+            goal = self._head(step, skill, call, goal, rep)
+            if goal is None:
+                return None
         # the checks of a step use the poses it was planned against, not a fresh (and
         # differently noisy) look: only the joints are read again
         obs = self.ex.observe()
@@ -169,7 +157,11 @@ class Runner:
         if self.demos is not None:
             self.demos.started(call)
         out = self.ex.run_skill(call)
+        if not out.ok and goal is not None and tips:
+            out = self._regrasp(step, skill, call, tips[0], out, rep)
         rep.data.update(out.data)
+        if rep.status is not Status.SUCCESS:
+            return None
         if not out.ok:
             self._ended(False, out.message)
             return _fail(rep, out.status, f"{step.skill} failed: {out.message}")
@@ -205,6 +197,58 @@ class Runner:
     def _ended(self, success: bool, reason: str) -> None:
         if self.demos is not None:
             self.demos.ended(success, reason)
+
+    def _head(self, step: Step, skill: Skill, call: SkillCall, goal: Goal,
+              rep: StepReport) -> Goal | None:
+        """Keep or re-plan the head (another grasp of the set, another placement on the
+        support when the planned one cannot be reached) and follow it; the goal it
+        reached, or None with the failure in ``rep``."""
+        plan = self.adjust.head(step, skill, goal, call.named)
+        alts = (self._alternatives(step, skill, call, goal) + placement_shifts(goal)
+                if not plan.ok else [])
+        for alt in alts:
+            again = self.adjust.head(step, skill, alt, call.named)
+            if again.ok:   # another grasp of the same set: still inside the envelope
+                plan, goal = again, alt
+                call.goals = [goal]
+                break
+        if not plan.ok:
+            _fail(rep, Status.EXECUTION_FAILURE, f"head of step {step.index + 1} "
+                  f"({step.skill}): {plan.failure}")
+            return None
+        if plan.replanned:
+            rep.replanned.append("head")
+        attach = any(c["kind"] == "attach" for c in call.changes)
+        for k, path in enumerate(plan.paths):
+            if attach and call.group and k == max(0, len(plan.paths) - 1):
+                self.ex.open_gripper(call.group, call)
+            if not self._follow(path, call, rep):
+                return None
+        call.head = plan.paths
+        return goal
+
+    def _regrasp(self, step: Step, skill: Skill, call: SkillCall, target: Any,
+                 failed: Any, rep: StepReport) -> Any:
+        """A grasp that closed on nothing, or on one side of the object: the object is
+        not where the head was planned for (pushed on the way in, or seen off). Open the
+        hand, back out along the approach just made, look again, re-plan the head to
+        the object as seen now and try the grasp once more."""
+        attach = [c["object"] for c in call.changes if c["kind"] == "attach"]
+        head = call.head
+        if len(attach) != 1 or call.group is None or not head:
+            return failed
+        if attach[0] in self.ex.observe().held:
+            return failed
+        self.ex.open_gripper(call.group, call)
+        last = head[-1]
+        if not self._follow(Path(last.kind, last.joints, last.points[::-1]), call, rep):
+            return failed
+        call.observation = self.observe()
+        goal = self._head(step, skill, call, self.goal_of(target, call.group), rep)
+        if goal is None:
+            return failed
+        rep.replanned.append("regrasp")
+        return self.ex.run_skill(call)
 
     def _alternatives(self, step: Step, skill: Skill, call: SkillCall, goal: Goal,
                       most: int = 4) -> list[Goal]:

@@ -1,12 +1,18 @@
 """The ``force_control`` skill class: Erase, pressing a held tool on a surface.
 
 :func:`wipe` presses the held tool's frame (the eraser's felt, the step's ``tool``)
-onto the surface named ``board`` at a target ``normal_force`` (N) and sweeps it over
-the surface in rows, boustrophedon, while an admittance loop on the measured normal force
-(summed from the contact points between tool and surface) sets how deep the tool is
-commanded into the surface. The simulator marks cells covered only while the force is
-in ``force_band``; the skill succeeds when the covered fraction reaches ``coverage``,
-then moves the tool to where its termination envelope says it ends.
+onto the surface (the object ``params.surface`` names the parameter of, else the one
+bound object that is neither the tool nor a place) at a target ``normal_force`` (N) and
+sweeps it over the surface in rows, boustrophedon, while an admittance loop on the
+measured normal force (summed from the contact points between tool and surface) sets how
+deep the tool is commanded into the surface. The simulator marks cells covered only
+while the force is in ``force_band``; the skill succeeds when the covered fraction
+reaches ``coverage``, then moves the tool to where its termination envelope says it ends.
+
+Why a contact search: the tool's face is where the perceived grasp puts it, which may
+be centimetres off; when the force leaves its band for a few control steps the wipe
+presses again where it is, and when the commanded depth saturates without reaching the
+band it shifts along the surface normal (up to SEARCH) until the force is in band.
 
 Why strokes: a 6-DoF arm holding a tool square to a 0.8 m board runs into its wrist
 limits somewhere on it, and which IK branch reaches which part depends on where the
@@ -27,7 +33,6 @@ it (the board of the Spot manifest); the tool frame's +x points out of the tool.
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -35,47 +40,55 @@ from typing import Any
 import numpy as np
 
 from tasp_cli.skills.protocol import SkillContext, SkillOutcome
+from tasp_cli.skills.wipe_plan import (
+    JUMP,
+    Point,
+    Stroke,
+    StrokePlanner,
+    densify,
+    footprint,
+    pattern,
+    rows_for,
+    same_base,
+)
 from tasp_cli.world.transforms import as_pose, compose, invert, quat_to_matrix
 
 #: Commanded depth limits, m (negative: off the surface).
 DEPTH = (-0.01, 0.015)
 #: Gain of the force loop, m per N per control step (for a pad of a few kN/m).
 KP = 1.5e-4
-#: Largest joint step between consecutive points 1 cm apart, rad (more: a new branch).
-JUMP = 0.3
 #: How far the tool backs off the surface to change arm configuration, m.
 CLEARANCE = 0.12
-#: How much closer to the surface the base may step for what the arm cannot reach, m.
-STEP_IN = 0.1
-#: Spacing of the reachability check when planning strokes, m.
-PLAN_STEP = 0.04
+#: How far the search for contact may shift the commanded depth along the surface
+#: normal beyond DEPTH, m (the tool's face is only where the perceived grasp puts it),
+#: and the shift per search step.
+SEARCH = 0.04
+SEARCH_STEP = 0.004
+#: Control steps out of the force band in a row before the wipe stops to re-acquire
+#: contact where it is.
+OUT_OF_BAND = 4
 
-Point = tuple[float, float]
 
-
-@dataclass
-class Stroke:
-    """A stretch of one row on one IK branch; ``joined``: reached from the previous
-    stroke without leaving the surface."""
-
-    points: list[Point]
-    seeds: list[np.ndarray]
-    joined: bool = False
-    base: np.ndarray | None = None       # where the planar base stands for it
+#: Why a relocation did not start: nothing moved, so the wipe leaves that stroke out.
+NO_WAY = "the arm cannot back off the surface to change configuration"
 
 
 @dataclass
 class _Loop:
     q: np.ndarray
     depth: float = DEPTH[0]
+    bias: float = 0.0          # the contact search's shift of the depth (m, + into it)
     steps: int = 0
     in_band: int = 0
     missed: int = 0
+    out_run: int = 0           # control steps out of the band in a row
+    reacquired: int = 0
+    skipped: int = 0           # strokes left out (no way off or back onto the surface)
     force_sum: float = 0.0
     covered: float = 0.0
 
 
-class _Wiper:
+class _Wiper(StrokePlanner):
     def __init__(self, ctx: SkillContext, board: str) -> None:
         p = ctx.params
         self.ctx, self.board = ctx, board
@@ -92,9 +105,9 @@ class _Wiper:
         self.start = ctx.tool_pose(self.group, self.tool)
         lo, hi = ctx.extent(board)
         self.face = float(hi[0])
-        foot = _footprint(ctx, self.tool, self.surface, self.start)
-        self.rows, horizontal = _rows(hi - lo, foot, int(p.get("rows", 1)))
-        self.pattern = _pattern(lo, hi, foot, self.rows, horizontal)
+        foot = footprint(ctx, self.tool, self.surface, self.start)
+        self.rows, horizontal = rows_for(hi - lo, foot, int(p.get("rows", 1)))
+        self.pattern = pattern(lo, hi, foot, self.rows, horizontal)
         here = self.plane(self.start)
         if math.dist(here, self.pattern[-1]) < math.dist(here, self.pattern[0]):
             self.pattern = self.pattern[::-1]      # start at the row nearest the tool
@@ -115,7 +128,8 @@ class _Wiper:
         return float(local[1]), float(local[2])
 
     def pose_at(self, pt: Point, depth: float) -> Any:
-        return compose(self.surface, as_pose((self.face - depth, pt[0], pt[1])))[0], \
+        d = depth + self.loop.bias
+        return compose(self.surface, as_pose((self.face - d, pt[0], pt[1])))[0], \
             self.start[1]
 
     def ik(self, pt: Point, depth: float, seed: np.ndarray) -> np.ndarray | None:
@@ -133,98 +147,6 @@ class _Wiper:
             out.append(sol)
             q = sol
         return out
-
-    # ------------------------------------------------------------------ planning
-    def plan(self) -> list[Stroke]:
-        """Strokes from where the base stands; then, for what they leave out, strokes
-        from the base stepped sideways along the surface (towards the gap)."""
-        strokes: list[Stroke] = []
-        gaps: list[list[Point]] = []
-        for r in range(0, len(self.pattern), 2):
-            coarse = _densify([self.pattern[r], self.pattern[r + 1]], PLAN_STEP)
-            got = self._row(coarse, strokes)
-            gaps += _gaps(coarse, got)
-        if self.base0 is None:
-            return strokes
-        start_y = self.plane(self.start)[0]
-        normal = quat_to_matrix(self.surface[1])[:2, 0]     # out of the surface
-        for gap in gaps:
-            shift = 0.5 * (gap[0][0] + gap[-1][0]) - start_y
-            # sideways towards the gap, then also a step closer (within the envelope's
-            # base region the planner allowed, it is the arm's reach that is short)
-            for along, closer in ((1.0, 0.0), (0.6, 0.0), (1.0, STEP_IN), (0.5, STEP_IN),
-                                  (0.0, STEP_IN)):
-                offset = self.along * along * shift - normal * closer
-                if float(np.linalg.norm(offset)) < 0.05:
-                    continue
-                self.plan_base = self.base0 + np.array([*offset, 0.0])
-                if self._row(gap, strokes):
-                    break
-            self.plan_base = None
-        return strokes
-
-    def _row(self, coarse: list[Point], strokes: list[Stroke]) -> list[tuple[Point, Point]]:
-        """Append the strokes a row (or a gap) gets from the base at ``plan_base``; the
-        stretches they cover."""
-        covered: list[tuple[Point, Point]] = []
-        base = None if self.plan_base is None else self.plan_base.copy()
-        for (a, b), q_a in self._runs(coarse):
-            fine = _densify([a, b], self.step)
-            seeds = self.track(fine, q_a)
-            if len(seeds) < 2:
-                continue
-            fine = fine[:len(seeds)]
-            joined = False
-            if strokes and _same_base(strokes[-1].base, base):
-                link = _densify([strokes[-1].points[-1], fine[0]], self.step)[1:]
-                got = self.track(link, strokes[-1].seeds[-1])
-                joined = len(got) == len(link) and float(np.max(np.abs(
-                    got[-1] - seeds[0]))) <= JUMP
-            strokes.append(Stroke(fine, seeds, joined, base))
-            self.known += [seeds[-1], seeds[0]]
-            covered.append((fine[0], fine[-1]))
-        return covered
-
-    def _candidates(self) -> list[np.ndarray]:
-        q = self.known[-1] if self.known else self.loop.q
-        rng = self.ctx.rng
-        return [q, *reversed(self.known[:-1]), *(q + rng.normal(0.0, 1.5, len(q))
-                                                   for _ in range(4))]
-
-    def _runs(self, coarse: list[Point]) -> list[tuple[tuple[Point, Point], np.ndarray]]:
-        """Runs covering as much of a row as the arm reaches, in the row's order: the
-        longest, then the longest of what is left on either side of it."""
-        if len(coarse) < 2:
-            return []
-        run = self._longest_run(coarse)
-        if run is None:
-            return []
-        i, j = coarse.index(run[0][0]), coarse.index(run[0][1])
-        return [*self._runs(coarse[:max(0, i - 1)]), run, *self._runs(coarse[j + 2:])]
-
-    def _longest_run(self, coarse: list[Point]
-                     ) -> tuple[tuple[Point, Point], np.ndarray] | None:
-        jump = JUMP * PLAN_STEP / 0.01
-        best: tuple[int, int, np.ndarray] | None = None
-        for seed in self._candidates():
-            start, q_start, q = -1, seed, None
-            for i, pt in enumerate(coarse):
-                sol = self.ik(pt, 0.0, seed if q is None else q)
-                if sol is not None and q is not None and float(np.max(np.abs(sol - q))) > jump:
-                    sol = None
-                if sol is None:
-                    q = None
-                    continue
-                if q is None:
-                    start, q_start = i, sol
-                q = sol
-                if best is None or i - start > best[1] - best[0]:
-                    best = (start, i, q_start)
-            if best is not None and best[1] - best[0] == len(coarse) - 1:
-                break
-        if best is None or best[1] == best[0]:
-            return None
-        return (coarse[best[0]], coarse[best[1]]), best[2]
 
     # ------------------------------------------------------------------ motion
     def go(self, pt: Point, seed: np.ndarray) -> str | None:
@@ -258,31 +180,57 @@ class _Wiper:
         self.loop.force_sum += force
         if self.band[0] <= force <= self.band[1]:
             self.loop.in_band += 1
+            self.loop.out_run = 0
             self.loop.covered = self.ctx.mark_coverage(self.tool[0], self.board)
+            return ""
+        self.loop.out_run += 1
+        if self.loop.out_run >= OUT_OF_BAND:   # lost contact (or pressing too hard)
+            self.loop.reacquired += 1
+            self.loop.out_run = 0
+            return self.press(pt, self.loop.q)
         return ""
 
     def press(self, pt: Point, seed: np.ndarray) -> str:
         """Press in place until the force is in its band (each reading after a physics
-        step: contact forces exist only once the physics has solved them)."""
-        for _ in range(int(2 * self.rate)):
+        step: contact forces exist only once the physics has solved them). When the
+        commanded depth saturates without reaching the band, the surface is not where
+        the tool believes it is: the search shifts the depth along the surface normal
+        (into it with too little force, out of it with too much), up to SEARCH."""
+        for _ in range(int(4 * self.rate)):
             if why := self.go(pt, seed):
                 return why
-            if self.band[0] <= self.regulate() <= self.band[1]:
+            force = self.regulate()
+            if self.band[0] <= force <= self.band[1]:
                 return ""
+            low, high = force < self.band[0], force > self.band[1]
+            if low and self.loop.depth >= DEPTH[1] and self.loop.bias < SEARCH:
+                self.loop.bias = min(SEARCH, self.loop.bias + SEARCH_STEP)
+            elif high and self.loop.depth <= DEPTH[0] and self.loop.bias > -SEARCH:
+                self.loop.bias = max(-SEARCH, self.loop.bias - SEARCH_STEP)
         return ""
 
     def _lift(self, pt: Point, q: np.ndarray, depth: float) -> list[np.ndarray]:
         """Joint values backing the tool off the surface from ``depth`` at ``pt``, 1 cm
-        at a time, to CLEARANCE (or as far as the arm continuously goes)."""
+        at a time, to CLEARANCE (or as far as the arm continuously goes). Off the
+        surface a wider turn per centimetre is allowed than along it (no contact to
+        keep; the motion is still interpolated and checked) when the arm, at the edge
+        of its reach, needs one."""
         n = max(2, math.ceil((CLEARANCE + depth) / 0.01))
-        out: list[np.ndarray] = []
-        for k in range(1, n + 1):
-            sol = self.ik(pt, depth - (CLEARANCE + depth) * k / n, q)
-            if sol is None or float(np.max(np.abs(sol - q))) > JUMP:
+        best: list[np.ndarray] = []
+        for jump in (JUMP, 2 * JUMP):
+            out: list[np.ndarray] = []
+            qq = q
+            for k in range(1, n + 1):
+                sol = self.ik(pt, depth - (CLEARANCE + depth) * k / n, qq)
+                if sol is None or float(np.max(np.abs(sol - qq))) > jump:
+                    break
+                out.append(sol)
+                qq = sol
+            if len(out) > len(best):
+                best = out
+            if len(best) == n:
                 break
-            out.append(sol)
-            q = sol
-        return out
+        return best
 
     def relocate(self, here: Point, there: Point, q_there: np.ndarray, depth: float,
                  base: np.ndarray | None = None) -> str:
@@ -296,7 +244,7 @@ class _Wiper:
         down = self._lift(there, q_there, depth)
         self.plan_base = None
         if len(up) < 3 or len(down) < 3:
-            return "the arm cannot back off the surface to change configuration"
+            return NO_WAY
         m = ctx.move(self.joints, np.array([self.loop.q, *up]))
         if m.ok and base is not None and self.base_joints:
             now = ctx.positions(self.base_joints)
@@ -314,40 +262,24 @@ class _Wiper:
 
     # ------------------------------------------------------------------ the skill
     def run(self) -> SkillOutcome:
-        strokes = self.plan()
+        strokes = self._strokes = self.plan()
         if not strokes:
             return self._fail(f"no arm configuration reaches {self.board} with the tool "
                               "square to it")
         loop = self.loop
         here = self.plane(self.start)
+        done: Stroke | None = None       # the last stroke wiped
         for i, st in enumerate(strokes):
-            fresh = True
-            if i == 0:
-                lead = _densify([here, st.points[0]], self.step)
-                got = self.track(lead, loop.q, DEPTH[0])
-                if len(got) == len(lead) and float(np.max(np.abs(got[-1] - st.seeds[0]))
-                                                   ) <= JUMP:
-                    for pt, s in zip(lead, got, strict=True):
-                        if why := self.go(pt, s):
-                            return self._fail(why)
-                elif why := self.relocate(here, st.points[0], st.seeds[0], DEPTH[0], st.base):
-                    return self._fail(why)
-            elif st.joined and _same_base(st.base, strokes[i - 1].base):
-                fresh = False
-                for pt in _densify([here, st.points[0]], self.step)[1:]:
-                    if why := self.wipe_at(pt, loop.q):
-                        return self._fail(why)
-            else:
-                target = st.base if st.base is not None else self.base0
-                moved = not _same_base(strokes[i - 1].base, st.base)
-                if why := self.relocate(here, st.points[0], st.seeds[0], DEPTH[0],
-                                        target if moved else None):
-                    return self._fail(why)
-            if fresh and (why := self.press(st.points[0], st.seeds[0])):
+            why = self._reach(i, st, done, here)
+            if why == NO_WAY:            # nothing moved: leave the stroke out
+                loop.skipped += 1
+                continue
+            if why:
                 return self._fail(why)
             for pt, s in zip(st.points, st.seeds, strict=True):
                 if why := self.wipe_at(pt, s):
                     return self._fail(why)
+            done = st
             # where the tool is, not where the stroke meant to end: points the arm could
             # not follow are skipped (missed), and a lift from a stale point asks IK for a
             # pose far from the arm's (seen 28 cm away under perturbation)
@@ -359,14 +291,60 @@ class _Wiper:
         data = self._data()
         if loop.covered < self.goal:
             return SkillOutcome.failure(f"covered {loop.covered:.0%} of {self.board}, below "
-                                        f"{self.goal:.0%}", **data)
+                                        f"{self.goal:.0%}: {self._shortfall()}", **data)
         return SkillOutcome.success(f"covered {loop.covered:.0%} of {self.board} at a mean "
                                     f"{data['mean_force']} N", **data)
+
+    def _reach(self, i: int, st: Stroke, done: Stroke | None, here: Point) -> str:
+        """Bring the tool to the start of stroke ``i`` and press: along the surface when
+        it joins the stroke wiped last, else off the surface and back (NO_WAY when the
+        arm cannot leave or reach the surface there: nothing moved)."""
+        loop = self.loop
+        if done is None:
+            lead = densify([here, st.points[0]], self.step)
+            got = self.track(lead, loop.q, DEPTH[0])
+            if len(got) == len(lead) and float(np.max(np.abs(got[-1] - st.seeds[0]))) <= JUMP:
+                for pt, s in zip(lead, got, strict=True):
+                    if why := self.go(pt, s):
+                        return why
+            elif why := self.relocate(here, st.points[0], st.seeds[0], DEPTH[0], st.base):
+                return why
+        elif st.joined and done is self._previous(st) and same_base(st.base, done.base):
+            for pt in densify([here, st.points[0]], self.step)[1:]:
+                if why := self.wipe_at(pt, loop.q):
+                    return why
+            return ""
+        else:
+            target = st.base if st.base is not None else self.base0
+            moved = not same_base(done.base, st.base)
+            if why := self.relocate(here, st.points[0], st.seeds[0], DEPTH[0],
+                                    target if moved else None):
+                return why
+        return self.press(st.points[0], st.seeds[0])
+
+    def _previous(self, st: Stroke) -> Stroke | None:
+        k = self._strokes.index(st)
+        return self._strokes[k - 1] if k > 0 else None
+
+    def _shortfall(self) -> str:
+        """Why the coverage stopped short, from what the loop counted."""
+        loop = self.loop
+        parts = []
+        if loop.skipped:
+            parts.append(f"{loop.skipped} stroke(s) left out (the arm could not leave or "
+                         "reach the surface there)")
+        if loop.missed:
+            parts.append(f"{loop.missed} point(s) out of the arm's reach")
+        n = max(1, loop.steps)
+        if loop.in_band < n:
+            parts.append(f"the force out of its band {1 - loop.in_band / n:.0%} of the time "
+                         f"({loop.reacquired} re-acquisition(s))")
+        return "; ".join(parts) or "the planned strokes do not cover enough of it"
 
     def finish(self, here: Point) -> str:
         """Leave the tool where the termination envelope says the skill ends (the base
         back where it started)."""
-        path = _densify([here, self.end], self.step)
+        path = densify([here, self.end], self.step)
         got = self.track(path, self.loop.q, 0.0)
         stepped = self.base0 is not None and not np.allclose(
             self.ctx.positions(self.base_joints), self.base0, atol=1e-6)
@@ -389,7 +367,9 @@ class _Wiper:
         n = max(1, self.loop.steps)
         return {"coverage": round(self.loop.covered, 3), "rows": self.rows,
                 "mean_force": round(self.loop.force_sum / n, 2),
-                "in_band": round(self.loop.in_band / n, 3), "missed": self.loop.missed}
+                "in_band": round(self.loop.in_band / n, 3), "missed": self.loop.missed,
+                "reacquired": self.loop.reacquired, "skipped": self.loop.skipped,
+                "depth_bias": round(self.loop.bias, 4)}
 
     def _fail(self, why: str) -> SkillOutcome:
         return SkillOutcome.failure(why, **self._data())
@@ -398,88 +378,27 @@ class _Wiper:
 def wipe(ctx: SkillContext) -> SkillOutcome:
     if ctx.tool is None or ctx.group is None:
         return SkillOutcome.failure("force control needs a held tool frame and an arm")
-    board = ctx.args.get("board") or next(iter(ctx.args.values()))
+    board = _surface(ctx)
+    if board is None:
+        return SkillOutcome.failure("force control cannot tell which object is the surface: "
+                                    "name its parameter in the implementation's params "
+                                    "(surface: PARAM)")
     wiper = _Wiper(ctx, board)
     wiper.loop.covered = ctx.coverage(board)
     return wiper.run()
 
 
-def _same_base(a: np.ndarray | None, b: np.ndarray | None) -> bool:
-    if a is None or b is None:
-        return a is None and b is None
-    return bool(np.allclose(a, b, atol=1e-6))
+def _surface(ctx: SkillContext) -> str | None:
+    """The object the tool works on: the parameter ``params.surface`` names, else the one
+    object bound to the skill that is neither the held tool nor a place (the skill's
+    types decide, never the parameter's name)."""
+    key = ctx.params.get("surface")
+    if key is not None:
+        return ctx.args.get(str(key))
+    held = ctx.tool[0] if ctx.tool else None
+    named = getattr(ctx, "named", None)
+    found = sorted({v for v in ctx.args.values()
+                    if v != held and (named is None or v in named)})
+    return found[0] if len(found) == 1 else None
 
 
-def _gaps(coarse: list[Point], covered: list[tuple[Point, Point]]) -> list[list[Point]]:
-    """The stretches of a row's points no stroke covers (at least two points long)."""
-    def inside(pt: Point) -> bool:
-        for a, b in covered:
-            lo, hi = sorted((a[0], b[0]))
-            if lo - 1e-6 <= pt[0] <= hi + 1e-6 and abs(pt[1] - a[1]) < 1e-6:
-                return True
-        return False
-
-    out: list[list[Point]] = []
-    run: list[Point] = []
-    for pt in coarse:
-        if inside(pt):
-            if len(run) >= 2:
-                out.append(run)
-            run = []
-        else:
-            run.append(pt)
-    if len(run) >= 2:
-        out.append(run)
-    return out
-
-
-def _footprint(ctx: SkillContext, tool: tuple[str, str], surface: Any, start: Any
-               ) -> np.ndarray:
-    """The tool object's extent along the surface's x, y, z at the start pose."""
-    lo, hi = ctx.extent(tool[0])
-    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
-                        for z in (lo[2], hi[2])])
-    obj = ctx.object_pose(tool[0])
-    frame = ctx.frame_pose(tool[0], tool[1])
-    at = compose(start, compose(invert(frame), obj))   # the object, its frame at start
-    world = corners @ quat_to_matrix(at[1]).T + at[0]
-    local = (world - surface[0]) @ quat_to_matrix(surface[1])
-    return local.max(axis=0) - local.min(axis=0)
-
-
-def _rows(size: np.ndarray, foot: np.ndarray, at_least: int) -> tuple[int, bool]:
-    """(rows, sweep along y) needing the fewest rows, overlapping by 20 %."""
-    def need(across: float, width: float) -> int:
-        return max(1, math.ceil((across - width) / (0.8 * width)) + 1) if width < across else 1
-
-    by_y = need(float(size[2]), float(foot[2]))
-    by_z = need(float(size[1]), float(foot[1]))
-    horizontal = by_y <= by_z
-    return max(at_least, by_y if horizontal else by_z), horizontal
-
-
-def _pattern(lo: np.ndarray, hi: np.ndarray, foot: np.ndarray, rows: int,
-             horizontal: bool) -> list[Point]:
-    """Row end points in the surface's (y, z), the tool inset by half its footprint."""
-    ylo, yhi = lo[1] + foot[1] / 2, hi[1] - foot[1] / 2
-    zlo, zhi = lo[2] + foot[2] / 2, hi[2] - foot[2] / 2
-    out: list[Point] = []
-    for r in range(rows):
-        t = r / (rows - 1) if rows > 1 else 0.5
-        if horizontal:
-            z = float(zhi - t * (zhi - zlo))
-            ends = [(float(yhi), z), (float(ylo), z)]
-        else:
-            y = float(yhi - t * (yhi - ylo))
-            ends = [(y, float(zhi)), (y, float(zlo))]
-        out += ends if r % 2 == 0 else ends[::-1]
-    return out
-
-
-def _densify(points: list[Point], step: float) -> list[Point]:
-    out = [points[0]]
-    for a, b in itertools.pairwise(points):
-        n = max(1, math.ceil(math.dist(a, b) / step))
-        out += [(a[0] + (b[0] - a[0]) * k / n, a[1] + (b[1] - a[1]) * k / n)
-                for k in range(1, n + 1)]
-    return out

@@ -37,6 +37,7 @@ def test_loglog_slope_recovers_the_exponent() -> None:
     assert run_all.loglog_slope([(1, 1.0), (2, None)]) is None
 
 
+@pytest.mark.slow
 def test_one_problem_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     run_all = _load("run_all")
     out = tmp_path / "bench.json"

@@ -16,6 +16,7 @@ from pathlib import Path
 from types import FrameType
 from typing import Any
 
+import pytest
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, invariant, rule
@@ -128,7 +129,7 @@ class WriterMachine(RuleBasedStateMachine):
         assert not debris, debris
 
 
-TestWriter = WriterMachine.TestCase
+TestWriter = pytest.mark.slow(WriterMachine.TestCase)
 TestWriter.settings = settings(max_examples=60, stateful_step_count=12, deadline=None,
                                derandomize=True, database=None,
                                suppress_health_check=[HealthCheck.too_slow])

@@ -18,6 +18,7 @@ from tasp_cli.simulate.settings import SimulateRequest
 from tasp_cli.world.transforms import as_pose, compose, invert, rpy_to_quat
 
 
+@pytest.mark.slow
 def test_every_executed_skill_is_recorded(bimanual_bundle: Path, tmp_path: Path) -> None:
     demos = tmp_path / "d.jsonl"
     report = simulate(SimulateRequest(bimanual_bundle, record_demos=demos))

@@ -25,6 +25,7 @@ def cli(capsys: pytest.CaptureFixture[str], *args: str | Path) -> tuple[int, str
     return code, out, err
 
 
+@pytest.mark.slow
 def test_spot_succeeds_and_the_board_is_clean(capsys: pytest.CaptureFixture[str],
                                               spot_bundle: Path) -> None:
     code, out, err = cli(capsys, "simulate", spot_bundle, "--format", "json")
@@ -125,6 +126,7 @@ def test_untrusted_code_needs_trust(capsys: pytest.CaptureFixture[str], monkeypa
     assert sys.modules["my_vendor_grasp"].CALLS == [{"obj": "j0", "hand": "right"}]
 
 
+@pytest.mark.slow
 def test_perturbed_runs_replan_and_are_deterministic(bimanual_bundle: Path) -> None:
     req = SimulateRequest(bimanual_bundle, seed=2,
                           perturbation=Perturbation.from_sigma(0.02))

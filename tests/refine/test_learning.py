@@ -34,7 +34,8 @@ def test_the_default_hand_assignment_is_infeasible_so_the_hands_swap(
     for f in learned:      # each rules out a step of a plan that held the pot on the right
         prov = f["provenance"]
         assert "Grasp(honey_pot, right)" in prov["plan"]
-        assert prov["plan"][prov["step"]] == f"{f['skill']}({', '.join(f['args'])})"
+        # the summary counts steps from 1 (found_at_step), as messages do
+        assert prov["plan"][f["found_at_step"] - 1] == f"{f['skill']}({', '.join(f['args'])})"
         assert f["budget"] == prov["samples_per_step"] == 6 and prov["reason"]
         assert all(c[0] in ("attached", "unmoved") for c in f["conditions"])
     stats = report.summary["statistics"]

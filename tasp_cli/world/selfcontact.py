@@ -20,7 +20,7 @@ if TYPE_CHECKING:
     from tasp_cli.world.scene import World
 
 
-@dataclass(frozen=True, order=True)
+@dataclass(frozen=True)
 class SelfContact:
     """Two parts of the robot side in collision: joint groups ("robot" for links in no
     group), with the held object on side b when that is what was hit."""
@@ -81,4 +81,11 @@ def self_contacts(world: World, contacts: Iterable[Contact]) -> list[SelfContact
         if sa[0] == sb[0] and sa[1] == sb[1]:
             continue
         out.add(SelfContact(sa[0], sb[0], sb[1] or sa[1]))
-    return sorted(out)
+    return sorted(out, key=contact_order)
+
+
+def contact_order(c: SelfContact) -> tuple[str, str, str]:
+    """A total order for reports: ``held`` may be None, which does not compare with a
+    name (a contact with and one without a held object in one failure, found by the
+    fuzz test of tasp plan)."""
+    return c.a, c.b, c.held or ""

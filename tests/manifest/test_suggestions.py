@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from manifest_helpers import spot_variant
 
 from tasp_cli.errors import ranked
 
@@ -28,17 +29,8 @@ def test_ranked(name: str, pool: list[str], want: list[str]) -> None:
     assert ranked(name, pool) == want
 
 
-def _spot_with(tmp_path: Path, old: str, new: str) -> Path:
-    text = (REPO / "problems" / "spot_erase_board.yaml").read_text()
-    assert old in text
-    text = text.replace(old, new).replace("../manifests/", f"{REPO}/manifests/")
-    path = tmp_path / "p.yaml"
-    path.write_text(text.replace("../robots/", f"{REPO}/robots/"))
-    return path
-
-
 def test_unknown_type_lists_the_manifests_types(tasp: Any, tmp_path: Path) -> None:
-    outcome = tasp("validate", "--format", "json", _spot_with(tmp_path, "type: movable",
+    outcome = tasp("validate", "--format", "json", spot_variant(tmp_path, "type: movable",
                                                               "type: eraser"))
     [d] = outcome.diagnostics
     assert d["message"] == ("unknown type 'eraser' (declared: 'board', 'cabinet', 'chest', "
@@ -46,7 +38,7 @@ def test_unknown_type_lists_the_manifests_types(tasp: Any, tmp_path: Path) -> No
 
 
 def test_far_name_suggests_nothing(tasp: Any, tmp_path: Path) -> None:
-    outcome = tasp("validate", "--format", "json", _spot_with(tmp_path, "type: board",
+    outcome = tasp("validate", "--format", "json", spot_variant(tmp_path, "type: board",
                                                               "type: table"))
     [d] = outcome.diagnostics
     assert "did you mean" not in d["message"] and "'board'" in d["message"]
@@ -55,7 +47,7 @@ def test_far_name_suggests_nothing(tasp: Any, tmp_path: Path) -> None:
 def test_schema_and_cross_reference_errors_together(tasp: Any, tmp_path: Path) -> None:
     """A misspelt key in one skill does not hide an unknown type in another; and the
     entry set aside is not reported again as unknown."""
-    path = _spot_with(tmp_path, "type: board", "type: table")
+    path = spot_variant(tmp_path, "type: board", "type: table")
     text = path.read_text().replace("  d1:\n", "  d1:\n    colour: red\n", 1)
     path.write_text(text)
     outcome = tasp("validate", "--format", "json", path)

@@ -9,24 +9,16 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from manifest_helpers import spot_variant
 
 REPO = Path(__file__).resolve().parents[2]
 DESCRIPTION = ("description: Erase the board; the open door blocks it, so the plan is "
                "non-monotonic.")
 
 
-def _spot(tmp_path: Path, old: str, new: str) -> Path:
-    text = (REPO / "problems" / "spot_erase_board.yaml").read_text()
-    assert old in text
-    text = text.replace(old, new).replace("../manifests/", f"{REPO}/manifests/")
-    path = tmp_path / "p.yaml"
-    path.write_text(text.replace("../robots/", f"{REPO}/robots/"))
-    return path
-
-
 @pytest.mark.parametrize("word", ["on", "ON", "Off", "yes", "No"])
 def test_plain_truthy_is_a_warning(tasp: Any, tmp_path: Path, word: str) -> None:
-    path = _spot(tmp_path, DESCRIPTION, f"description: {word}")
+    path = spot_variant(tmp_path, DESCRIPTION, f"description: {word}")
     text = tasp("validate", path)
     assert text.code == 0, text.err
     line = next(i for i, s in enumerate(path.read_text().splitlines(), 1)
@@ -41,7 +33,7 @@ def test_plain_truthy_is_a_warning(tasp: Any, tmp_path: Path, word: str) -> None
 
 
 def test_keys_and_list_items_too(tasp: Any, tmp_path: Path) -> None:
-    path = _spot(tmp_path, "derive: ['on']", "derive: [on]")
+    path = spot_variant(tmp_path, "derive: ['on']", "derive: [on]")
     doc = json.loads(tasp("validate", "--format", "json", path).out)
     assert doc["exit_code"] == 0
     assert [(d["code"], d["column"]) for d in doc["diagnostics"]] == [("truthy", 10)]
@@ -57,13 +49,13 @@ def test_keys_and_list_items_too(tasp: Any, tmp_path: Path) -> None:
 
 def test_quoted_or_other_words_are_fine(tasp: Any, tmp_path: Path) -> None:
     for value in ("'on'", '"yes"', "onward", "true", "none"):
-        path = _spot(tmp_path, DESCRIPTION, f"description: {value}")
+        path = spot_variant(tmp_path, DESCRIPTION, f"description: {value}")
         doc = json.loads(tasp("validate", "--format", "json", path).out)
         assert [d for d in doc["diagnostics"] if d["code"] == "truthy"] == [], value
 
 
 def test_warnings_stand_beside_errors(tasp: Any, tmp_path: Path) -> None:
-    path = _spot(tmp_path, "derive: ['on']", "derive: [on]\nbogus: 1")
+    path = spot_variant(tmp_path, "derive: ['on']", "derive: [on]\nbogus: 1")
     doc = json.loads(tasp("validate", "--format", "json", path).out)
     assert doc["exit_code"] == 2
     assert sorted(d["severity"] for d in doc["diagnostics"]) == ["error", "warning"]

@@ -437,6 +437,37 @@ def simulate_(
         raise ExecutionFailed(report)
 
 
+@app.command()
+def view(
+    bundle: Annotated[Path, typer.Argument(help="A bundle directory written by tasp plan.")],
+    out: Annotated[Path, typer.Option("-o", "--out", help="The HTML file to write.")],
+    report: Annotated[Path | None, typer.Option("--report", metavar="JSON", help="A `tasp "
+                                                "simulate --format json` report: mark each "
+                                                "step's outcome and the failed step.")]
+    = None,
+    fmt: Annotated[Format, typer.Option("--format", help="text (stderr) or json (stdout).")]
+    = Format.text,
+) -> None:
+    """Write one self-contained HTML page that plays the bundle's plan in 3D (three.js).
+
+    The page needs no network and no file beside it: the world and the robot, every step
+    animated on a timeline (play, pause, scrub), the step list with skill names and
+    classes, head, skill, tail and navigate segments coloured apart, learned facts on the
+    objects they name and, with --report, each step's outcome with the failed step
+    highlighted. Exit 2 for a corrupt bundle or a report of another plan.
+
+    Example: tasp view out/spot -o spot.html
+    """
+    from tasp_cli.view.run import ViewRequest, write_view
+
+    reply = _reply("view", fmt)
+    data = write_view(ViewRequest(bundle=bundle, out=out, report=report))
+    reply.data = data
+    reply.message = (f"wrote {out}: {data['steps']} steps, {data['duration_s']:.1f} s, "
+                     f"{data['bytes'] / 1e6:.2f} MB")
+    _stderr().print(reply.message, markup=False)
+
+
 class BatchBackend(StrEnum):
     """tasp_cli.batch.run.Backend's values, here so that every other command starts
     without importing the batch package (typer needs the choices at definition)."""

@@ -140,6 +140,20 @@ class LearnData(_Open):
     written: list[str] = Field(description="files written (-o or --merge)")
 
 
+class ViewData(_Open):
+    """``view``: the page written."""
+
+    bundle: str
+    out: str
+    bytes: int = Field(ge=0, description="size of the HTML file")
+    steps: int = Field(ge=0)
+    samples: int = Field(ge=1, description="time samples of the node poses")
+    duration_s: float = Field(ge=0.0, description="length of the timeline")
+    facts: int = Field(ge=0, description="learned facts shown")
+    failed_step: int | None = Field(ge=1, description="the failed step of --report, "
+                                    "1-based")
+
+
 class BatchResults(_Strict):
     parquet: str
     jsonl: str
@@ -184,6 +198,7 @@ COMMANDS: dict[str, Any] = {
     "init": InitData,
     "batch": BatchData,
     "learn-envelope": LearnData,
+    "view": ViewData,
     "": dict[str, Any],
 }
 

@@ -19,7 +19,7 @@ def storyboard_png(lp: LoadedProblem, plan: Plan, *, width: int = 320, height: i
                    columns: int = 4) -> bytes:
     from PIL import Image, ImageDraw
 
-    from tasp_cli.refine.verify import _apply
+    from tasp_cli.refine.verify import apply_event
     from tasp_cli.world.render import fitted_camera, render
     from tasp_cli.world.scene import World
 
@@ -33,7 +33,7 @@ def storyboard_png(lp: LoadedProblem, plan: Plan, *, width: int = 320, height: i
                     w.set_positions(list(seg.joint_names), seg.points[-1].positions)
                 for ev in st.events:
                     if ev.after == k:
-                        _apply(w, ev)
+                        apply_event(w, ev)
             frames.append((f"{st.index + 1}. {st.skill}({', '.join(st.args)})",
                            render(w, width, height, cam)))
     cols = min(columns, len(frames))

@@ -118,7 +118,7 @@ def check_trajectories(b: Bundle, *, step: float = 0.01, lp: Any = None) -> list
                     return out
                 for ev in st.events:
                     if ev.after == k:
-                        _apply(w, ev)
+                        apply_event(w, ev)
     return out
 
 
@@ -131,7 +131,8 @@ def _check_segment(w: Any, seg: Any, allowed: frozenset[str], step: float
     return check_path(w, list(seg.joint_names), pts, allowed, step=step)
 
 
-def _apply(w: Any, ev: Any) -> None:
+def apply_event(w: Any, ev: Any) -> None:
+    """A bundle scene event applied to a planning world (as the bundle replays it)."""
     if ev.kind == "model" and ev.state:
         w.set_model(ev.object, ev.state)
     elif ev.kind == "attach" and ev.group:

@@ -168,6 +168,28 @@ def test_simulate(capsys: pytest.CaptureFixture[str], bundle: Path, tmp_path: Pa
     assert code == 2
 
 
+def test_view(capsys: pytest.CaptureFixture[str], bundle: Path, tmp_path: Path) -> None:
+    """The page is written, self-contained and the same for the same bundle; a report of
+    another plan is refused (exit 2). The browser tests are tests/view (slow)."""
+    page = tmp_path / "move.html"
+    code, doc = result(capsys, "view", bundle, "-o", page, "--format", "json")
+    assert code == 0 and doc["data"]["steps"] == 2 and doc["data"]["failed_step"] is None
+    html = page.read_text()
+    assert doc["data"]["bytes"] == len(html.encode()) and "TASP_THREE" in html
+    assert "<script src" not in html and "<link" not in html   # nothing loaded from outside
+    first = page.read_bytes()
+    assert result(capsys, "view", bundle, "-o", page, "--format", "json")[0] == 0
+    assert page.read_bytes() == first
+    other = tmp_path / "other.json"
+    other.write_text(json.dumps({"command": "simulate", "data": {"steps": [
+        {"step": 1, "skill": "Fly", "args": [], "status": "success", "reason": ""}]}}))
+    code, doc = result(capsys, "view", bundle, "-o", tmp_path / "x.html", "--report", other,
+                       "--format", "json")
+    assert code == 2 and doc["diagnostics"][0]["file"] == str(other)
+    assert "not the bundle's step 1" in doc["diagnostics"][0]["message"]
+    assert not (tmp_path / "x.html").exists()
+
+
 def test_schema_and_usage_errors(capsys: pytest.CaptureFixture[str]) -> None:
     code, doc = result(capsys, "schema", "--kind", "result", "--format", "json")
     assert code == 0 and doc["data"]["schema"]["$id"].endswith("tasp-result-1.json")

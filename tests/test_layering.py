@@ -17,7 +17,7 @@ BASE = {"errors", "atomic", "console", "hardstop", "__init__"}
 #: package -> the tasp_cli packages it may import (docs/architecture.md, "Dependency rules").
 ALLOWED: dict[str, set[str]] = {
     "cli": {"refine", "simulate", "symbolic", "manifest", "result", "data", "batch", "cli_batch",
-            "learn"},
+            "learn", "view"},
     "result": set(),
     "result_models": set(),
     "data": {"manifest", "result_models", "batch"},
@@ -26,6 +26,7 @@ ALLOWED: dict[str, set[str]] = {
     "refine": {"bundle", "symbolic", "motion", "world", "manifest"},
     "simulate": {"bundle", "skills", "motion", "world", "manifest", "demos"},
     "learn": {"demos", "world", "manifest"},
+    "view": {"bundle", "refine", "world", "manifest"},
     "demos": {"world", "manifest"},
     "skills": {"world", "manifest"},
     "motion": {"world", "manifest"},

@@ -215,8 +215,9 @@ def _check_parent(out: Path, path: Path) -> None:
         return
 
 
-#: What ``tasp simulate --record`` writes (simulate/record.py): numbered keyframes, run.gif.
-RECORDING = re.compile(r"\d{3}_[a-z0-9_]*\.png|run\.gif")
+#: What ``tasp simulate --record`` writes (simulate/record.py): numbered keyframes, their
+#: index keyframes.json, run.gif.
+RECORDING = re.compile(r"\d{3}_[a-z0-9_]*\.png|run\.gif|keyframes\.json")
 
 
 def check_record_folder(out: Path) -> None:

@@ -79,8 +79,9 @@ class Executor(Protocol):
         """Does the object rest on that support (after a placement)?"""
         ...
 
-    def keyframe(self, label: str) -> None:
-        """Optionally record what the robot sees (pictures); may do nothing."""
+    def keyframe(self, label: str, step: Any = None, outcome: str | None = None) -> None:
+        """Optionally record a picture of the step (its bundle Step, and after it its
+        outcome); may do nothing."""
         ...
 
 
@@ -173,9 +174,9 @@ class SimExecutor:
             return False
         return bool(sim.contact_points(obj, on, 0.003))
 
-    def keyframe(self, label: str) -> None:
+    def keyframe(self, label: str, step: Any = None, outcome: str | None = None) -> None:
         if self.recorder is not None:
-            self.recorder.frame(self.run.sim, label)
+            self.recorder.frame(self.run.sim, label, step, outcome)
 
 
 def as_outcome(result: Any) -> SkillOutcome:

@@ -62,7 +62,7 @@ class Runner:
             rep = StepReport(step.index, step.skill, list(step.args))
             self.progress(f"step {step.index + 1}/{len(self.steps)}: {step.skill}"
                           f"({', '.join(step.args)})")
-            self.ex.keyframe(f"step {step.index + 1} before")
+            self.ex.keyframe(f"step {step.index + 1} before", step)
             skill = self.m.skills[step.skill]
             nxt = self.steps[i + 1] if i + 1 < len(self.steps) else None
             try:
@@ -77,7 +77,7 @@ class Runner:
             rep.wall_s = time.perf_counter() - t0
             rep.sim_time_s = self.clock() - s0
             report.steps.append(rep)
-            self.ex.keyframe(f"step {step.index + 1} after")
+            self.ex.keyframe(f"step {step.index + 1} after", step, str(rep.status))
             if not rep.ok:
                 return
 

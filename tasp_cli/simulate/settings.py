@@ -41,7 +41,7 @@ class SimulateRequest:
     perturbation: Perturbation = Perturbation()
     trust: bool = False
     record: Path | None = None
-    record_size: tuple[int, int] = (320, 240)
+    record_size: tuple[int, int] = (640, 480)
     #: append a demonstration of every executed skill to this file (.jsonl or .parquet)
     record_demos: Path | None = None
     #: offset every tip target and base goal by N(0, explore) m (simulate/explore.py)

@@ -148,9 +148,11 @@ def test_record_writes_keyframes_and_a_gif(bimanual_bundle: Path, tmp_path: Path
     report = simulate(SimulateRequest(bimanual_bundle, record=out, record_size=(160, 120)))
     assert report.success
     pngs = sorted(out.glob("*.png"))
-    assert len(pngs) == 2 * len(report.steps)
+    index = json.loads((out / "keyframes.json").read_text())
+    assert [f["file"] for f in index["frames"]] == [p.name for p in pngs]
+    assert len(pngs) + len(index["dropped"]) == 2 * len(report.steps)
     assert pngs[0].name == "000_step_1_before.png"
     with Image.open(pngs[-1]) as img:
         assert img.size == (160, 120)
-    with Image.open(out / "run.gif") as gif:   # identical neighbours are merged
-        assert 2 <= gif.n_frames <= len(pngs)
+    with Image.open(out / "run.gif") as gif:   # one frame per keyframe, captioned below
+        assert gif.n_frames == len(pngs) and gif.size == (160, 120 + 26)

@@ -106,8 +106,16 @@
   const controls = new T.OrbitControls(camera, canvas);
   controls.enableDamping = false;
   function fitCamera() {
-    const box = new T.Box3();
-    for (const n of nodes) if (n.group.visible) box.expandByObject(n.group);
+    // fit everything but large flat slabs (a floor, a rug): they would only add margin
+    const box = new T.Box3(), part = new T.Box3(), size = new T.Vector3();
+    for (const n of nodes) {
+      if (!n.group.visible) continue;
+      part.setFromObject(n.group).getSize(size);
+      const across = Math.hypot(size.x, size.y);
+      if (!n.robot && across > 1.5 && size.z < 0.1 * across) continue;
+      box.union(part);
+    }
+    if (box.isEmpty()) for (const n of nodes) if (n.group.visible) box.expandByObject(n.group);
     const c = box.getCenter(new T.Vector3());
     const r = Math.max(box.getSize(new T.Vector3()).length() / 2, 0.5);
     const dist = r / Math.sin((camera.fov * Math.PI) / 360) * 0.85;

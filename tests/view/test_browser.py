@@ -37,13 +37,17 @@ def chromium(tmp: Path, url: str, *args: str) -> subprocess.CompletedProcess[str
     cmd = [str(CHROMIUM), "--headless", "--no-sandbox", "--use-angle=swiftshader",
            "--enable-unsafe-swiftshader", "--host-resolver-rules=MAP * ~NOTFOUND",
            f"--user-data-dir={tmp / 'profile'}", "--no-first-run", "--disable-extensions",
-           f"--window-size={SIZE[0]},{SIZE[1]}", "--virtual-time-budget=4000", *args, url]
+           f"--window-size={SIZE[0]},{SIZE[1]}", "--virtual-time-budget=4000",
+           "--enable-logging=stderr", "--v=0", *args, url]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=180, check=False)
 
 
 def dom(tmp: Path, page: Path, fragment: str) -> str:
     res = chromium(tmp, f"{page.as_uri()}#{fragment}", "--dump-dom")
     assert 'data-tasp-ready="1"' in res.stdout, res.stderr[-2000:]
+    errors = [line for line in res.stderr.splitlines()
+              if "CONSOLE" in line and ("Uncaught" in line or "Error" in line)]
+    assert errors == []     # the page's script ran without an error (console on stderr)
     return res.stdout
 
 
@@ -82,7 +86,7 @@ def test_the_page_plays_the_plan_in_chromium(capsys: pytest.CaptureFixture[str],
     html = page.read_text()
     assert not re.search(r"<(script|link|img|iframe)[^>]+(src|href)=", html)
 
-    text = dom(tmp_path, page, "t=0")
+    text = dom(tmp_path, page, "t=0&play")
     listed = re.findall(r'<li data-step="(\d+)"[^>]*><span class="skill">\d+\. ([^<]+)</span>'
                         r"\(([^)]*)\)", text)
     assert [(int(n), s, a) for n, s, a in listed] == [

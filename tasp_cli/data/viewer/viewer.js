@@ -8,6 +8,7 @@
   const T = TASP_THREE;
   const D = JSON.parse(document.getElementById('tasp-data').textContent);
   const SEG = { head: '#3b82f6', skill: '#f59e0b', tail: '#10b981', navigate: '#8b5cf6' };
+  const segColour = (kind) => SEG[kind] || '#9aa5b1';   // a kind this page does not know
   const MASK = '#ff00ff';
   const hash = parseHash();
   const mask = hash.mask === 'robot';
@@ -202,7 +203,7 @@
       li.dataset.step = String(s.step);
       if (failed === s.step) li.classList.add('failed');
       if (failed && s.step > failed) li.classList.add('not-run');
-      const segs = s.segments.map((g) => `<div title="${g.kind}" style="flex:${Math.max(g.t1 - g.t0, 0.01)};background:${SEG[g.kind]}"></div>`).join('');
+      const segs = s.segments.map((g) => `<div title="${g.kind}" style="flex:${Math.max(g.t1 - g.t0, 0.01)};background:${segColour(g.kind)}"></div>`).join('');
       const status = s.status ? `<div class="status">${esc(s.status)}${s.reason ? ': ' + esc(s.reason) : ''}</div>` : '';
       li.innerHTML = `<span class="skill">${s.step}. ${esc(s.skill)}</span>(${esc(s.args.join(', '))}) <span class="cls">${esc(s['class'])}</span>${status}<div class="segs">${segs}</div>`;
       li.addEventListener('click', () => { pause(); setTime(s.t0); });
@@ -213,7 +214,7 @@
       s.segments.forEach((g, j) => {
         const d = document.createElement('div');
         d.style.flex = String(Math.max(g.t1 - g.t0, 1e-6));
-        d.style.background = SEG[g.kind];
+        d.style.background = segColour(g.kind);
         d.title = `${s.step}. ${stepText(s)}: ${g.kind} ${g.t0.toFixed(1)}-${g.t1.toFixed(1)} s`;
         if (j === 0) d.classList.add('step-start');
         if (failed === s.step) d.classList.add('failed');

@@ -292,7 +292,7 @@ def _ik(ctx: StepContext, goal: env.TipGoal, key: tuple[Any, ...], seed_q: Any =
 
 def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipGoal,
          key: tuple[Any, ...]) -> StepRefinement | StepFailure:
-    w, m = ctx.world, ctx.manifest
+    w = ctx.world
     group = goal.group
     joints = w.group_joints(group)
     named = frozenset(v for v in binding.values() if v in w.object_names())
@@ -325,7 +325,6 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         return StepFailure("the initiation puts a joint at its limit (no room for the skill)",
                            detail={"groups": [group]} if goal.tool else {},
                            diagnosis=joint_limit(w, joints, q_init))
-    segments: list[SegmentOut] = []
     q_pre = q_init
     if goal.approach is not None:
         pre = env.TipGoal(**{**goal.__dict__, "pos": env.offset_pose(goal.pose,
@@ -341,6 +340,18 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                                self_contacts=own, diagnosis=ik_diagnosis(ctx, skill, binding, pre,
                                                                 pre_ik))
         q_pre = pre_ik.q
+    # The approach, the skill's nominal motion and its sweep are checked before the head
+    # is planned: they fail far more often than the head does (a scoop that cannot
+    # follow its envelope from this grasp) and cost a fraction of an OMPL query, which
+    # is then spent only on samples that can still succeed. Every query has its own
+    # seed, so the order changes no result.
+    ahead = _after_head(ctx, skill, binding, goal, joints, q_pre, q_init, touching, key,
+                        [init_target])
+    if isinstance(ahead, StepFailure):
+        return ahead
+    after_segments, q_init, q_term, targets = ahead
+    q_here = w.get_positions(joints)
+    w.set_positions(joints, q_start)
     # Without a straight approach the head itself ends touching the skill's objects
     # (a hand on a lid): those contacts, and only those, are allowed along it.
     with allowing(w, touching if goal.approach is None else []):
@@ -352,7 +363,30 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         w.set_positions(joints, q_start)
         return StepFailure(f"head motion: {head.status.value}" + own_suffix(own), tuple(head.blame),
                            self_contacts=own)
-    segments.append(from_motion(head, "head"))
+    segments = [from_motion(head, "head"), *after_segments]
+    w.set_positions(joints, q_here)
+    events, changed = _apply_changes(ctx, skill, binding, group, goal, len(segments) - 1)
+    w.set_positions(joints, q_term)
+    tail = _tail(ctx, skill, group, joints, q_term, touching, key)
+    if isinstance(tail, StepFailure):
+        return tail
+    segments += tail
+    return StepRefinement(segments=segments, events=events, targets=targets,
+                          initiation=dict(zip(joints, map(float, q_init), strict=True)),
+                          termination=dict(zip(joints, map(float, q_term), strict=True)),
+                          changed=changed)
+
+
+def _after_head(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipGoal,
+                joints: list[str], q_pre: Any, q_init: Any, touching: list[tuple[str, str]],
+                key: tuple[Any, ...], targets: list[Any]
+                ) -> StepFailure | tuple[list[SegmentOut], Any, Any, list[Any]]:
+    """The straight approach from the pre-pose, the skill's nominal motion and the sweep
+    check: (segments, initiation, termination, targets) or the failure. The world is
+    left as the nominal motion leaves it."""
+    w, m = ctx.world, ctx.manifest
+    group = goal.group
+    segments: list[SegmentOut] = []
     if goal.approach is not None:
         w.set_positions(joints, q_pre)
         pre_pose = _tool_pose(w, goal)
@@ -365,7 +399,6 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         q_init = q_end
     w.set_positions(joints, q_init)
     init_tool = _tool_pose(w, goal)
-    targets = [init_target]
     # the skill's nominal motion: initiation -> termination
     q_term = q_init
     term_targets = env.tip_targets(skill.envelope.termination.tip if skill.envelope else None)
@@ -380,22 +413,13 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                                detail={"groups": [group]} if goal.tool else {})
         segments.append(seg)
         q_term = seg.positions[-1]
-        targets.append(target_json(tgoal))
+        targets = [*targets, target_json(tgoal)]
     else:
         segments.append(SegmentOut("skill", tuple(joints), np.array([q_init]), np.zeros(1)))
     blocked = _sweep_blocked(ctx, skill, binding, init_tool)
     if blocked:
         return StepFailure("the skill's sweep volume is occupied", tuple(blocked))
-    events, changed = _apply_changes(ctx, skill, binding, group, goal, len(segments) - 1)
-    w.set_positions(joints, q_term)
-    tail = _tail(ctx, skill, group, joints, q_term, touching, key)
-    if isinstance(tail, StepFailure):
-        return tail
-    segments += tail
-    return StepRefinement(segments=segments, events=events, targets=targets,
-                          initiation=dict(zip(joints, map(float, q_init), strict=True)),
-                          termination=dict(zip(joints, map(float, q_term), strict=True)),
-                          changed=changed)
+    return segments, q_init, q_term, targets
 
 
 def _other_groups(ctx: StepContext, group: str, contacts: Any) -> list[str]:

@@ -225,6 +225,7 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     own: list[SelfContact] = []
     diagnosis: dict[str, Any] = {}
     definite: list[bool] = []
+    other_arm: list[bool] = []
     snap = w.snapshot()
     for i, goal in enumerate(goals[: ctx.settings.samples_per_step]):
         out = _try(ctx, skill, binding, goal, (*key, i))
@@ -232,6 +233,7 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
             out.choice = sampled(skill, goal)
             return out
         w.restore(snap)
+        other_arm.append(any(g != goal.group for g in out.detail.get("groups", [])))
         reasons.append(out.reason)
         colliders += [c for c in out.colliders if c not in colliders]
         groups += [g for g in out.detail.get("groups", []) if g not in groups]
@@ -249,9 +251,13 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     if diagnosis.get("kind") == "reach":
         # out of reach for certain only if every sample was (no other sample may work)
         diagnosis["definite"] = bool(definite) and all(definite)
+    detail: dict[str, Any] = {"groups": groups} if groups else {}
+    if other_arm and all(other_arm):
+        # every sample ended in another arm that an earlier step put there: more samples
+        # here re-draw the same collision, so the search jumps back at once (plansearch)
+        detail["other_arm"] = True
     return StepFailure(reason=_summary(reasons), colliders=tuple(colliders), query=query,
-                       detail={"groups": groups} if groups else {}, self_contacts=tuple(own),
-                       diagnosis=diagnosis)
+                       detail=detail, self_contacts=tuple(own), diagnosis=diagnosis)
 
 
 def _full_surface(ctx: StepContext, skill: Skill, binding: dict[str, str]

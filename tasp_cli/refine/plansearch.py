@@ -97,8 +97,10 @@ class _Search:
                 continue
             res = self._failed(i, res)
             self.attempt[i] += 1
-            if self.attempt[i] < self.rounds and not res.diagnosis.get("definite"):
-                continue          # another sample round (a definite failure needs none)
+            if self.attempt[i] < self.rounds and not res.diagnosis.get("definite") \
+                    and not res.detail.get("other_arm"):
+                continue          # another sample round (a definite failure needs none,
+                # nor one where another arm, placed by an earlier step, is in every way)
             jump = _target(ref, self.plan, self.refs, i, res, self.attempt, self.rounds,
                            self.inherited)
             if jump is None:

@@ -705,6 +705,11 @@ def main() -> None:
     if limit is not None and limit >= 0:   # a hard stop, start-up included (hardstop.py)
         hardstop.arm(limit, _state["started"])
     code = _run()
+    # the run's translator process (symbolic/translator.py), ended and waited for so
+    # that its CPU time counts as this process's (wait4, /usr/bin/time)
+    end_translator = getattr(sys.modules.get("tasp_cli.symbolic.translator"), "shutdown", None)
+    if end_translator is not None:
+        end_translator()
     for stream in (sys.stdout, sys.stderr):
         with contextlib.suppress(OSError, ValueError):  # a closed pipe: nothing to say
             stream.flush()

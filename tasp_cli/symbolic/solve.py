@@ -166,7 +166,7 @@ def run_driver(domain: str, problem: str, planner: str, *, deadline: Deadline,
         if comp is None:
             code, output = _run_driver_script(tmp, planner, deadline, budget)
         else:
-            code, output = _run(comp.translate_cmd(), tmp, deadline, None, None)
+            code, output = _translate(comp, tmp, deadline)
             if code == 0:
                 cmd = [str(comp.search), *search_args(planner),
                        "--internal-plan-file", "sas_plan"]
@@ -188,6 +188,20 @@ def run_driver(domain: str, problem: str, planner: str, *, deadline: Deadline,
         return EngineRun(Outcome.BUDGET, [], message="search budget exhausted")
     tail = "\n".join(output.strip().splitlines()[-8:])
     return EngineRun(Outcome.ERROR, [], message=f"Fast Downward exited with {code}:\n{tail}")
+
+
+def _translate(comp: Components, tmp: str, deadline: Deadline) -> tuple[int | None, str]:
+    """The translator on ``tmp``: the run's long-lived translator process
+    (symbolic/translator.py), or, with ``TASP_FD_TRANSLATOR=process``, a process of its
+    own per call as the driver runs it (kept to measure one against the other)."""
+    if os.environ.get("TASP_FD_TRANSLATOR") == "process":
+        return _run(comp.translate_cmd(), tmp, deadline, None, None)
+    from tasp_cli.symbolic import translator
+
+    left = deadline.remaining()
+    if left is not None and left <= 0:
+        return None, ""
+    return translator.translate(comp.bin_dir, tmp, left)
 
 
 def _run(cmd: list[str], cwd: str, deadline: Deadline, stdin: Path | None,

@@ -172,20 +172,7 @@ def navigate(grid: OccupancyGrid, fk: FootprintKernels, space: JointSpace,
     stats.plan_time = time.perf_counter() - t0
     stats.raw_waypoints, stats.raw_length = len(raw), space.path_length(raw)
 
-    t1 = time.perf_counter()
-    rng = np.random.default_rng(derive_seed(seed, "navigate"))
-    path, stats.simplify_checks = shortcut(space, raw, is_valid, cfg.step, rng,
-                                           max_attempts=cfg.simplify_attempts,
-                                           max_checks=cfg.simplify_checks)
-    stats.simplify_time = time.perf_counter() - t1
-    t2 = time.perf_counter()
-    bad, n = first_invalid(space, path, is_valid, fine)
-    stats.validate_checks = n
-    if bad is not None:                 # a shortcut clipped something: keep the grid path
-        path = raw
-        bad, n = first_invalid(space, path, is_valid, fine)
-        stats.validate_checks += n
-    stats.validate_time = time.perf_counter() - t2
+    path, bad = _simplified(grid, fk, free, space, raw, is_valid, seed, cfg, stats)
     if bad is not None:
         q = space.interpolate(path[bad], path[bad + 1], 0.5)
         return _fail(PlanStatus.BUDGET_EXHAUSTED, names, "the grid path collides near "
@@ -194,6 +181,81 @@ def navigate(grid: OccupancyGrid, fk: FootprintKernels, space: JointSpace,
     stats.waypoints, stats.length = len(path), space.path_length(path)
     traj = time_parameterize(space, path, velocity, scale=cfg.velocity_scale)
     return NavResult(PlanStatus.SOLVED, names, path, traj, "", (), stats)
+
+
+def on_grid(grid: OccupancyGrid, fk: FootprintKernels, free: np.ndarray) -> Validity:
+    """A pose is free on the grid when the footprint is free centred on its cell and on
+    the cell's eight neighbours, at the nearest heading and the two next to it: a pose
+    lies within a cell and half a heading step of those, so the margin covers what the
+    lattice does not sample. About 2 us a check where the world's exact check costs
+    30-40, on the same geometry, drawn conservatively, that the lattice path was found
+    on."""
+    ox, oy = grid.origin
+    r, (nx, ny) = grid.resolution, grid.shape
+    step = 2 * math.pi / fk.headings
+    hn = fk.headings
+    turns = free & np.roll(free, 1, axis=0) & np.roll(free, -1, axis=0)
+    sure = turns.copy()
+    for di in (-1, 0, 1):
+        for dj in (-1, 0, 1):
+            if di or dj:
+                sure &= _shifted(turns, di, dj)
+    ok = sure.reshape(-1).tolist()
+
+    def valid(q: Array) -> bool:
+        i, j = math.floor((q[0] - ox) / r), math.floor((q[1] - oy) / r)
+        if not (0 <= i < nx and 0 <= j < ny):
+            return False
+        h = round(q[2] / step) % hn
+        return bool(ok[(h * nx + i) * ny + j])
+
+    return valid
+
+
+def _shifted(free: np.ndarray, di: int, dj: int) -> np.ndarray:
+    """free[h, i + di, j + dj] (False beyond the grid's edge), for every heading."""
+    out = np.zeros_like(free)
+    nx, ny = free.shape[1:]
+    out[:, max(0, -di):nx - max(0, di), max(0, -dj):ny - max(0, dj)] = \
+        free[:, max(0, di):nx - max(0, -di), max(0, dj):ny - max(0, -dj)]
+    return out
+
+
+def _simplified(grid: OccupancyGrid, fk: FootprintKernels, free: np.ndarray,
+                space: JointSpace, raw: Array, is_valid: Validity, seed: int,
+                cfg: NavSettings, stats: PlanStats) -> tuple[Array, int | None]:
+    """Shortcut the lattice path, then re-validate it densely with the exact check:
+    (path, None) or (path, the first bad segment).
+
+    While shortcutting, a pose free on the grid (``on_grid``) is taken as free and only
+    the others (near obstacles, and the exact start and goal the grid may not hold) go
+    to the exact check; the exact check then has the last word on the result. Only when
+    it finds a clipped corner is the path shortcut again with the exact check
+    throughout, and failing that the lattice path is kept."""
+    fine = cfg.step / cfg.validate_factor
+    grid_free = on_grid(grid, fk, free)
+    t1 = time.perf_counter()
+    rng = np.random.default_rng(derive_seed(seed, "navigate"))
+    path, _ = shortcut(space, raw, lambda q: grid_free(q) or is_valid(q), cfg.step, rng,
+                       max_attempts=cfg.simplify_attempts, max_checks=cfg.simplify_checks)
+    stats.simplify_time = time.perf_counter() - t1
+    t2 = time.perf_counter()
+    bad, stats.validate_checks = first_invalid(space, path, is_valid, fine)
+    if bad is not None:                 # the grid let a shortcut clip something
+        t3 = time.perf_counter()
+        rng = np.random.default_rng(derive_seed(seed, "navigate"))
+        path, stats.simplify_checks = shortcut(space, raw, is_valid, cfg.step, rng,
+                                               max_attempts=cfg.simplify_attempts,
+                                               max_checks=cfg.simplify_checks)
+        stats.simplify_time += time.perf_counter() - t3
+        bad, n = first_invalid(space, path, is_valid, fine)
+        stats.validate_checks += n
+    if bad is not None:                 # a shortcut clipped something: keep the grid path
+        path = raw
+        bad, n = first_invalid(space, path, is_valid, fine)
+        stats.validate_checks += n
+    stats.validate_time = time.perf_counter() - t2
+    return path, bad
 
 
 def _no_path(grid: OccupancyGrid, fk: FootprintKernels, blocked: np.ndarray,

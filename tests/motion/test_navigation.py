@@ -19,7 +19,7 @@ from tasp_cli.motion.grid import (
 )
 from tasp_cli.motion.lattice import components, cspace_obstacles
 from tasp_cli.motion.mapfile import MapFileError, read_ros_map
-from tasp_cli.motion.navigate import navigate
+from tasp_cli.motion.navigate import navigate, on_grid
 from tasp_cli.motion.result import PlanStatus
 from tasp_cli.motion.simplify import first_invalid
 from tasp_cli.motion.space import JointSpace
@@ -197,3 +197,42 @@ def test_bad_map_files_say_what_is_wrong(tmp_path) -> None:
     (tmp_path / "m.yaml").write_text("image: nope.png\nresolution: 0.05\norigin: [0, 0, 0]\n")
     with pytest.raises(MapFileError, match="cannot read the image"):
         read_ros_map(tmp_path / "m.yaml")
+
+
+def test_a_pose_free_on_the_grid_is_free_at_cell_centres_and_headings(kernels) -> None:
+    # on_grid is what shortcutting takes as free without the exact check: at the poses
+    # the lattice is made of it must never call a colliding pose free
+    grid, valid = scene("open")
+    free = ~cspace_obstacles(grid.occupied, kernels)
+    fast = on_grid(grid, kernels, free)
+    rng = np.random.default_rng(3)
+    said_free = 0
+    for _ in range(400):
+        h, i, j = (int(rng.integers(n)) for n in free.shape)
+        x, y = grid.center(i, j)
+        q = np.array([float(x), float(y), float(kernels.yaw(h))])
+        if fast(q):
+            said_free += 1
+            assert valid(q), q
+    assert said_free > 50
+    assert not fast(np.array([10.0, 0.0, 0.0]))           # outside the grid
+
+
+def test_grid_checked_shortcuts_count_every_exact_check(kernels) -> None:
+    # the exact check runs only where the grid is not sure, and the path it passes is
+    # valid at ten times the final resolution
+    grid, valid = scene("open")
+    calls = []
+
+    def counted(q: np.ndarray) -> bool:
+        calls.append(1)
+        return valid(q)
+
+    r = navigate(grid, kernels, SE2, ROOM_A, ROOM_B, is_valid=counted, velocity=np.ones(3),
+                 seed=2, candidates={"d1"})
+    assert r.status is PlanStatus.SOLVED
+    assert first_invalid(SE2, r.path, valid, 0.002)[0] is None
+    assert r.stats.validate_checks > 0
+    # shortcutting asked the exact check less than the one final pass did (exactly
+    # everywhere, it asks it about 4000 times here)
+    assert len(calls) - r.stats.validate_checks < r.stats.validate_checks

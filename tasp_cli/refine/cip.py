@@ -226,14 +226,21 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     diagnosis: dict[str, Any] = {}
     definite: list[bool] = []
     other_arm: list[bool] = []
+    arm_blocked: set[tuple[Any, ...]] = set()
     snap = w.snapshot()
     for i, goal in enumerate(goals[: ctx.settings.samples_per_step]):
+        if _ik_query(goal) in arm_blocked:
+            # the same target again, whose IK ended in another arm: the same query with
+            # other restarts; the step that placed that arm is where help lies
+            continue
         out = _try(ctx, skill, binding, goal, (*key, i))
         if isinstance(out, StepRefinement):
             out.choice = sampled(skill, goal)
             return out
         w.restore(snap)
         other_arm.append(any(g != goal.group for g in out.detail.get("groups", [])))
+        if other_arm[-1] and out.detail.get("ik_initiation"):
+            arm_blocked.add(_ik_query(goal))
         reasons.append(out.reason)
         colliders += [c for c in out.colliders if c not in colliders]
         groups += [g for g in out.detail.get("groups", []) if g not in groups]
@@ -258,6 +265,13 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
         detail["other_arm"] = True
     return StepFailure(reason=_summary(reasons), colliders=tuple(colliders), query=query,
                        detail=detail, self_contacts=tuple(own), diagnosis=diagnosis)
+
+
+def _ik_query(goal: env.TipGoal) -> tuple[Any, ...]:
+    """What the initiation IK of a sample depends on: samples equal in this pose the
+    same IK query."""
+    return (goal.group, tuple(goal.pos.tolist()), tuple(goal.quat.tolist()), goal.tol_xyz,
+            goal.tol_rpy, goal.tool)
 
 
 def _full_surface(ctx: StepContext, skill: Skill, binding: dict[str, str]
@@ -316,7 +330,8 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         own = tuple(self_contacts(w, final.contacts))
         return StepFailure(f"no IK solution at the initiation target ({final.status.value})"
                            + own_suffix(own), tuple(hit),
-                           detail={"groups": _other_groups(ctx, group, final.contacts)},
+                           detail={"groups": _other_groups(ctx, group, final.contacts),
+                                   "ik_initiation": True},
                            self_contacts=own,
                            diagnosis=ik_diagnosis(ctx, skill, binding, goal, final))
     q_init = final.q

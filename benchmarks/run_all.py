@@ -41,13 +41,13 @@ from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 
-#: The fixed problems, with the whole-process median wall-time target (s) of issue 7
-#: (the shipped scenarios carry the targets of the refinement issue).
+#: The fixed problems, with the whole-process median wall-time target (s) of issue 17
+#: (issue 7's for packed_blocks).
 PROBLEMS: dict[str, tuple[Path, float | None]] = {
-    "kuka_cook": (ROOT / "problems" / "bench" / "kuka_cook.yaml", 0.9),
+    "kuka_cook": (ROOT / "problems" / "bench" / "kuka_cook.yaml", 0.5),
     "packed_blocks": (ROOT / "problems" / "bench" / "packed_blocks.yaml", 7.0),
-    "spot_erase_board": (ROOT / "problems" / "spot_erase_board.yaml", 3.0),
-    "bimanual_peanut_butter": (ROOT / "problems" / "bimanual_peanut_butter.yaml", 2.0),
+    "spot_erase_board": (ROOT / "problems" / "spot_erase_board.yaml", 1.0),
+    "bimanual_peanut_butter": (ROOT / "problems" / "bimanual_peanut_butter.yaml", 1.0),
 }
 QUICK_PROBLEMS = ("kuka_cook", "packed_blocks")
 FAMILIES = ("rooms", "clutter", "packed", "assignment")
@@ -66,8 +66,9 @@ class Job:
     out: Path
 
 
-def run_process(cmd: list[str], timeout_s: float) -> tuple[int, str, str, float, int]:
-    """Run `cmd`; return (exit, stdout, stderr, wall s, peak RSS of the tree in KiB).
+def run_process(cmd: list[str], timeout_s: float) -> tuple[int, str, str, float, int, float]:
+    """Run `cmd`; return (exit, stdout, stderr, wall s, peak RSS of the tree in KiB, CPU s
+    of the tree: user + system, what a shared machine inflates least).
 
     The process runs as `tasp batch` runs an item (`tasp_cli/batch/process.py`): its
     own session, killed with its children at the deadline, and its resource use from
@@ -78,15 +79,16 @@ def run_process(cmd: list[str], timeout_s: float) -> tuple[int, str, str, float,
 
     res = run_isolated(cmd, timeout_s=timeout_s, cwd=ROOT)
     return (res.exit_code, res.stdout, res.stderr, res.wall_s,
-            round(res.peak_rss_mib * 1024))
+            round(res.peak_rss_mib * 1024), res.cpu_s)
 
 
 def run_plan(job: Job, timeout_s: float) -> dict[str, Any]:
     """Plan one problem with one seed in its own process and collect its figures."""
     cmd = [sys.executable, "-m", "tasp_cli.cli", "plan", str(job.problem), "-o", str(job.out),
            "--seed", str(job.seed), "--format", "json", *PLAN_ARGS]
-    code, out, err, wall, rss_kib = run_process(cmd, timeout_s)
+    code, out, err, wall, rss_kib, cpu = run_process(cmd, timeout_s)
     rec: dict[str, Any] = {"seed": job.seed, "exit": code, "wall_s": round(wall, 3),
+                           "cpu_s": round(cpu, 3), "load_1min": round(os.getloadavg()[0], 2),
                            "peak_rss_mib": round(rss_kib / 1024, 1)}
     if code != 0:
         lines = [ln for ln in err.strip().splitlines() if ln.strip()]
@@ -117,6 +119,7 @@ def summarize(name: str, runs: list[dict[str, Any]], target_s: float | None) -> 
     res: dict[str, Any] = {
         "name": name, "runs": len(runs), "solved": len(ok),
         "wall_median_s": med, "wall_min_s": walls[0] if walls else None,
+        "cpu_median_s": _median([r["cpu_s"] for r in runs]),
         "wall_max_s": walls[-1] if walls else None,
         "planning_median_s": _median([r["planning_s"] for r in ok]),
         "startup_median_s": _median([r["startup_s"] for r in ok]),
@@ -211,15 +214,19 @@ def precompile() -> bool:
 def startup_figures(reps: int) -> dict[str, Any]:
     """Median wall time of `tasp --version` and `tasp validate` on the Spot problem."""
     py = sys.executable
-    probes = {"version": [py, "-m", "tasp_cli.cli", "--version"],
-              "validate_spot": [py, "-m", "tasp_cli.cli", "validate",
+    # the console script's module (tasp_cli.entry), as `tasp` runs
+    probes = {"version": [py, "-m", "tasp_cli.entry", "--version"],
+              "validate_spot": [py, "-m", "tasp_cli.entry", "validate",
                                 str(ROOT / "problems" / "spot_erase_board.yaml")]}
-    targets = {"version": 0.3, "validate_spot": 0.6}
+    targets = {"version": 0.1, "validate_spot": 0.3}           # issue 17
     res: dict[str, Any] = {}
     for key, cmd in probes.items():
-        walls = [run_process(cmd, 60)[3] for _ in range(reps)]
+        runs = [run_process(cmd, 60) for _ in range(reps)]
+        walls = [r[3] for r in runs]
         med = round(statistics.median(walls), 3)
-        res[key] = {"median_s": med, "min_s": round(min(walls), 3), "target_s": targets[key],
+        res[key] = {"median_s": med, "min_s": round(min(walls), 3),
+                    "cpu_median_s": round(statistics.median(r[5] for r in runs), 3),
+                    "target_s": targets[key],
                     "meets_target": med <= targets[key]}
     return res
 

@@ -63,3 +63,19 @@ def test_crate_loading_solves_in_one_task_plan(tmp_path: Path, seed: int) -> Non
     st = plan(CRATE, tmp_path / f"crate{seed}", seed=seed).summary["statistics"]
     assert st["task_plans"] == 1
     assert st["re_refinements"] == 3 * st["backjumps"]
+
+
+@pytest.mark.slow
+def test_an_arm_in_the_way_of_every_sample_jumps_back_after_one_ik_query(tmp_path: Path
+                                                                         ) -> None:
+    """bimanual, seed 4: the right arm's first grasp of the jar leaves it where the left
+    arm cannot reach the lid. Every Open sample has the same lid target, so its IK is
+    asked once (not once a sample), and no second round of samples is drawn: the
+    back-jump to the grasp comes at once, and the plan is the one found before."""
+    report = plan(PROBLEMS / "bimanual_peanut_butter.yaml", tmp_path / "bi", seed=4)
+    st = report.summary["statistics"]
+    first = st["backjump_log"][0]
+    assert (first["from"], first["to"]) == (2, 1)
+    assert first["reason"] == ("no IK solution at the initiation target (collision): "
+                               "the left arm collides with the right arm")
+    assert len(report.summary["plan"]) == 5

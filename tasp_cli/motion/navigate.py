@@ -234,19 +234,29 @@ def _simplified(grid: OccupancyGrid, fk: FootprintKernels, free: np.ndarray,
     throughout, and failing that the lattice path is kept."""
     fine = cfg.step / cfg.validate_factor
     grid_free = on_grid(grid, fk, free)
+    exact = [0]                        # the exact checks shortcutting still made
+
+    def either(q: Array) -> bool:
+        if grid_free(q):
+            return True
+        exact[0] += 1
+        return bool(is_valid(q))
+
     t1 = time.perf_counter()
     rng = np.random.default_rng(derive_seed(seed, "navigate"))
-    path, _ = shortcut(space, raw, lambda q: grid_free(q) or is_valid(q), cfg.step, rng,
+    path, _ = shortcut(space, raw, either, cfg.step, rng,
                        max_attempts=cfg.simplify_attempts, max_checks=cfg.simplify_checks)
+    stats.simplify_checks = exact[0]
     stats.simplify_time = time.perf_counter() - t1
     t2 = time.perf_counter()
     bad, stats.validate_checks = first_invalid(space, path, is_valid, fine)
     if bad is not None:                 # the grid let a shortcut clip something
         t3 = time.perf_counter()
         rng = np.random.default_rng(derive_seed(seed, "navigate"))
-        path, stats.simplify_checks = shortcut(space, raw, is_valid, cfg.step, rng,
-                                               max_attempts=cfg.simplify_attempts,
-                                               max_checks=cfg.simplify_checks)
+        path, more = shortcut(space, raw, is_valid, cfg.step, rng,
+                              max_attempts=cfg.simplify_attempts,
+                              max_checks=cfg.simplify_checks)
+        stats.simplify_checks += more
         stats.simplify_time += time.perf_counter() - t3
         bad, n = first_invalid(space, path, is_valid, fine)
         stats.validate_checks += n

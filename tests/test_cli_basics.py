@@ -47,6 +47,21 @@ def test_version(capsys: pytest.CaptureFixture[str]) -> None:
     assert out == f"tasp {__version__}\n"
 
 
+def test_the_console_script_answers_version_without_typer() -> None:
+    # tasp_cli.entry is what `tasp` runs (pyproject's [project.scripts]); the version
+    # needs neither typer nor pydantic, so it imports neither
+    probe = ("import sys; sys.argv = ['tasp', '--version']; from tasp_cli.entry import main; "
+             "main(); sys.stderr.write(' '.join(m for m in ('typer', 'pydantic', 'click') "
+             "if m in sys.modules))")
+    res = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         cwd=REPO, check=True)
+    assert res.stdout == f"tasp {__version__}\n"
+    assert res.stderr == ""
+    entry = subprocess.run([sys.executable, "-m", "tasp_cli.entry", "validate", "--help"],
+                           capture_output=True, text=True, cwd=REPO)
+    assert entry.returncode == 0 and "Example" in entry.stdout   # the rest goes to typer
+
+
 def test_help_lists_commands_with_examples(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "--help")
     assert code == 0

@@ -225,13 +225,22 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     own: list[SelfContact] = []
     diagnosis: dict[str, Any] = {}
     definite: list[bool] = []
+    other_arm: list[bool] = []
+    arm_blocked: set[tuple[Any, ...]] = set()
     snap = w.snapshot()
     for i, goal in enumerate(goals[: ctx.settings.samples_per_step]):
+        if _ik_query(goal) in arm_blocked:
+            # the same target again, whose IK ended in another arm: the same query with
+            # other restarts; the step that placed that arm is where help lies
+            continue
         out = _try(ctx, skill, binding, goal, (*key, i))
         if isinstance(out, StepRefinement):
             out.choice = sampled(skill, goal)
             return out
         w.restore(snap)
+        other_arm.append(any(g != goal.group for g in out.detail.get("groups", [])))
+        if other_arm[-1] and out.detail.get("ik_initiation"):
+            arm_blocked.add(_ik_query(goal))
         reasons.append(out.reason)
         colliders += [c for c in out.colliders if c not in colliders]
         groups += [g for g in out.detail.get("groups", []) if g not in groups]
@@ -249,9 +258,20 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     if diagnosis.get("kind") == "reach":
         # out of reach for certain only if every sample was (no other sample may work)
         diagnosis["definite"] = bool(definite) and all(definite)
+    detail: dict[str, Any] = {"groups": groups} if groups else {}
+    if other_arm and all(other_arm):
+        # every sample ended in another arm that an earlier step put there: more samples
+        # here re-draw the same collision, so the search jumps back at once (plansearch)
+        detail["other_arm"] = True
     return StepFailure(reason=_summary(reasons), colliders=tuple(colliders), query=query,
-                       detail={"groups": groups} if groups else {}, self_contacts=tuple(own),
-                       diagnosis=diagnosis)
+                       detail=detail, self_contacts=tuple(own), diagnosis=diagnosis)
+
+
+def _ik_query(goal: env.TipGoal) -> tuple[Any, ...]:
+    """What the initiation IK of a sample depends on: samples equal in this pose the
+    same IK query."""
+    return (goal.group, tuple(goal.pos.tolist()), tuple(goal.quat.tolist()), goal.tol_xyz,
+            goal.tol_rpy, goal.tool)
 
 
 def _full_surface(ctx: StepContext, skill: Skill, binding: dict[str, str]
@@ -292,7 +312,7 @@ def _ik(ctx: StepContext, goal: env.TipGoal, key: tuple[Any, ...], seed_q: Any =
 
 def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipGoal,
          key: tuple[Any, ...]) -> StepRefinement | StepFailure:
-    w, m = ctx.world, ctx.manifest
+    w = ctx.world
     group = goal.group
     joints = w.group_joints(group)
     named = frozenset(v for v in binding.values() if v in w.object_names())
@@ -310,7 +330,8 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         own = tuple(self_contacts(w, final.contacts))
         return StepFailure(f"no IK solution at the initiation target ({final.status.value})"
                            + own_suffix(own), tuple(hit),
-                           detail={"groups": _other_groups(ctx, group, final.contacts)},
+                           detail={"groups": _other_groups(ctx, group, final.contacts),
+                                   "ik_initiation": True},
                            self_contacts=own,
                            diagnosis=ik_diagnosis(ctx, skill, binding, goal, final))
     q_init = final.q
@@ -325,7 +346,6 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         return StepFailure("the initiation puts a joint at its limit (no room for the skill)",
                            detail={"groups": [group]} if goal.tool else {},
                            diagnosis=joint_limit(w, joints, q_init))
-    segments: list[SegmentOut] = []
     q_pre = q_init
     if goal.approach is not None:
         pre = env.TipGoal(**{**goal.__dict__, "pos": env.offset_pose(goal.pose,
@@ -341,6 +361,18 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                                self_contacts=own, diagnosis=ik_diagnosis(ctx, skill, binding, pre,
                                                                 pre_ik))
         q_pre = pre_ik.q
+    # The approach, the skill's nominal motion and its sweep are checked before the head
+    # is planned: they fail far more often than the head does (a scoop that cannot
+    # follow its envelope from this grasp) and cost a fraction of an OMPL query, which
+    # is then spent only on samples that can still succeed. Every query has its own
+    # seed, so the order changes no result.
+    ahead = _after_head(ctx, skill, binding, goal, joints, q_pre, q_init, touching, key,
+                        [init_target])
+    if isinstance(ahead, StepFailure):
+        return ahead
+    after_segments, q_init, q_term, targets = ahead
+    q_here = w.get_positions(joints)
+    w.set_positions(joints, q_start)
     # Without a straight approach the head itself ends touching the skill's objects
     # (a hand on a lid): those contacts, and only those, are allowed along it.
     with allowing(w, touching if goal.approach is None else []):
@@ -352,7 +384,30 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         w.set_positions(joints, q_start)
         return StepFailure(f"head motion: {head.status.value}" + own_suffix(own), tuple(head.blame),
                            self_contacts=own)
-    segments.append(from_motion(head, "head"))
+    segments = [from_motion(head, "head"), *after_segments]
+    w.set_positions(joints, q_here)
+    events, changed = _apply_changes(ctx, skill, binding, group, goal, len(segments) - 1)
+    w.set_positions(joints, q_term)
+    tail = _tail(ctx, skill, group, joints, q_term, touching, key)
+    if isinstance(tail, StepFailure):
+        return tail
+    segments += tail
+    return StepRefinement(segments=segments, events=events, targets=targets,
+                          initiation=dict(zip(joints, map(float, q_init), strict=True)),
+                          termination=dict(zip(joints, map(float, q_term), strict=True)),
+                          changed=changed)
+
+
+def _after_head(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipGoal,
+                joints: list[str], q_pre: Any, q_init: Any, touching: list[tuple[str, str]],
+                key: tuple[Any, ...], targets: list[Any]
+                ) -> StepFailure | tuple[list[SegmentOut], Any, Any, list[Any]]:
+    """The straight approach from the pre-pose, the skill's nominal motion and the sweep
+    check: (segments, initiation, termination, targets) or the failure. The world is
+    left as the nominal motion leaves it."""
+    w, m = ctx.world, ctx.manifest
+    group = goal.group
+    segments: list[SegmentOut] = []
     if goal.approach is not None:
         w.set_positions(joints, q_pre)
         pre_pose = _tool_pose(w, goal)
@@ -365,7 +420,6 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         q_init = q_end
     w.set_positions(joints, q_init)
     init_tool = _tool_pose(w, goal)
-    targets = [init_target]
     # the skill's nominal motion: initiation -> termination
     q_term = q_init
     term_targets = env.tip_targets(skill.envelope.termination.tip if skill.envelope else None)
@@ -380,22 +434,13 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                                detail={"groups": [group]} if goal.tool else {})
         segments.append(seg)
         q_term = seg.positions[-1]
-        targets.append(target_json(tgoal))
+        targets = [*targets, target_json(tgoal)]
     else:
         segments.append(SegmentOut("skill", tuple(joints), np.array([q_init]), np.zeros(1)))
     blocked = _sweep_blocked(ctx, skill, binding, init_tool)
     if blocked:
         return StepFailure("the skill's sweep volume is occupied", tuple(blocked))
-    events, changed = _apply_changes(ctx, skill, binding, group, goal, len(segments) - 1)
-    w.set_positions(joints, q_term)
-    tail = _tail(ctx, skill, group, joints, q_term, touching, key)
-    if isinstance(tail, StepFailure):
-        return tail
-    segments += tail
-    return StepRefinement(segments=segments, events=events, targets=targets,
-                          initiation=dict(zip(joints, map(float, q_init), strict=True)),
-                          termination=dict(zip(joints, map(float, q_term), strict=True)),
-                          changed=changed)
+    return segments, q_init, q_term, targets
 
 
 def _other_groups(ctx: StepContext, group: str, contacts: Any) -> list[str]:

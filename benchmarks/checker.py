@@ -68,10 +68,10 @@ def _raw_loop(world: Any, joints: list[str], qs: np.ndarray) -> list[bool]:
     from tasp_cli.world._pb import p
 
     cid, robot = world.client, world.robot
-    idx = [world._rb.joint_index[j] for j in joints]
+    idx = [world.rb.joint_index[j] for j in joints]
     (held,) = world.held_bodies()
     group = next(iter(world.attached().values()))
-    tip = world._rb.link(world.tip_link(group))
+    tip = world.rb.link(world.tip_link(group))
     gp, gq = (v.tolist() for v in world.grasp_of(next(iter(world.attached()))))
     out = []
     for q in qs:

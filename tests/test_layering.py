@@ -52,6 +52,41 @@ def _imports(path: Path) -> set[str]:
     return out
 
 
+#: Modules outside world/ that still import PyBullet, each pending its move behind world/'s
+#: methods (docs/architecture.md, "Dependency rules"). Only shrinks.
+PYBULLET_PENDING = {"simulate/record.py"}
+
+
+def _pybullet_imports(path: Path) -> list[str]:
+    """PyBullet (or world's private handle on it, ``world._pb``) imported by a module."""
+    out = []
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            names = [node.module]
+        elif isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        else:
+            continue
+        out += [n for n in names if n.split(".")[0] in ("pybullet", "pybullet_data")
+                or n == "tasp_cli.world._pb"]
+    return out
+
+
+def test_only_world_imports_pybullet() -> None:
+    wrong = []
+    for path in sorted(PKG.rglob("*.py")):
+        rel = path.relative_to(PKG)
+        if rel.parts[0] == "world" or rel.as_posix() in PYBULLET_PENDING:
+            continue
+        wrong += [f"{rel} imports {name}" for name in _pybullet_imports(path)]
+    assert wrong == []
+
+
+def test_the_pending_pybullet_allowance_is_still_needed() -> None:
+    stale = [m for m in sorted(PYBULLET_PENDING) if not _pybullet_imports(PKG / m)]
+    assert stale == [], f"{stale} no longer import PyBullet: drop them from PYBULLET_PENDING"
+
+
 def test_every_import_follows_the_documented_directions() -> None:
     wrong = []
     for path in sorted(PKG.rglob("*.py")):

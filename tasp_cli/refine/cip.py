@@ -116,7 +116,7 @@ def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
             radius = avoid_radius(w, obj)
             poses = [(pos, quat) for pos, quat in poses if not near_placement(
                 pos, avoid, radius)]
-        root = _arm_root(w, group)
+        root = w.first_joint_position(group)
         dist = [float(np.hypot(*(pos[:2] - root[:2]))) for pos, _ in poses]
         poses = [poses[k] for k in sorted(range(len(poses)), key=lambda k: (dist[k], k))][:n]
         approach = None
@@ -131,15 +131,6 @@ def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
                                    tuple(pos.tolist()), (0.0, 0.0, 0.0), approach))
         return out
     return []
-
-
-def _arm_root(w: World, group: str) -> np.ndarray:
-    """Where the group's first joint is, in the world (an arm's shoulder)."""
-    from tasp_cli.world._pb import p
-
-    link = w._indices(w.group_joints(group)[:1])[0]
-    return np.asarray(p.getLinkState(w.robot, link, computeForwardKinematics=1,
-                                     physicsClientId=w.client)[4])
 
 
 #: placement draws per sample kept: the nearest of them to the arm are tried
@@ -180,18 +171,11 @@ def _touching(ctx: StepContext, skill: Skill, binding: dict[str, str], group: st
     return pairs
 
 
-def _supports(w: World, obj: str, gap: float = 0.003) -> list[str]:
-    """What ``obj`` rests on (bodies within ``gap``): a hand grasping it may brush them."""
-    from tasp_cli.world._pb import p
-
-    body = w.body_of(obj)
-    out = []
-    for name in w.object_names():
-        if name == obj or name in w.attached():
-            continue
-        if p.getClosestPoints(body, w.body_of(name), gap, physicsClientId=w.client):
-            out.append(name)
-    return out
+def _supports(w: World, obj: str) -> list[str]:
+    """What ``obj`` rests on (and what leans on it), not held: a hand grasping it may
+    brush them."""
+    held = w.attached()
+    return [n for n in w.touching(obj) if n not in held]
 
 
 def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],

@@ -114,18 +114,10 @@ def read_by(world: World, args: Sequence[str], failure: StepFailure | None,
     return tuple(sorted(found, key=lambda c: (-c.step, _PRIORITY[c.kind], c.subject)))
 
 
-def _touching(world: World, obj: str, gap: float = 0.003) -> list[str]:
-    """Movable objects within ``gap`` of ``obj`` (what it stands on, what stands on it)."""
-    from tasp_cli.world._pb import p
-
-    body = world.body_of(obj)
-    out = []
-    for name in world.object_names():
-        if name == obj or not world.is_movable(name):
-            continue
-        if p.getClosestPoints(body, world.body_of(name), gap, physicsClientId=world.client):
-            out.append(name)
-    return out
+def _touching(world: World, obj: str) -> list[str]:
+    """Movable objects within touching distance of ``obj`` (what it stands on, what
+    stands on it)."""
+    return [n for n in world.touching(obj) if world.is_movable(n)]
 
 
 def named_configurations(world: World, lp: Any) -> list[dict[str, float]]:

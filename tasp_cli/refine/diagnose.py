@@ -40,18 +40,14 @@ def arm_reach(world: World, group: str, tool: tuple[str, str] | None = None) -> 
     """An upper bound on how far the tip (or the held tool frame) gets from the group's
     first joint: rigid links between joint origins, whatever the joints do (prismatic
     joints add their travel)."""
-    from tasp_cli.world._pb import p
-
     joints = world.group_joints(group)
-    idx = world._indices(joints)
-    pts = [np.asarray(p.getLinkState(world.robot, k, computeForwardKinematics=1,
-                                     physicsClientId=world.client)[4]) for k in idx]
+    pts = [world.joint_origin(j) for j in joints]
     tip = world.link_pose(world.tip_link(group))[0]
     pts.append(np.asarray(tip))
     reach = float(sum(np.linalg.norm(b - a) for a, b in pairwise(pts)))
     lo, hi = world.joint_limits(joints)
-    for k, j in enumerate(idx):
-        if p.getJointInfo(world.robot, j, physicsClientId=world.client)[2] == p.JOINT_PRISMATIC:
+    for k, j in enumerate(joints):
+        if world.joint_is_prismatic(j):
             reach += float(hi[k] - lo[k])
     if tool is not None and tool[0] in world.object_names():
         # any grasp of the tool: its frame is at most the tool's diagonal from the tip
@@ -61,11 +57,7 @@ def arm_reach(world: World, group: str, tool: tuple[str, str] | None = None) -> 
 
 
 def _root(world: World, group: str) -> np.ndarray:
-    from tasp_cli.world._pb import p
-
-    link = world._indices(world.group_joints(group)[:1])[0]
-    return np.asarray(p.getLinkState(world.robot, link, computeForwardKinematics=1,
-                                     physicsClientId=world.client)[4])
+    return world.first_joint_position(group)
 
 
 def _roots_over_region(ctx: StepContext, group: str, region: Any,

@@ -23,10 +23,10 @@ from numpy.typing import ArrayLike
 from tasp_cli.simulate.coverage import Coverage
 from tasp_cli.simulate.mirror import supports
 from tasp_cli.simulate.observation import Observation
-from tasp_cli.simulate.physics import DT, HZ, PhysicsWorld
 from tasp_cli.skills.protocol import Motion, Pose
 from tasp_cli.world.kinematics import ik
 from tasp_cli.world.pathcheck import check_path
+from tasp_cli.world.physics import DT, HZ, PhysicsWorld
 from tasp_cli.world.scene import World
 from tasp_cli.world.transforms import as_pose, compose, pose_from
 
@@ -206,14 +206,8 @@ class SimContext:
 
     def sim_gripper(self, joints: list[str], goal: list[float]) -> float:
         """Drive gripper joints to ``goal`` at their effort limit until they stall."""
-        from tasp_cli.world._pb import p
-
         sim = self.sim
-        idx = [sim.rb.joint_index[j] for j in joints]
-        effort = [max(1.0, float(p.getJointInfo(sim.robot, i, physicsClientId=sim.client)[10]))
-                  for i in idx]
-        p.setJointMotorControlArray(sim.robot, idx, p.POSITION_CONTROL, targetPositions=goal,
-                                    forces=effort, physicsClientId=sim.client)
+        sim.position_motors(joints, goal)
         still = 0
         prev = sim.get_positions(joints)
         for k in range(HZ):
@@ -262,13 +256,8 @@ class SimContext:
         self.sim.ungrip(group)
 
     def hand_contacts(self, group: str, name: str) -> int:
-        from tasp_cli.world._pb import p
-
-        sim = self.sim
-        body = sim.body_of(name)
-        links = {c[3] for c in p.getClosestPoints(sim.robot, body, 0.002,
-                                                  physicsClientId=sim.client)}
-        return len(links & set(sim.hand_links(group)))
+        links = self.sim.robot_links_near(name, 0.002)
+        return len(links & set(self.sim.hand_link_indices(group)))
 
     def attach(self, name: str, group: str) -> None:
         self.sim.attach(name, group)

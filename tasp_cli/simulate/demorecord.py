@@ -17,7 +17,7 @@ import numpy as np
 from tasp_cli.demos.format import Demonstration, FrameRec, ObjectRec, StateRec, SweepRec, TipRec
 
 if TYPE_CHECKING:
-    from tasp_cli.simulate.physics import PhysicsWorld
+    from tasp_cli.world.physics import PhysicsWorld
 
 #: Sweep samples per second of simulated time (a 20 Hz recording, as robot logs go).
 SWEEP_HZ = 20.0
@@ -79,7 +79,7 @@ class DemoRecorder:
         so samples share the time of the last physics step)."""
         if self._open is None:
             return
-        from tasp_cli.simulate.physics import DT
+        from tasp_cli.world.physics import DT
 
         held = [self._object(n, False) for n in sorted(self.sim.holds)
                 if n in self.sim.objects]
@@ -89,7 +89,7 @@ class DemoRecorder:
     # ------------------------------------------------------------------ skill runs
     def started(self, call: Any) -> None:
         """The skill is about to run: its start state, and the sweep watch on."""
-        from tasp_cli.simulate.physics import HZ
+        from tasp_cli.world.physics import HZ
 
         names = list(dict.fromkeys(call.args.values()))
         self._steps, self._every = 0, max(1, round(HZ / SWEEP_HZ))

@@ -19,7 +19,6 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from tasp_cli.simulate.coverage import shape_corners
-from tasp_cli.world._pb import p
 from tasp_cli.world.transforms import compose, pose_from
 
 if TYPE_CHECKING:
@@ -52,7 +51,7 @@ def release_part(ctx: SimContext, ch: dict[str, Any]) -> str:
     pose = compose(ref, pose_from(to["xyz"], to["rpy"]))
     corners = np.vstack([shape_corners(s) for s in part.shapes])
     bottom = float(-corners[:, 2].min())
-    z = _support_height(ctx, pose[0])
+    z = ctx.sim.surface_below(pose[0])
     pos = np.array([pose[0][0], pose[0][1], z + bottom + 0.002])
     name = f"{ch['object']}.{ch['part']}"
     sim.add_part(name, part.shapes, PART_MASS, (pos, pose[1]))
@@ -62,22 +61,3 @@ def release_part(ctx: SimContext, ch: dict[str, Any]) -> str:
             break
     ctx.run.sim_time += 1.0
     return name
-
-
-def _support_height(ctx: SimContext, xyz: np.ndarray) -> float:
-    """The first surface below ``xyz`` (from 0.5 m above it) that is not the robot or
-    something it holds."""
-    sim = ctx.sim
-    skip = {sim.robot, *(sim.body_of(n) for n in sim.holds)}
-    top = np.array([xyz[0], xyz[1], xyz[2] + 0.5])
-    end = np.array([xyz[0], xyz[1], -1.0])
-    start = top
-    for _ in range(8):
-        hit = p.rayTest(start.tolist(), end.tolist(), physicsClientId=sim.client)[0]
-        if hit[0] < 0:
-            return 0.0
-        z = float(hit[3][2])
-        if hit[0] not in skip:
-            return z
-        start = np.array([xyz[0], xyz[1], z - 1e-3])
-    return 0.0

@@ -24,7 +24,7 @@ from tasp_cli.simulate.settings import Perturbation
 from tasp_cli.world.transforms import PoseT, compose, invert, quat_mul, yaw_quat
 
 if TYPE_CHECKING:
-    from tasp_cli.simulate.physics import PhysicsWorld
+    from tasp_cli.world.physics import PhysicsWorld
 
 
 @dataclass
@@ -105,7 +105,7 @@ def observe(world: PhysicsWorld, pert: Perturbation, rng: np.random.Generator) -
             continue
         local = world.grasp_local(name)
         if name in noisy:
-            tip = world._link_frame(h.tip)
+            tip = world.link_frame(h.tip)
             seen = _jitter(compose(tip, local), rng, pert.obs_sigma, pert.obs_yaw_sigma)
             local = compose(invert(tip), seen)
         held[name] = (h.group, local)

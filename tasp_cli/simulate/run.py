@@ -120,9 +120,9 @@ def _execute(b: Bundle, lp: Any, req: SimulateRequest, loaded: dict[str, Any],
     from tasp_cli.simulate.executor import SimExecutor
     from tasp_cli.simulate.mirror import unpadded
     from tasp_cli.simulate.observation import displace
-    from tasp_cli.simulate.physics import PhysicsWorld
     from tasp_cli.simulate.replay import PlanReplay
     from tasp_cli.simulate.runner import Runner
+    from tasp_cli.world.physics import PhysicsWorld
     from tasp_cli.world.scene import World
 
     sim = stack.enter_context(PhysicsWorld(lp))

@@ -19,7 +19,6 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from tasp_cli.skills.protocol import Motion, Pose
-from tasp_cli.world._pb import p
 from tasp_cli.world.transforms import (
     as_pose,
     compose,
@@ -105,7 +104,6 @@ class TipServo:
         if the planar base stood there (an arm-only servo planning a sidestep). Solved on
         the belief world's robot with raw joint resets (the hot loop), which is restored."""
         w = self.belief
-        cid, robot = w.client, w.robot
         names = self.ctx.sim.rb.movable_names
         full = self.ctx.sim.get_positions(names)
         if base is not None and self.ctx.sim.rb.base_joints:
@@ -113,60 +111,57 @@ class TipServo:
                 full[names.index(j)] = float(v)
         all_idx = [self.ctx.sim.rb.joint_index[n] for n in names]
         idx = [all_idx[c] for c in self.cols]
-        saved = [s[0] for s in p.getJointStates(robot, all_idx, physicsClientId=cid)]
-        p.resetJointStatesMultiDof(robot, all_idx, [[v] for v in full], physicsClientId=cid)
+        saved = w.raw_positions(all_idx)
+        w.reset_raw(all_idx, full)
         q = full[self.cols].copy() if seed is None else np.asarray(seed, dtype=float).copy()
         err_p = err_r = np.inf
         off = self.tool if self.tool is not None else as_pose((0.0, 0.0, 0.0))
-        off_p, off_q = off[0].tolist(), off[1].tolist()
+        offset = (off[0].tolist(), off[1].tolist())
         target = np.asarray(pos, dtype=float)
         goal_q = None if quat is None else np.asarray(quat, dtype=float)
-        zeros = [0.0] * len(full)
         for it in range(iters):
-            p.resetJointStatesMultiDof(robot, idx, [[v] for v in q], physicsClientId=cid)
-            ls = p.getLinkState(robot, self.tip, computeForwardKinematics=1, physicsClientId=cid)
-            at_p, at_q = p.multiplyTransforms(ls[4], ls[5], off_p, off_q)
-            e_p = target - np.asarray(at_p)
+            w.reset_raw(idx, q)
+            full[self.cols] = q
+            at = w.tool_jacobian(self.tip, offset, full.tolist())
+            e_p = target - at.pos
             err_p = float(np.linalg.norm(e_p))
             soft = None
             if goal_q is not None:
-                rot = np.asarray(p.getMatrixFromQuaternion(at_q)).reshape(3, 3)
-                axis = rot[:, 0]
+                axis = at.rot[:, 0]
                 soft = np.eye(3) - (1.0 - self.roll_weight) * np.outer(axis, axis)
-                e_r = soft @ rotation_vector(quat_mul(goal_q, quat_conj(np.asarray(at_q))))
+                e_r = soft @ rotation_vector(quat_mul(goal_q, quat_conj(at.quat)))
                 err_r = float(np.linalg.norm(e_r - self.roll_weight * axis * (axis @ e_r)))
                 err = np.concatenate([e_p, 0.5 * e_r])
             else:
                 err = e_p
             if err_p < tol and (goal_q is None or err_r < 5 * tol):
                 break
-            full[self.cols] = q
-            com = np.asarray(p.getMatrixFromQuaternion(ls[1])).reshape(3, 3)
-            local = (com.T @ (np.asarray(at_p) - np.asarray(ls[0]))).tolist()
-            jl, ja = p.calculateJacobian(robot, self.tip, local, full.tolist(), zeros, zeros,
-                                         physicsClientId=cid)
-            jac = np.asarray(jl)[:, self.cols]
+            jac = at.linear[:, self.cols]
             if soft is not None:
-                jac = np.vstack([jac, 0.5 * soft @ np.asarray(ja)[:, self.cols]])
-            jac = jac @ self.basis
-            wts = np.abs(self.basis.T) @ self.weights
-            wj = jac * wts
-            pinv = (wts[:, None] * jac.T) @ np.linalg.inv(wj @ jac.T + 1e-4 * np.eye(len(err)))
-            du = pinv @ err
-            if self.posture and (self.posture_iters is None or it < self.posture_iters):
-                # the arm keeps a posture in the task's null space: for long pushes the
-                # base walks instead of the arm stretching into a singularity
-                rest = self.basis.T @ np.where(self.arm, self.rest - q, 0.0)
-                du += (np.eye(len(du)) - pinv @ jac) @ (self.posture * rest)
-            dq = self.basis @ du
-            step = float(np.max(np.abs(dq)))
-            if step > 0.2:
-                dq *= 0.2 / step
-            q = q + dq
-            # turning joints stay continuous (near where they are), the others in limits
-            q = np.where(self.wrap, q, np.clip(q, self.lo, self.hi))
-        p.resetJointStatesMultiDof(robot, all_idx, [[v] for v in saved], physicsClientId=cid)
+                jac = np.vstack([jac, 0.5 * soft @ at.angular[:, self.cols]])
+            q = self._update(q, it, err, jac)
+        w.reset_raw(all_idx, saved)
         return q, err_p, (0.0 if goal_q is None else err_r)
+
+    def _update(self, q: np.ndarray, it: int, err: np.ndarray, jac: np.ndarray) -> np.ndarray:
+        """One damped least-squares step of :meth:`solve` in the active basis."""
+        jac = jac @ self.basis
+        wts = np.abs(self.basis.T) @ self.weights
+        wj = jac * wts
+        pinv = (wts[:, None] * jac.T) @ np.linalg.inv(wj @ jac.T + 1e-4 * np.eye(len(err)))
+        du = pinv @ err
+        if self.posture and (self.posture_iters is None or it < self.posture_iters):
+            # the arm keeps a posture in the task's null space: for long pushes the
+            # base walks instead of the arm stretching into a singularity
+            rest = self.basis.T @ np.where(self.arm, self.rest - q, 0.0)
+            du += (np.eye(len(du)) - pinv @ jac) @ (self.posture * rest)
+        dq = self.basis @ du
+        step = float(np.max(np.abs(dq)))
+        if step > 0.2:
+            dq *= 0.2 / step
+        q = q + dq
+        # turning joints stay continuous (near where they are), the others in limits
+        return np.where(self.wrap, q, np.clip(q, self.lo, self.hi))
 
     def goto(self, pos: np.ndarray, quat: np.ndarray | None, duration: float,
              tol: float = 0.01) -> Motion:

@@ -34,13 +34,13 @@ BELOW = 0.02
 
 
 def link_keys(w: World, name: str) -> list[LinkKey]:
-    objects = w._objects.by_name
+    objects = w.scene.by_name
     if name in objects:
         return [(g.body, k) for g in objects[name].bodies.values()
                 for k in range(-1, g.n_shapes - 1)]
     if name == w.robot_name:
-        return [(w.robot, k) for k in w._rb.geometric]
-    return [(w.robot, w._rb.link(name))]
+        return [(w.robot, k) for k in w.rb.geometric]
+    return [(w.robot, w.rb.link(name))]
 
 
 def body_pairs(w: World, a: str, b: str) -> list[tuple[LinkKey, LinkKey]]:
@@ -50,7 +50,7 @@ def body_pairs(w: World, a: str, b: str) -> list[tuple[LinkKey, LinkKey]]:
 
 def base_links(w: World) -> list[int]:
     """Robot links with geometry that only the base moves."""
-    rb = w._rb
+    rb = w.rb
     roots = {rb.joint_index[rb.base_joints[2]]} if rb.base_joints else {-1}
     out = []
     for link in rb.geometric:
@@ -63,14 +63,14 @@ def base_links(w: World) -> list[int]:
 
 
 def permanent_pairs(w: World, start: dict[str, float]) -> list[tuple[LinkKey, LinkKey]]:
-    rb, cid = w._rb, w.client
+    rb, cid = w.rb, w.client
     configs = [named_configuration(rb.spec, n) for n in rb.spec.configurations]
     pairs = [((rb.body, a), (rb.body, b)) for a, b in self_collision_pairs(rb, [*configs, start])]
     ground = base_links(w)
-    for obj in w._objects.by_name.values():
+    for obj in w.scene.by_name.values():
         if obj.candidate:
             continue
-        top = w._objects.aabb(obj)[1][2]
+        top = w.scene.aabb(obj)[1][2]
         for link in ground:
             bottom = float(np.array(p.getAABB(rb.body, link, physicsClientId=cid)[0])[2])
             touching = not rb.planar and p.getClosestPoints(rb.body, obj.body, 1e-3, link,

@@ -94,7 +94,7 @@ class CollisionChecker:
         uses it for the objects it has only observed."""
         w = self.world
         for name in names:
-            for geo in w._objects.get(name).bodies.values():
+            for geo in w.scene.get(name).bodies.values():
                 self.margins[geo.body] = float(margin)
         self._fns.clear()
 
@@ -102,7 +102,7 @@ class CollisionChecker:
     def validity_fn(self, joints: Sequence[str]) -> Callable[[Sequence[float]], bool]:
         """``valid(values) -> bool`` for these joints; sets them and checks."""
         w = self.world
-        idx, cid, robot = w._indices(joints), w.client, w.robot
+        idx, cid, robot = w.joint_indices(joints), w.client, w.robot
         att = w._att_fast  # mutated in place by attach/detach: always current
         reset, detect = p.resetJointStatesMultiDof, p.performCollisionDetection
         contacts, link_state = p.getContactPoints, p.getLinkState

@@ -124,10 +124,10 @@ class _Solver:
 
     def __init__(self, world: World, group: str, target: PoseT, tool: PoseT,
                  pos_only: bool) -> None:
-        rb = world._rb
+        rb = world.rb
         self.w, self.cid, self.robot = world, world.client, world.robot
         self.joints = world.group_joints(group)
-        self.idx = world._indices(self.joints)
+        self.idx = world.joint_indices(self.joints)
         self.tip = rb.link(world.tip_link(group))
         self.cols = [rb.movable.index(j) for j in self.idx]
         self.lo, self.hi = world.joint_limits(self.joints)

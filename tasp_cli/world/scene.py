@@ -40,20 +40,18 @@ API (the motion layer codes against it; names are manifest names, poses are
 
 from __future__ import annotations
 
-import contextlib
-import weakref
-from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from tasp_cli.world import acm
-from tasp_cli.world._pb import p, quiet
+from tasp_cli.world._pb import p
+from tasp_cli.world.core import RobotCore
 from tasp_cli.world.filters import ROLE_HELD, ROLE_ROBOT, ROLE_WORLD, PairFilter, set_role
 from tasp_cli.world.geometry import BodyBuilder
 from tasp_cli.world.objects import Objects
-from tasp_cli.world.robot import RobotBody, load_robot, named_configuration, start_configuration
+from tasp_cli.world.robot import load_robot, start_configuration
 from tasp_cli.world.snapshot import Attachment, ObjectState, Snapshot, restore, take
 from tasp_cli.world.transforms import Array, PoseT, as_pose, compose, invert, pose_from
 
@@ -62,35 +60,25 @@ if TYPE_CHECKING:
     from tasp_cli.world.collision import CollisionChecker
 
 
-class World:
+class World(RobotCore):
     """One problem's PyBullet world. Build with :meth:`from_problem`."""
-
-    def __init__(self, lp: LoadedProblem) -> None:
-        with quiet():
-            self.client: int = p.connect(p.DIRECT)
-        self._finalizer = weakref.finalize(self, _disconnect, self.client)
-        try:
-            self._build(lp)
-        except BaseException:
-            self.close()
-            raise
 
     def _build(self, lp: LoadedProblem) -> None:
         self.problem = lp
         spec = lp.manifest.model.robot
-        self._rb: RobotBody = load_robot(self.client, lp.manifest.resolve(spec.urdf), spec)
-        self.robot: int = self._rb.body
+        self.rb = load_robot(self.client, lp.manifest.resolve(spec.urdf), spec)
+        self.robot: int = self.rb.body
         self.robot_name: str = spec.name
         self.pairs = PairFilter(self.client)
-        for link in self._rb.geometric:
+        for link in self.rb.geometric:
             p.setCollisionFilterGroupMask(self.robot, link, *ROLE_ROBOT,
                                           physicsClientId=self.client)
-        self._objects = Objects(self.client, BodyBuilder(self.client, lp.resolve),
-                                lp.model.objects, spec.padding)
+        #: the objects' bodies, models and anchors (objects.py)
+        self.scene = Objects(self.client, BodyBuilder(self.client, lp.resolve),
+                             lp.model.objects, spec.padding)
         self._attached: dict[str, tuple[Attachment, list[Any]]] = {}
         #: (body, tip link, grasp pos, grasp quat) per held object: the hot path's view.
         self._att_fast: list[tuple[int, int, tuple[float, ...], tuple[float, ...]]] = []
-        self._index_cache: dict[tuple[str, ...], list[int]] = {}
         self._place_robot(lp)
         self.pairs.allow(acm.permanent_pairs(self, self._start))
         for obj, held in lp.model.robot.holding.items():
@@ -106,92 +94,23 @@ class World:
 
     def _place_robot(self, lp: LoadedProblem) -> None:
         start = lp.model.robot
-        if start.pose is not None and not self._rb.planar:
+        if start.pose is not None and not self.rb.planar:
             pose = pose_from(start.pose.xyz, start.pose.rpy, start.pose.quat)
             if start.pose.relative_to != "world":
-                ref = self._objects.get(start.pose.relative_to)
+                ref = self.scene.get(start.pose.relative_to)
                 pose = compose((ref.pos, ref.quat), pose)
-            # PyBullet places a base by its centre of mass, not by its URDF frame
-            com = compose(pose, self._rb.base_inertial)
-            p.resetBasePositionAndOrientation(self.robot, com[0].tolist(), com[1].tolist(),
-                                              physicsClientId=self.client)
-        self._start = start_configuration(self._rb.spec, start)
+            self.place_base(pose)
+        self._start = start_configuration(self.rb.spec, start)
         self.set_positions(list(self._start), list(self._start.values()))
-
-    # ------------------------------------------------------------------ lifecycle
-    def close(self) -> None:
-        self._finalizer()
-
-    @property
-    def closed(self) -> bool:
-        return not self._finalizer.alive
 
     def __enter__(self) -> World:
         return self
 
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
     # ------------------------------------------------------------------ joints
-    def groups(self) -> list[str]:
-        return list(self._rb.spec.groups) + (["base"] if self._rb.planar else [])
-
-    def group_joints(self, group: str) -> list[str]:
-        """A manifest group's joints; ``base`` is the planar base's (x, y, yaw)."""
-        if group == "base" and self._rb.base_joints:
-            return list(self._rb.base_joints)
-        return list(self._rb.group(group).joints)
-
-    def tip_link(self, group: str) -> str:
-        tip = self._rb.group(group).tip
-        if tip is None:
-            raise ValueError(f"group '{group}' has no tip link")
-        return tip
-
-    def gripper_joints(self, group: str) -> list[str]:
-        g = self._rb.group(group).gripper
-        return list(g.joints) if g else []
-
-    def movable_joints(self) -> list[str]:
-        return self._rb.movable_names
-
-    def named_configuration(self, name: str) -> dict[str, float]:
-        return named_configuration(self._rb.spec, name)
-
     def start_configuration(self) -> dict[str, float]:
         return dict(self._start)
 
-    def _indices(self, joints: Sequence[str]) -> list[int]:
-        key = tuple(joints)
-        idx = self._index_cache.get(key)
-        if idx is None:
-            try:
-                idx = [self._rb.joint_index[j] for j in key]
-            except KeyError as exc:
-                raise KeyError(f"robot '{self.robot_name}' has no joint {exc}") from None
-            self._index_cache[key] = idx
-        return idx
-
-    def joint_limits(self, joints: Sequence[str]) -> tuple[Array, Array]:
-        self._indices(joints)
-        return (np.array([self._rb.lower[j] for j in joints]),
-                np.array([self._rb.upper[j] for j in joints]))
-
-    def velocity_limits(self, joints: Sequence[str]) -> Array:
-        self._indices(joints)
-        return np.array([self._rb.velocity[j] for j in joints])
-
-    def get_positions(self, joints: Sequence[str]) -> Array:
-        states = p.getJointStates(self.robot, self._indices(joints), physicsClientId=self.client)
-        return np.array([s[0] for s in states])
-
-    def set_positions(self, joints: Sequence[str], values: ArrayLike) -> None:
-        """Reset joints (no dynamics); held objects follow the tip."""
-        idx = self._indices(joints)
-        vals = np.asarray(values, dtype=float).reshape(-1, 1).tolist()
-        if len(vals) != len(idx):
-            raise ValueError(f"{len(idx)} joints but {len(vals)} values")
-        p.resetJointStatesMultiDof(self.robot, idx, vals, physicsClientId=self.client)
+    def _moved(self) -> None:
         if self._att_fast:
             self._follow()
 
@@ -202,71 +121,62 @@ class World:
             pos, orn = p.multiplyTransforms(ls[4], ls[5], gp, gq)
             p.resetBasePositionAndOrientation(body, pos, orn, physicsClientId=cid)
 
-    def link_pose(self, link: str) -> PoseT:
-        """A robot link's frame (URDF frame, not its centre of mass) in the world."""
-        i = self._rb.link(link)
-        if i == -1:  # the base's pose is its centre of mass: take the inertial offset off
-            com = p.getBasePositionAndOrientation(self.robot, physicsClientId=self.client)
-            return compose(as_pose(*com), invert(self._rb.base_inertial))
-        s = p.getLinkState(self.robot, i, computeForwardKinematics=1, physicsClientId=self.client)
-        return np.array(s[4]), np.array(s[5])
-
     # ------------------------------------------------------------------ objects
     def object_names(self) -> list[str]:
-        return list(self._objects.by_name)
+        return list(self.scene.by_name)
 
     def movable_or_articulated(self) -> list[str]:
-        return [n for n, o in self._objects.by_name.items() if o.candidate]
+        return [n for n, o in self.scene.by_name.items() if o.candidate]
 
     def is_movable(self, name: str) -> bool:
-        return bool(self._objects.get(name).spec.movable)
+        return bool(self.scene.get(name).spec.movable)
 
     def body_of(self, name: str) -> int:
-        return self.robot if name == self.robot_name else self._objects.get(name).body
+        return self.robot if name == self.robot_name else self.scene.get(name).body
 
     def name_of(self, body: int) -> str:
         if body == self.robot:
             return self.robot_name
         try:
-            return self._objects.by_body[body].name
+            return self.scene.by_body[body].name
         except KeyError:
             raise KeyError(f"no body {body} in this world") from None
 
     def link_name(self, body: int, link: int) -> str:
         """A contact's link as a name: a URDF link, or ``[model.]shapeN`` of an object."""
         if body == self.robot:
-            return self._rb.link_name[link]
-        return self._objects.by_body[body].link_label(link)
+            return self.rb.link_name[link]
+        return self.scene.by_body[body].link_label(link)
 
     def object_pose(self, name: str) -> PoseT:
-        obj = self._objects.get(name)
+        obj = self.scene.get(name)
         if obj.held:
-            self._objects.sync_pose(obj)
+            self.scene.sync_pose(obj)
         return obj.pos.copy(), obj.quat.copy()
 
     def set_object_pose(self, name: str, pos: ArrayLike, quat: ArrayLike) -> None:
         """Place a free object (it loses its anchor; objects anchored to it follow)."""
-        obj = self._objects.get(name)
+        obj = self.scene.get(name)
         if obj.held:
             raise ValueError(f"'{name}' is held by group '{self._attached[name][0].group}': "
                              "detach it first")
         obj.anchor = None
-        self._objects.place(obj, *as_pose(pos, quat))
-        self._objects.repose_dependents(obj)
+        self.scene.place(obj, *as_pose(pos, quat))
+        self.scene.repose_dependents(obj)
 
     def frames(self, name: str) -> list[str]:
-        return list(self._objects.get(name).frames())
+        return list(self.scene.get(name).frames())
 
     def frame_pose(self, name: str, frame: str) -> PoseT:
         """A named frame of an object (its current static model's frames first)."""
-        obj = self._objects.get(name)
+        obj = self.scene.get(name)
         if obj.held:
-            self._objects.sync_pose(obj)
-        return self._objects.frame_pose(obj, frame)
+            self.scene.sync_pose(obj)
+        return self.scene.frame_pose(obj, frame)
 
     def frame_local(self, name: str, frame: str) -> PoseT:
         """A named frame of an object in the object's own frame (current static model)."""
-        return self._objects.frame_local(self._objects.get(name), frame)
+        return self.scene.frame_local(self.scene.get(name), frame)
 
     def pose_in(self, name: str, xyz: ArrayLike = (0.0, 0.0, 0.0),
                 rpy: ArrayLike = (0.0, 0.0, 0.0), frame: str | None = None) -> PoseT:
@@ -276,33 +186,40 @@ class World:
                                       np.asarray(rpy, dtype=float).tolist()))
 
     def models(self, name: str) -> list[str]:
-        return list(self._objects.get(name).spec.models or [])
+        return list(self.scene.get(name).spec.models or [])
 
     def model_of(self, name: str) -> str | None:
-        obj = self._objects.get(name)
+        obj = self.scene.get(name)
         return obj.model if obj.articulated else None
 
     def set_model(self, name: str, state: str) -> None:
         """Switch an articulated object's static model; objects resting in its frames
         move with it."""
-        obj = self._objects.get(name)
+        obj = self.scene.get(name)
         before = obj.body
-        self._objects.switch(obj, state)
+        self.scene.switch(obj, state)
         if obj.held and obj.body != before:
             self._refresh_fast()
-        self._objects.repose_dependents(obj)
+        self.scene.repose_dependents(obj)
 
     def aabb(self, name: str, model: str | None = None) -> tuple[Array, Array]:
         """World AABB of an object (current or another static model), or of the robot."""
         if name == self.robot_name:
             boxes = [p.getAABB(self.robot, k, physicsClientId=self.client)
-                     for k in self._rb.geometric]
+                     for k in self.rb.geometric]
             return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
-        return self._objects.aabb(self._objects.get(name), model)
+        return self.scene.aabb(self.scene.get(name), model)
+
+    def touching(self, name: str, gap: float = 0.003) -> list[str]:
+        """Objects within ``gap`` of ``name`` (what it rests on, what rests on it, what
+        leans on it), in the problem's object order."""
+        body = self.body_of(name)
+        return [o for o in self.object_names() if o != name and p.getClosestPoints(
+            body, self.body_of(o), gap, physicsClientId=self.client)]
 
     def robot_link_aabbs(self) -> list[tuple[Array, Array]]:
         return [tuple(map(np.array, p.getAABB(self.robot, k, physicsClientId=self.client)))
-                for k in self._rb.geometric]  # type: ignore[misc]
+                for k in self.rb.geometric]  # type: ignore[misc]
 
     # ------------------------------------------------------------------ grasping
     def attach(self, obj: str, group: str, grasp: tuple[ArrayLike, ArrayLike] | None = None,
@@ -311,7 +228,7 @@ class World:
         the tip frame (the inverse of a manifest GraspPose, which is the tip pose in the
         object frame); None keeps the current relative pose. The object may then touch
         the hand (the links fixed to the tip and the fingers)."""
-        o = self._objects.get(obj)
+        o = self.scene.get(obj)
         if o.held:
             raise ValueError(f"'{obj}' is already held by group "
                              f"'{self._attached[obj][0].group}'")
@@ -321,7 +238,7 @@ class World:
             gpose = compose(invert(self.link_pose(self.tip_link(group))), (o.pos, o.quat))
         else:
             gpose = as_pose(*grasp)
-        hand = [(self.robot, self._rb.link(n)) for n in self.hand_links(group)]
+        hand = [(self.robot, self.rb.link(n)) for n in self.hand_links(group)]
         keys = self.pairs.allow([(x, h) for x in acm.link_keys(self, obj) for h in hand])
         att = Attachment(obj, group, tuple(gpose[0].tolist()), tuple(gpose[1].tolist()))
         self._attached[obj] = (att, keys)
@@ -332,22 +249,16 @@ class World:
 
     def detach(self, obj: str) -> None:
         """Release a held object where it is now."""
-        o = self._objects.get(obj)
+        o = self.scene.get(obj)
         if not o.held:
             raise ValueError(f"'{obj}' is not held")
-        self._objects.sync_pose(o)
+        self.scene.sync_pose(o)
         _, keys = self._attached.pop(obj)
         self.pairs.release(keys)
         o.held = False
         set_role(self.client, o.body, o.geometry.n_shapes, ROLE_WORLD)
         self._refresh_fast()
-        self._objects.repose_dependents(o)
-
-    def hand_links(self, group: str) -> list[str]:
-        """Links a held object may touch: the rigid hand the tip is fixed to and the
-        fingers (links with geometry only)."""
-        geo = set(self._rb.geometric)
-        return [self._rb.link_name[k] for k in sorted(self._rb.gripper_links(group)) if k in geo]
+        self.scene.repose_dependents(o)
 
     def attached(self) -> dict[str, str]:
         return {name: att.group for name, (att, _) in self._attached.items()}
@@ -358,7 +269,7 @@ class World:
 
     def _refresh_fast(self) -> None:
         self._att_fast[:] = [
-            (self._objects.by_name[n].body, self._rb.link(self.tip_link(a.group)),
+            (self.scene.by_name[n].body, self.rb.link(self.tip_link(a.group)),
              a.grasp_pos, a.grasp_quat) for n, (a, _) in self._attached.items()]
 
     def held_bodies(self) -> list[int]:
@@ -372,11 +283,6 @@ class World:
     def restore(self, s: Snapshot) -> None:
         """Return to a snapshot, touching only what differs."""
         restore(self, s)
-
-
-def _disconnect(cid: int) -> None:
-    with contextlib.suppress(Exception):  # interpreter shutting down, client gone
-        p.disconnect(physicsClientId=cid)
 
 
 __all__ = ["Attachment", "ObjectState", "Snapshot", "World"]

@@ -46,7 +46,7 @@ def _part(group: str) -> str:
 def group_of_link(world: World, link: str) -> str:
     """The joint group a robot link moves with: the group of the nearest joint above
     it that belongs to a group (fingers move with their arm), else "robot"."""
-    rb = world._rb
+    rb = world.rb
     by_joint = {j: g for g in world.groups() if g != "base" for j in world.group_joints(g)}
     names = {v: k for k, v in rb.link_name.items()}
     idx = names.get(link, -1)

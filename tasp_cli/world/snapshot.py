@@ -52,7 +52,7 @@ class Snapshot:
 
 
 def take(w: World) -> Snapshot:
-    rb, objects = w._rb, w._objects
+    rb, objects = w.rb, w.scene
     q = tuple(s[0] for s in p.getJointStates(w.robot, rb.movable, physicsClientId=w.client))
     for name in w._attached:
         objects.sync_pose(objects.by_name[name])
@@ -63,7 +63,7 @@ def take(w: World) -> Snapshot:
 
 
 def restore(w: World, s: Snapshot) -> None:
-    objects = w._objects
+    objects = w.scene
     want = {a.obj: a for a in s.attached}
     for name in list(w._attached):
         if w._attached[name][0] != want.get(name):
@@ -81,7 +81,7 @@ def restore(w: World, s: Snapshot) -> None:
     for name, att in want.items():
         if name not in w._attached:
             w.attach(name, att.group, (att.grasp_pos, att.grasp_quat))
-    p.resetJointStatesMultiDof(w.robot, w._rb.movable, [[v] for v in s.joints],
+    p.resetJointStatesMultiDof(w.robot, w.rb.movable, [[v] for v in s.joints],
                                physicsClientId=w.client)
     if w._att_fast:
         w._follow()

@@ -40,7 +40,7 @@ def test_self_collision_is_reported_with_links(spot: World) -> None:
 def test_acm_allows_only_designed_contacts(bimanual: World) -> None:
     """Adjacent links and the closed fingers may touch; the two arms may not."""
     pairs = bimanual.pairs
-    link = bimanual._rb.link
+    link = bimanual.rb.link
     r = bimanual.robot
     assert pairs.allowed((r, link("left_link_3")), (r, link("left_link_4")))
     assert pairs.allowed((r, link("left_finger_l_link")), (r, link("left_finger_r_link")))
@@ -156,7 +156,7 @@ def _reference_valid(w: World) -> bool:
     def keys(body: int) -> list[tuple[int, int]]:
         return [(body, k) for k in range(-1, p.getNumJoints(body, physicsClientId=cid))]
 
-    mine = [(robot, k) for k in w._rb.geometric] + [k for b in held for k in keys(b)]
+    mine = [(robot, k) for k in w.rb.geometric] + [k for b in held for k in keys(b)]
     world = [k for n in w.object_names() if w.body_of(n) not in held for k in keys(w.body_of(n))]
     for i, a in enumerate(mine):
         for b in mine[i + 1:] + world:

@@ -3,7 +3,7 @@
 Why apart from physics.py: this is bookkeeping over bodies (where an object is, what it
 rests in, which static model is current, where a frame of a turning door is now), with
 a few PyBullet calls; the world's build and its stepping live in physics.py. Mixed
-into :class:`~tasp_cli.simulate.physics.PhysicsWorld`.
+into :class:`~tasp_cli.world.physics.PhysicsWorld`.
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from tasp_cli.simulate.bodies import fixed_constraint
 from tasp_cli.world._pb import p
+from tasp_cli.world.dynamic import fixed_constraint
 from tasp_cli.world.transforms import PoseT, as_pose, compose, invert, pose_from
 
 #: A grasp constraint's strength, N: far above what any skill here pulls with.

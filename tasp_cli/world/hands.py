@@ -3,7 +3,7 @@
 Why constraints made where the fingers stopped: a grasp in simulation should be as
 good or as poor as the closing gripper left it, so the in-hand pose is whatever the
 physics produced, and the tool frame of a skewed eraser is skewed. Mixed into
-:class:`~tasp_cli.simulate.physics.PhysicsWorld`.
+:class:`~tasp_cli.world.physics.PhysicsWorld`.
 """
 
 from __future__ import annotations
@@ -11,9 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from tasp_cli.simulate.bodies import fixed_constraint
-from tasp_cli.simulate.sim_objects import GRASP_FORCE, SimObject
 from tasp_cli.world._pb import p
+from tasp_cli.world.dynamic import fixed_constraint
+from tasp_cli.world.sim_objects import GRASP_FORCE, SimObject
 from tasp_cli.world.transforms import PoseT, compose, invert
 
 
@@ -40,8 +40,8 @@ class HandsMixin:
         def body_of(self, name: str) -> int: ...
         def object_pose(self, name: str) -> PoseT: ...
         def tip_link(self, group: str) -> str: ...
-        def hand_links(self, group: str) -> list[int]: ...
-        def _link_frame(self, link: int) -> PoseT: ...
+        def hand_link_indices(self, group: str) -> list[int]: ...
+        def link_frame(self, link: int) -> PoseT: ...
         def _place(self, o: SimObject, pose: PoseT) -> None: ...
     def attach(self, name: str, group: str) -> None:
         """Weld ``name`` to the group's tip where it is now."""
@@ -49,13 +49,13 @@ class HandsMixin:
             raise ValueError(f"'{name}' is already held by '{self.holds[name].group}'")
         body = self.body_of(name)
         tip = self.rb.link(self.tip_link(group))
-        local = compose(invert(self._link_frame(tip)), self.object_pose(name))
+        local = compose(invert(self.link_frame(tip)), self.object_pose(name))
         c = fixed_constraint(self.client, self.robot, tip, body, -1, GRASP_FORCE)
         self.holds[name] = Hold(name, group, tip, local, c)
         if name in self.objects:
             o = self.objects[name]
             o.mode, o.anchor = "held", None
-        for link in self.hand_links(group):
+        for link in self.hand_link_indices(group):
             for k in range(-1, p.getNumJoints(body, physicsClientId=self.client)):
                 p.setCollisionFilterPair(self.robot, body, link, k, 0, physicsClientId=self.client)
 
@@ -64,7 +64,7 @@ class HandsMixin:
         h = self.holds.pop(name)
         p.removeConstraint(h.constraint, physicsClientId=self.client)
         body = self.body_of(name)
-        for link in self.hand_links(h.group):
+        for link in self.hand_link_indices(h.group):
             for k in range(-1, p.getNumJoints(body, physicsClientId=self.client)):
                 p.setCollisionFilterPair(self.robot, body, link, k, 1, physicsClientId=self.client)
         if name in self.objects:
@@ -73,7 +73,7 @@ class HandsMixin:
     def grip(self, group: str, name: str, reach: float) -> bool:
         """Weld the tip to the nearest link of ``name`` within ``reach`` (a handle)."""
         body = self.body_of(name)
-        hand = self.hand_links(group)
+        hand = self.hand_link_indices(group)
         near = [c for link in hand for c in p.getClosestPoints(
             self.robot, body, reach, linkIndexA=link, physicsClientId=self.client)]
         if not near:
@@ -90,7 +90,7 @@ class HandsMixin:
     def ungrip(self, group: str) -> None:
         c, body = self.grips.pop(group)
         p.removeConstraint(c, physicsClientId=self.client)
-        for h in self.hand_links(group):
+        for h in self.hand_link_indices(group):
             for k in range(-1, p.getNumJoints(body, physicsClientId=self.client)):
                 p.setCollisionFilterPair(self.robot, body, h, k, 1, physicsClientId=self.client)
 
@@ -100,7 +100,7 @@ class HandsMixin:
     def grasp_local(self, name: str) -> PoseT:
         """The held object's pose in the tip frame, as the physics has it now."""
         h = self.holds[name]
-        return compose(invert(self._link_frame(h.tip)), self.object_pose(name))
+        return compose(invert(self.link_frame(h.tip)), self.object_pose(name))
 
     def free(self, name: str) -> None:
         o = self.objects[name]

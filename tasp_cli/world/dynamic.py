@@ -23,7 +23,7 @@ import numpy as np
 
 from tasp_cli.manifest.common import BoxShape, CylinderShape, SphereShape
 from tasp_cli.world._pb import p, quiet
-from tasp_cli.world.geometry import BodyBuilder, _collision, _Meshes, _visual
+from tasp_cli.world.geometry import BodyBuilder, MeshCache, collision_shape, visual_shape
 from tasp_cli.world.transforms import PoseT, compose, invert, rpy_to_quat
 
 
@@ -45,7 +45,7 @@ class DynamicBuilder:
     def __init__(self, cid: int, resolve: Callable[[str], Path]) -> None:
         self.cid = cid
         self.static = BodyBuilder(cid, resolve)
-        self._meshes = _Meshes(resolve)
+        self._meshes = MeshCache(resolve)
 
     def build_static(self, shapes: Sequence[Any], pose: PoseT) -> int:
         return self.static.build(shapes, 0.0, pose[0], pose[1]).body
@@ -58,8 +58,8 @@ class DynamicBuilder:
         cols, vis = [], []
         for s in shapes:
             q = rpy_to_quat(s.rpy)
-            cols.append(_collision(cid, s, 0.0, self._meshes, q))
-            vis.append(_visual(cid, s, self._meshes, q))
+            cols.append(collision_shape(cid, s, 0.0, self._meshes, q))
+            vis.append(visual_shape(cid, s, self._meshes, q))
         k = len(shapes) - 1
         body = p.createMultiBody(
             baseMass=float(masses[0]), baseCollisionShapeIndex=cols[0],

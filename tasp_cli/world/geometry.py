@@ -36,7 +36,7 @@ class BodyGeometry:
     local_hi: Array
 
 
-class _Meshes:
+class MeshCache:
     """Meshes loaded once per world build, scaled; hull vertices for collision."""
 
     def __init__(self, resolve: Callable[[str], Path]) -> None:
@@ -77,7 +77,7 @@ def _hull_vertices(mesh: Any, padding: float) -> Array:
     return out
 
 
-def _extent(shape: Any, padding: float, meshes: _Meshes) -> tuple[Array, Array]:
+def _extent(shape: Any, padding: float, meshes: MeshCache) -> tuple[Array, Array]:
     """Bounding box of one shape in its own frame."""
     if isinstance(shape, BoxShape):
         h = np.asarray(shape.box, dtype=float) / 2 + padding
@@ -92,7 +92,7 @@ def _extent(shape: Any, padding: float, meshes: _Meshes) -> tuple[Array, Array]:
     return verts.min(axis=0), verts.max(axis=0)
 
 
-def _collision(cid: int, shape: Any, padding: float, meshes: _Meshes, quat: Array) -> int:
+def collision_shape(cid: int, shape: Any, padding: float, meshes: MeshCache, quat: Array) -> int:
     frame = {"collisionFramePosition": list(shape.xyz),
              "collisionFrameOrientation": quat.tolist(), "physicsClientId": cid}
     if isinstance(shape, BoxShape):
@@ -107,7 +107,7 @@ def _collision(cid: int, shape: Any, padding: float, meshes: _Meshes, quat: Arra
     return p.createCollisionShape(p.GEOM_MESH, vertices=verts.tolist(), **frame)
 
 
-def _visual(cid: int, shape: Any, meshes: _Meshes, quat: Array) -> int:
+def visual_shape(cid: int, shape: Any, meshes: MeshCache, quat: Array) -> int:
     rgba = list(shape.color) if shape.color is not None else list(DEFAULT_RGBA)
     frame = {"visualFramePosition": list(shape.xyz), "visualFrameOrientation": quat.tolist(),
              "rgbaColor": rgba, "physicsClientId": cid}
@@ -128,7 +128,7 @@ class BodyBuilder:
 
     def __init__(self, cid: int, resolve: Callable[[str], Path]) -> None:
         self.cid = cid
-        self._meshes = _Meshes(resolve)
+        self._meshes = MeshCache(resolve)
 
     def build(self, shapes: Sequence[Any], padding: float, pos: Sequence[float],
               quat: Sequence[float]) -> BodyGeometry:
@@ -136,8 +136,8 @@ class BodyBuilder:
         cols, vis, los, his = [], [], [], []
         for shape in shapes:
             q = rpy_to_quat(shape.rpy)
-            cols.append(_collision(cid, shape, padding, self._meshes, q))
-            vis.append(_visual(cid, shape, self._meshes, q))
+            cols.append(collision_shape(cid, shape, padding, self._meshes, q))
+            vis.append(visual_shape(cid, shape, self._meshes, q))
             lo, hi = _extent(shape, padding, self._meshes)
             corners = np.array([[a, b, c] for a in (lo[0], hi[0]) for b in (lo[1], hi[1])
                                 for c in (lo[2], hi[2])])

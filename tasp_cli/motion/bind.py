@@ -9,7 +9,7 @@ planned joints where they were (checks move them) and derives all randomness fro
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -79,21 +79,44 @@ def group_space(world: World, groups: Sequence[str], *,
 def bind(world: World, groups: str | Sequence[str], *,
          base_bounds: tuple[ArrayLike, ArrayLike] | None = None) -> Binding:
     """A MotionProblem for ``groups`` of ``world``: validity is the world's checker
-    (held objects follow), ``explain`` the names of what a configuration touches."""
+    (held objects follow), ``explain`` the names of what a configuration touches
+    (:func:`blamed`)."""
     names = [groups] if isinstance(groups, str) else list(groups)
-    space = group_space(world, names, base_bounds=base_bounds)
+    return bind_space(world, group_space(world, names, base_bounds=base_bounds), blamed)
+
+
+def blamed(world: World, joints: Sequence[str], q: np.ndarray) -> tuple[str, ...]:
+    """What a configuration collides with, by the checker's blame: blocking movable
+    objects first, then fixed ones, then the robot itself for a self-collision."""
+    b = world.checker.blame(list(joints), q)
+    out = [*b.blocking, *b.fixed]
+    if b.self_collision:
+        out.append(world.robot_name)
+    return tuple(dict.fromkeys(out))
+
+
+def touched(world: World, joints: Sequence[str], q: np.ndarray) -> list[str]:
+    """What a configuration's contacts touch beyond the robot side, first seen first
+    (cheaper than :func:`blamed`: no blame search, and no self-collision named)."""
+    return world.checker.touched(world.checker.contacts_at(list(joints), q))
+
+
+def bind_space(world: World, space: JointSpace,
+               explain: Callable[[World, Sequence[str], np.ndarray], Sequence[str]] = touched,
+               ) -> Binding:
+    """A MotionProblem over ``space``'s joints of ``world`` with the world's checker as
+    validity and ``explain`` naming colliders (:func:`touched` or :func:`blamed`)."""
     joints = space.names
     valid = world.checker.validity_fn(list(joints))
-
-    def explain(q: np.ndarray) -> tuple[str, ...]:
-        b = world.checker.blame(list(joints), q)
-        out = [*b.blocking, *b.fixed]
-        if b.self_collision:
-            out.append(world.robot_name)
-        return tuple(dict.fromkeys(out))
-
-    problem = MotionProblem(space, valid, world.velocity_limits(list(joints)), explain)
+    problem = MotionProblem(space, valid, world.velocity_limits(list(joints)),
+                            lambda q: explain(world, joints, q))
     return Binding(world, joints, problem)
+
+
+def bind_joints(world: World, joints: Sequence[str]) -> Binding:
+    """:func:`bind_space` over joints within their limits (an arm's, or a gripper's)."""
+    lo, hi = world.joint_limits(list(joints))
+    return bind_space(world, JointSpace(tuple(joints), lo, hi))
 
 
 def plan_joints(world: World, groups: str | Sequence[str], goal: ArrayLike, *,

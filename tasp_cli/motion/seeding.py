@@ -9,6 +9,16 @@ query therefore sees the same seed sequence whatever ran before it in the proces
 and the same in every process (seeds are derived with a hash that does not depend on
 PYTHONHASHSEED). OMPL logs an error on every re-seed ("Random number generation
 already started") although the re-seed works; we mute the log around the call.
+
+Every seed and random stream of a run is derived here, from the run's seed and a key
+naming what is drawn (:func:`derive_seed` for OMPL queries, :func:`stream` and
+:func:`sub_seed` for refinement's samplers). Why a key and not one Generator threaded
+through everything: backtracking and replanning change *how many* samples each step
+draws, which would shift every later draw; a stream keyed by what is being sampled
+(task plan, step, attempt) keeps each choice reproducible on its own. The key's text
+is one encoding (:func:`_key`); the digests differ (blake2b for OMPL seeds, sha256
+for the samplers) because every shipped bundle's bytes depend on both: unifying them
+changes every plan.
 """
 
 from __future__ import annotations
@@ -16,6 +26,8 @@ from __future__ import annotations
 import hashlib
 from types import ModuleType
 from typing import Any
+
+import numpy as np
 
 _FIRST_SEED = 20240601
 _state: dict[str, Any] = {}
@@ -33,12 +45,30 @@ def ompl() -> tuple[ModuleType, ModuleType, ModuleType]:
     return _state["base"], _state["geometric"], _state["util"]
 
 
+def _key(seed: int, labels: tuple[object, ...]) -> bytes:
+    """The text a seed is derived from: never Python's salted ``hash``."""
+    return repr((int(seed), *[str(x) for x in labels])).encode()
+
+
 def derive_seed(seed: int, *labels: object) -> int:
     """A seed in [1, 2**31 - 1] from ``seed`` and labels; stable across processes and
     Python versions (OMPL ignores 0, so 0 never comes out)."""
-    text = repr((int(seed), *[str(x) for x in labels])).encode()
-    digest = hashlib.blake2b(text, digest_size=8).digest()
+    digest = hashlib.blake2b(_key(seed, labels), digest_size=8).digest()
     return int.from_bytes(digest, "little") % (2**31 - 2) + 1
+
+
+def stream(seed: int, *key: object) -> np.random.Generator:
+    """A numpy Generator of its own for (seed, key): a sampler's random stream."""
+    digest = hashlib.sha256(_key(seed, key)).digest()
+    words = [int.from_bytes(digest[i:i + 4], "little") for i in range(0, 16, 4)]
+    return np.random.default_rng(np.random.SeedSequence(words))
+
+
+def sub_seed(seed: int, *key: object) -> int:
+    """A positive 31-bit integer seed (OMPL ignores 0) for this key, from the samplers'
+    digest."""
+    digest = hashlib.sha256(_key(seed, key)).digest()
+    return int.from_bytes(digest[:4], "little") % (2**31 - 2) + 1
 
 
 def reseed(seed: int) -> None:

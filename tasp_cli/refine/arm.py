@@ -15,7 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from tasp_cli.motion.planner import MotionProblem, PlannerSettings, plan_motion
+from tasp_cli.motion.bind import bind_joints
+from tasp_cli.motion.planner import PlannerSettings, plan_motion
 from tasp_cli.motion.result import MotionResult
 from tasp_cli.motion.space import JointSpace
 from tasp_cli.motion.timing import time_parameterize
@@ -28,30 +29,12 @@ def allowing(world: World, pairs: Iterable[tuple[str, str]]) -> Any:
     return world.checker.allowed(pairs) if pairs else nullcontext()
 
 
-def problem_for(world: World, joints: Sequence[str]) -> MotionProblem:
-    lo, hi = world.joint_limits(list(joints))
-    space = JointSpace(tuple(joints), lo, hi)
-    valid = world.checker.validity_fn(list(joints))
-
-    def explain(q: np.ndarray) -> list[str]:
-        robot_side = {world.robot_name, *world.attached()}
-        names = []
-        for c in world.checker.contacts_at(list(joints), q):
-            for n in (c.body_a, c.body_b):
-                if n not in robot_side and n not in names:
-                    names.append(n)
-        return names
-
-    return MotionProblem(space=space, is_valid=lambda q: bool(valid(q)),
-                         velocity=world.velocity_limits(list(joints)), explain=explain)
-
-
 def plan_free(world: World, joints: Sequence[str], start: np.ndarray, goal: np.ndarray,
               *, seed: int, settings: PlannerSettings) -> MotionResult:
     """A collision-free motion (nothing allowed to touch beyond the world's standing
     allowances); the world's joints are left at ``start``."""
     try:
-        return plan_motion(problem_for(world, joints), start, goal, seed=seed,
+        return plan_motion(bind_joints(world, joints).problem, start, goal, seed=seed,
                            settings=settings)
     finally:
         world.set_positions(list(joints), start)
@@ -64,9 +47,7 @@ def straight(world: World, joints: Sequence[str], q0: np.ndarray, q1: np.ndarray
     hit = world.checker.first_collision(list(joints), q0, q1, step=step)
     world.set_positions(list(joints), q1)
     if hit is not None:
-        robot_side = {world.robot_name, *world.attached()}
-        names = sorted({n for c in hit[1] for n in (c.body_a, c.body_b)} - robot_side)
-        return None, names
+        return None, sorted(world.checker.touched(hit[1]))
     n = max(2, int(np.ceil(np.max(np.abs(q1 - q0)) / 0.05)) + 1)
     path = np.linspace(q0, q1, n)
     return segment(world, joints, path, kind), []
@@ -102,7 +83,6 @@ def cartesian(world: World, group: str, q0: np.ndarray, pose0: Any, pose1: Any, 
     n = max(2, int(np.ceil(max(dist / step, ang / 0.05))))
     q = np.asarray(q0, dtype=float)
     path = [q]
-    robot_side = {world.robot_name, *world.attached()}
     for k in range(1, n + 1):
         t = k / n
         pos = (1 - t) * np.asarray(pose0[0]) + t * np.asarray(pose1[0])
@@ -114,8 +94,7 @@ def cartesian(world: World, group: str, q0: np.ndarray, pose0: Any, pose1: Any, 
         res = ik(world, group, pos, quat, tol_xyz, tol_rpy, rng, tool=tool, max_restarts=1,
                  seed=q)
         if not res.ok:
-            names = sorted({x for c in res.contacts for x in (c.body_a, c.body_b)} - robot_side)
-            return None, names, None
+            return None, sorted(world.checker.touched(res.contacts)), None
         if np.max(np.abs(res.q - q)) > 0.35:      # a jump: the arm would swing
             return None, [], None
         q = res.q
@@ -124,6 +103,6 @@ def cartesian(world: World, group: str, q0: np.ndarray, pose0: Any, pose1: Any, 
     hit = world.checker.first_collision(joints, arr[0], arr[-1], step=0.02) \
         if len(arr) == 2 else None
     if hit is not None:
-        return None, sorted({x for c in hit[1] for x in (c.body_a, c.body_b)} - robot_side), None
+        return None, sorted(world.checker.touched(hit[1])), None
     world.set_positions(joints, q)
     return segment(world, joints, arr, kind), [], q

@@ -213,8 +213,8 @@ class Refiner:
         back at home), planned after the last step, as part of its tail."""
         import numpy as np
 
+        from tasp_cli.motion.seeding import sub_seed
         from tasp_cli.refine.arm import from_motion, plan_free
-        from tasp_cli.refine.seeding import sub_seed
 
         w = self.world
         goal = self.lp.model.goal_configuration or {}

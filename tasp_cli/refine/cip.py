@@ -23,6 +23,7 @@ from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Skill
 from tasp_cli.motion import envelope as env
 from tasp_cli.motion.planner import PlannerSettings
+from tasp_cli.motion.seeding import sub_seed
 from tasp_cli.refine.arm import allowing, cartesian, from_motion, plan_free
 from tasp_cli.refine.diagnose import ik_diagnosis, out_of_reach, own_suffix
 from tasp_cli.refine.nominal import at_limit, hold_open, nominal, target_json
@@ -34,7 +35,6 @@ from tasp_cli.refine.result import (
     StepRefinement,
 )
 from tasp_cli.refine.samples import avoid_radius, near_placement, sampled
-from tasp_cli.refine.seeding import sub_seed
 from tasp_cli.refine.settings import RefineSettings
 from tasp_cli.world.kinematics import ik
 from tasp_cli.world.scene import World
@@ -187,7 +187,7 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     state, which a later step could not live with (a back-jump): grasps are skipped,
     placements within the object's half width of one are skipped, so the re-sampled
     step really takes another choice instead of one a few millimetres away."""
-    from tasp_cli.refine.seeding import stream
+    from tasp_cli.motion.seeding import stream
 
     w = ctx.world
     binding = env.bind(skill, args)
@@ -267,7 +267,7 @@ def _summary(reasons: list[str]) -> str:
 
 def _ik(ctx: StepContext, goal: env.TipGoal, key: tuple[Any, ...], seed_q: Any = None,
         ignore: frozenset[str] = frozenset()) -> Any:
-    from tasp_cli.refine.seeding import stream
+    from tasp_cli.motion.seeding import stream
 
     return ik(ctx.world, goal.group, goal.pos, goal.quat, goal.tol_xyz, goal.tol_rpy,
               stream(ctx.settings.seed, *key, "ik"), tool=goal.tool,
@@ -289,8 +289,7 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
     with allowing(w, touching):
         final = _ik(ctx, goal, key, ignore=named)
     if not final.ok:
-        hit = sorted({n for c in final.contacts for n in (c.body_a, c.body_b)}
-                     - {w.robot_name, *w.attached()})
+        hit = sorted(w.checker.touched(final.contacts))
         own = tuple(self_contacts(w, final.contacts))
         return StepFailure(f"no IK solution at the initiation target ({final.status.value})"
                            + own_suffix(own), tuple(hit),
@@ -316,8 +315,7 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                                                                      goal.approach)[0]})
         pre_ik = _ik(ctx, pre, (*key, "pre"), seed_q=q_init)
         if not pre_ik.ok:
-            hit = sorted({n for c in pre_ik.contacts for n in (c.body_a, c.body_b)}
-                         - {w.robot_name, *w.attached()})
+            hit = sorted(w.checker.touched(pre_ik.contacts))
             own = tuple(self_contacts(w, pre_ik.contacts))
             return StepFailure(f"no IK solution at the pre-pose ({pre_ik.status.value})"
                                + own_suffix(own), tuple(hit),
@@ -411,7 +409,7 @@ def _urdf_joints(ctx: StepContext) -> list[Any]:
 
 
 def _rng(ctx: StepContext, key: tuple[Any, ...], what: str) -> np.random.Generator:
-    from tasp_cli.refine.seeding import stream
+    from tasp_cli.motion.seeding import stream
 
     return stream(ctx.settings.seed, *key, what)
 

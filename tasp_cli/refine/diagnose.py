@@ -144,8 +144,7 @@ def ik_failure(ctx: StepContext, goal: env.TipGoal, res: Any, region: Any = None
 
     w = ctx.world
     if res.status.value == "collision":
-        bodies = sorted({n for c in res.contacts for n in (c.body_a, c.body_b)}
-                        - {w.robot_name, *w.attached()})
+        bodies = sorted(w.checker.touched(res.contacts))
         return {"kind": "collision", "bodies": bodies,
                 "self": [c.describe() for c in self_contacts(w, res.contacts)]}
     out = reach(ctx, goal, region, binding)

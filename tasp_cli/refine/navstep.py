@@ -18,13 +18,14 @@ import numpy as np
 
 from tasp_cli.manifest.model import PlanarBase, Skill
 from tasp_cli.motion import envelope as env
+from tasp_cli.motion.bind import bind_space
 from tasp_cli.motion.grid import footprint_kernels
 from tasp_cli.motion.navigate import navigate
 from tasp_cli.motion.occupancy import world_occupancy
+from tasp_cli.motion.seeding import stream, sub_seed
 from tasp_cli.motion.space import JointSpace
 from tasp_cli.refine.cip import StepContext
 from tasp_cli.refine.result import SegmentOut, StepFailure, StepRefinement
-from tasp_cli.refine.seeding import stream, sub_seed
 from tasp_cli.world.kinematics import sample_base
 
 #: navigation lattice: cell size (m) and headings
@@ -92,12 +93,8 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
     valid = w.checker.validity_fn(base)
     free = [g for g in goals if valid(g)]
     if not free:
-        colliders: list[str] = []
-        for g in goals[:8]:
-            for c in w.checker.contacts_at(base, g):
-                for n in (c.body_a, c.body_b):
-                    if n not in (w.robot_name, *w.attached()) and n not in colliders:
-                        colliders.append(n)
+        colliders = w.checker.touched(c for g in goals[:8]
+                                      for c in w.checker.contacts_at(base, g))
         w.set_positions(base, start)
         lo = np.min([g[:2] for g in goals], axis=0) - 0.6
         hi = np.max([g[:2] for g in goals], axis=0) + 0.6
@@ -110,16 +107,7 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
     assert isinstance(manifest.robot.base, PlanarBase)
     fk = footprint_kernels(footprint_polygon(manifest.robot.base), RESOLUTION, HEADINGS)
     lo, hi = w.joint_limits(base)
-    space = JointSpace(tuple(base), lo, hi, kind="se2")
-
-    def explain(q: np.ndarray) -> list[str]:
-        out: list[str] = []
-        for c in w.checker.contacts_at(base, q):
-            for n in (c.body_a, c.body_b):
-                if n not in (w.robot_name, *w.attached()) and n not in out:
-                    out.append(n)
-        return out
-
+    bound = bind_space(w, JointSpace(tuple(base), lo, hi, kind="se2"))
     goals_now = np.array(free[: ctx.settings.samples_per_step])
     # First on the part of the world around the start and the goals (a path found there
     # is a path; the grid and its cost stay those of the neighbourhood however large
@@ -130,9 +118,10 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
     res = None
     for win in (window, None):
         grid = world_occupancy(w, resolution=RESOLUTION, window=win)
-        res = navigate(grid, fk, space, start, goals_now,
-                       is_valid=lambda q: bool(valid(q)), velocity=w.velocity_limits(base),
-                       seed=sub_seed(ctx.settings.seed, *key, "nav"), explain=explain,
+        res = navigate(grid, fk, bound.space, start, goals_now,
+                       is_valid=bound.problem.is_valid, velocity=bound.problem.velocity,
+                       seed=sub_seed(ctx.settings.seed, *key, "nav"),
+                       explain=bound.problem.explain,
                        candidates=w.movable_or_articulated())
         w.set_positions(base, start)
         if res.solved:
@@ -176,9 +165,7 @@ def _replaced(ctx: StepContext, to: str, next_skill: Skill | None, end: np.ndarr
     nominal = np.asarray(place.base, dtype=float)
     hits: list[str] = []
     if not valid(nominal):
-        for c in w.checker.contacts_at(base, nominal):
-            if c.body_b not in (w.robot_name, *w.attached()) and c.body_b not in hits:
-                hits.append(c.body_b)
+        hits = w.checker.touched(w.checker.contacts_at(base, nominal))
     w.set_positions(base, here)
     skill = next(n for n, s in ctx.manifest.skills.items() if s is next_skill)
     return {"place": to, "nominal": [round(float(v), 6) for v in nominal],

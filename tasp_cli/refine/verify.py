@@ -118,7 +118,7 @@ def check_trajectories(b: Bundle, *, step: float = 0.01, lp: Any = None) -> list
                     return out
                 for ev in st.events:
                     if ev.after == k:
-                        _apply(w, ev)
+                        w.apply_event(ev)
     return out
 
 
@@ -129,18 +129,6 @@ def _check_segment(w: Any, seg: Any, allowed: frozenset[str], step: float
 
     pts = np.array([p.positions for p in seg.points], dtype=float)
     return check_path(w, list(seg.joint_names), pts, allowed, step=step)
-
-
-def _apply(w: Any, ev: Any) -> None:
-    if ev.kind == "model" and ev.state:
-        w.set_model(ev.object, ev.state)
-    elif ev.kind == "attach" and ev.group:
-        w.attach(ev.object, ev.group)
-    elif ev.kind == "detach":
-        if ev.object in w.attached():
-            w.detach(ev.object)
-        if ev.pose_xyz and ev.pose_quat:
-            w.set_object_pose(ev.object, ev.pose_xyz, ev.pose_quat)
 
 
 def load_inputs(b: Bundle) -> Any:

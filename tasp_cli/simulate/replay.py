@@ -12,9 +12,7 @@ segments and scene events are applied in order, as ``tasp inspect`` does.
 
 from __future__ import annotations
 
-import numpy as np
-
-from tasp_cli.bundle.format import SceneEvent, Step
+from tasp_cli.bundle.format import Step
 from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.world.scene import World
 from tasp_cli.world.transforms import PoseT, as_pose
@@ -37,30 +35,16 @@ class PlanReplay:
         w = self.world
         for ev in step.events:
             if ev.after == -1:
-                apply_event(w, ev)
+                w.apply_event(ev)
         for k, seg in enumerate(step.segments):
             if seg.points:
                 w.set_positions(seg.joint_names, seg.points[-1].positions)
             for ev in step.events:
                 if ev.after == k:
-                    apply_event(w, ev)
+                    w.apply_event(ev)
 
 
 def reference(world: World, relative_to: str, frame: str | None) -> PoseT:
     if relative_to == "world":
         return as_pose((0.0, 0.0, 0.0))
     return world.frame_pose(relative_to, frame) if frame else world.object_pose(relative_to)
-
-
-def apply_event(w: World, ev: SceneEvent) -> None:
-    """A scene event in a planning world (a released part has no body there)."""
-    if ev.kind == "model" and ev.state:
-        w.set_model(ev.object, ev.state)
-    elif ev.kind == "attach" and ev.group:
-        if ev.object not in w.attached():
-            w.attach(ev.object, ev.group)
-    elif ev.kind == "detach":
-        if ev.object in w.attached():
-            w.detach(ev.object)
-        if ev.pose_xyz and ev.pose_quat:
-            w.set_object_pose(ev.object, np.asarray(ev.pose_xyz), np.asarray(ev.pose_quat))

@@ -221,6 +221,14 @@ class CollisionChecker:
             out.append(Contact(na, w.link_name(ba, la), nb, w.link_name(bb, lb), depth))
         return sorted(out)
 
+    def touched(self, contacts: Iterable[Contact]) -> list[str]:
+        """What ``contacts`` touch beyond the robot side (the robot and what it holds),
+        each name once, first seen first: the objects to blame for them."""
+        w = self.world
+        robot_side = {w.robot_name, *w.attached()}
+        return list(dict.fromkeys(n for c in contacts for n in (c.body_a, c.body_b)
+                                  if n not in robot_side))
+
     def contacts_at(self, joints: Sequence[str], values: ArrayLike,
                     ignore: frozenset[str] = frozenset()) -> list[Contact]:
         self.world.set_positions(joints, values)

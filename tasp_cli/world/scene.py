@@ -40,7 +40,8 @@ API (the motion layer codes against it; names are manifest names, poses are
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -58,6 +59,18 @@ from tasp_cli.world.transforms import Array, PoseT, as_pose, compose, invert, po
 if TYPE_CHECKING:
     from tasp_cli.manifest.load import LoadedProblem
     from tasp_cli.world.collision import CollisionChecker
+
+
+class SceneEventLike(Protocol):
+    """What :meth:`World.apply_event` reads of a scene event (world/ does not import
+    the bundle's models)."""
+
+    kind: str
+    object: str
+    group: str | None
+    state: str | None
+    pose_xyz: Sequence[float] | None
+    pose_quat: Sequence[float] | None
 
 
 class World(RobotCore):
@@ -274,6 +287,23 @@ class World(RobotCore):
 
     def held_bodies(self) -> list[int]:
         return [entry[0] for entry in self._att_fast]
+
+    # ------------------------------------------------------------------ scene events
+    def apply_event(self, ev: SceneEventLike) -> None:
+        """A plan's scene event (bundle/format.py ``SceneEvent``) applied to this world:
+        a model switched, an object attached or detached (and put where the plan left
+        it). An attach of what is already held is a no-op; ``release`` and ``move`` have
+        no effect here (a released part has no body in the planning world)."""
+        if ev.kind == "model" and ev.state:
+            self.set_model(ev.object, ev.state)
+        elif ev.kind == "attach" and ev.group:
+            if ev.object not in self._attached:
+                self.attach(ev.object, ev.group)
+        elif ev.kind == "detach":
+            if ev.object in self._attached:
+                self.detach(ev.object)
+            if ev.pose_xyz and ev.pose_quat:
+                self.set_object_pose(ev.object, ev.pose_xyz, ev.pose_quat)
 
     # ------------------------------------------------------------------ snapshots
     def snapshot(self) -> Snapshot:

@@ -20,6 +20,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any
 
 from tasp_cli.errors import TimeLimitError
@@ -63,11 +64,18 @@ class Failure:
                 "fixed": list(self.fixed), "diagnosis": self.diagnosis}
 
 
+class OutcomeStatus(StrEnum):
+    """How a refinement run ended."""
+
+    SOLVED = "solved"
+    REFINEMENT_FAILED = "refinement_failed"
+
+
 @dataclass
 class Outcome:
     """A refined plan (``status`` solved) or what was learned on the way."""
 
-    status: str                                   # solved | refinement_failed
+    status: OutcomeStatus
     plan: tuple[Any, ...] = ()                    # PlanSteps
     refinements: list[StepRefinement] = field(default_factory=list)
     task: Any = None                              # the final TaskProblem
@@ -313,7 +321,7 @@ class Refiner:
 def _groups_moved(r: StepRefinement) -> set[str]:
     """The groups whose joints a refined step moved (segments name their joints; group
     names are recovered from the joints' prefix-free membership stored in targets)."""
-    return {t["group"] for t in r.targets if t.get("group")}
+    return {t.group for t in r.targets if t.group}
 
 
 def refine_problem(lp: LoadedProblem, settings: RefineSettings,

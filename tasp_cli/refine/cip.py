@@ -26,7 +26,7 @@ from tasp_cli.motion.planner import PlannerSettings
 from tasp_cli.motion.seeding import sub_seed
 from tasp_cli.refine.arm import allowing, cartesian, from_motion, plan_free
 from tasp_cli.refine.diagnose import ik_diagnosis, out_of_reach, own_suffix
-from tasp_cli.refine.nominal import at_limit, hold_open, nominal, target_json
+from tasp_cli.refine.nominal import at_limit, hold_open, nominal, target_out
 from tasp_cli.refine.result import (
     EventOut,
     Sampled,
@@ -282,7 +282,7 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
     named = frozenset(v for v in binding.values() if v in w.object_names())
     touching = _touching(ctx, skill, binding, group)
     q_start = w.get_positions(joints)
-    init_target = target_json(goal, w)   # before the head moves what the hands hold
+    init_target = target_out(goal, w)   # before the head moves what the hands hold
     far = out_of_reach(ctx, skill, binding, goal)
     if far is not None:
         return far
@@ -362,7 +362,7 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
                                detail={"groups": [group]} if goal.tool else {})
         segments.append(seg)
         q_term = seg.positions[-1]
-        targets.append(target_json(tgoal))
+        targets.append(target_out(tgoal))
     else:
         segments.append(SegmentOut("skill", tuple(joints), np.array([q_init]), np.zeros(1)))
     blocked = _sweep_blocked(ctx, skill, binding, init_tool)

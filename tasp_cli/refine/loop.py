@@ -25,7 +25,7 @@ from typing import Any
 
 from tasp_cli.errors import TimeLimitError, UserError
 from tasp_cli.manifest.load import LoadedProblem
-from tasp_cli.refine.atam import Failure, Outcome, Progress, Refiner, _Clock
+from tasp_cli.refine.atam import Failure, Outcome, OutcomeStatus, Progress, Refiner, _Clock
 from tasp_cli.refine.prefetch import FirstPlan
 from tasp_cli.refine.settings import RefineSettings
 
@@ -105,7 +105,7 @@ class Loop:
 
     def _solved(self, plan: Sequence[Any], refs: list[Any]) -> bool:
         """Record a refined plan; True when the loop is done."""
-        out = Outcome("solved", tuple(plan), refs, self.tp, list(self.tp.facts))
+        out = Outcome(OutcomeStatus.SOLVED, tuple(plan), refs, self.tp, list(self.tp.facts))
         self.curve.append({"plan": self.plans_tried, "steps": len(plan),
                            "action_cost": round(out.cost[0], 6),
                            "motion_length": round(out.cost[1], 4),
@@ -250,7 +250,7 @@ class Loop:
             self.best.cost_curve = self.curve
             self.best.facts = list(tp.facts)
             return self.best
-        return Outcome("refinement_failed", task=tp, facts=list(tp.facts),
+        return Outcome(OutcomeStatus.REFINEMENT_FAILED, task=tp, facts=list(tp.facts),
                        failure=self.last_failure, stats=stats)
 
 

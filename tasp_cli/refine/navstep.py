@@ -25,7 +25,7 @@ from tasp_cli.motion.occupancy import world_occupancy
 from tasp_cli.motion.seeding import stream, sub_seed
 from tasp_cli.motion.space import JointSpace
 from tasp_cli.refine.cip import StepContext
-from tasp_cli.refine.result import SegmentOut, StepFailure, StepRefinement
+from tasp_cli.refine.result import SegmentOut, StepFailure, StepRefinement, TargetOut
 from tasp_cli.world.kinematics import sample_base
 
 #: navigation lattice: cell size (m) and headings
@@ -143,11 +143,10 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
     yaw = math.atan2(math.sin(end[2]), math.cos(end[2]))
     return StepRefinement(
         segments=[seg],
-        targets=[{"kind": "base", "group": None, "relative_to": "world", "frame": None,
-                  "tool": None, "xyz": [float(end[0]), float(end[1]), 0.0],
-                  "rpy": [0.0, 0.0, float(yaw)], "tol_xyz": 0.0, "tol_rpy": 0.0,
-                  "world_xyz": [float(end[0]), float(end[1]), 0.0],
-                  "world_quat": [0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)]}],
+        targets=[TargetOut("base", None, "world", None, None,
+                           (float(end[0]), float(end[1]), 0.0), (0.0, 0.0, float(yaw)), 0.0, 0.0,
+                           (float(end[0]), float(end[1]), 0.0),
+                           (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)))],
         initiation=dict(zip(base, map(float, start), strict=True)),
         termination=dict(zip(base, map(float, end), strict=True)), replaced=replaced)
 

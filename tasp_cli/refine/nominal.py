@@ -15,12 +15,12 @@ import numpy as np
 
 from tasp_cli.motion import envelope as env
 from tasp_cli.refine.arm import allowing, cartesian, segment
-from tasp_cli.refine.result import SegmentOut
+from tasp_cli.refine.result import SegmentOut, TargetOut
 from tasp_cli.world.scene import World
 from tasp_cli.world.transforms import angle_between, compose, invert, pose_from, quat_to_rpy
 
 
-def target_json(goal: env.TipGoal, world: World | None = None) -> dict[str, Any]:
+def target_out(goal: env.TipGoal, world: World | None = None) -> TargetOut:
     """A target as plan.json stores it: in the world, and relative to its reference
     (``relative_to`` and its optional ``frame``) such that composing the reference's
     pose with ``xyz``/``rpy`` gives the world target. Why computed, not copied: a
@@ -44,11 +44,11 @@ def target_json(goal: env.TipGoal, world: World | None = None) -> dict[str, Any]
             xyz, rpy = tuple(pos.tolist()), tuple(quat_to_rpy(quat))
     else:
         frame = goal.frame
-    return {"kind": "tip", "group": goal.group, "relative_to": goal.relative_to,
-            "frame": frame, "tool": list(goal.tool) if goal.tool else None,
-            "xyz": [float(v) for v in xyz], "rpy": [float(v) for v in rpy],
-            "tol_xyz": goal.tol_xyz, "tol_rpy": goal.tol_rpy,
-            "world_xyz": goal.pos.tolist(), "world_quat": goal.quat.tolist()}
+    return TargetOut("tip", goal.group, goal.relative_to, frame,
+                     (goal.tool[0], goal.tool[1]) if goal.tool else None,
+                     tuple(float(v) for v in xyz), tuple(float(v) for v in rpy),
+                     goal.tol_xyz, goal.tol_rpy, tuple(goal.pos.tolist()),
+                     tuple(goal.quat.tolist()))
 
 
 def nominal(ctx: Any, group: str, q_init: Any, start: tuple[Any, Any], end: Any,

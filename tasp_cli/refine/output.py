@@ -52,13 +52,11 @@ def build_plan(lp: LoadedProblem, outcome: Outcome, seed: int) -> Plan:
                              pose_xyz=tuple(_r(v) for v in e.pose[0]) if e.pose else None,
                              pose_quat=tuple(_r(v) for v in e.pose[1]) if e.pose else None)
                   for e in ref.events]
-        targets = [Target(kind=t["kind"], group=t["group"], relative_to=t["relative_to"],
-                          frame=t["frame"], tool=tuple(t["tool"]) if t["tool"] else None,
-                          xyz=tuple(_r(v) for v in t["xyz"]),
-                          rpy=tuple(_r(v) for v in t["rpy"]),
-                          tol_xyz=_r(t["tol_xyz"]), tol_rpy=_r(t["tol_rpy"]),
-                          world_xyz=tuple(_r(v) for v in t["world_xyz"]),
-                          world_quat=tuple(_r(v) for v in t["world_quat"]))
+        targets = [Target(kind=t.kind, group=t.group, relative_to=t.relative_to,
+                          frame=t.frame, tool=t.tool, xyz=tuple(_r(v) for v in t.xyz),
+                          rpy=tuple(_r(v) for v in t.rpy), tol_xyz=_r(t.tol_xyz),
+                          tol_rpy=_r(t.tol_rpy), world_xyz=tuple(_r(v) for v in t.world_xyz),
+                          world_quat=tuple(_r(v) for v in t.world_quat))
                    for t in ref.targets]
         steps.append(Step(
             index=i, skill=ps.skill, args=list(ps.args),

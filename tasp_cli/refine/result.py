@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import StrEnum
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -74,6 +74,25 @@ class Sampled:
     value: tuple[float, ...]
 
 
+@dataclass(frozen=True)
+class TargetOut:
+    """An envelope target a step was refined against, as plan.json stores it
+    (bundle/format.py ``Target``): relative to its reference (``relative_to`` and its
+    optional ``frame``) and resolved in the world."""
+
+    kind: Literal["base", "tip"]
+    group: str | None
+    relative_to: str
+    frame: str | None
+    tool: tuple[str, str] | None
+    xyz: tuple[float, ...]
+    rpy: tuple[float, ...]
+    tol_xyz: float
+    tol_rpy: float
+    world_xyz: tuple[float, ...]
+    world_quat: tuple[float, ...]
+
+
 @dataclass
 class StepRefinement:
     """A refined CIP: its segments in order, the scene events between them, the targets
@@ -81,7 +100,7 @@ class StepRefinement:
 
     segments: list[SegmentOut] = field(default_factory=list)
     events: list[EventOut] = field(default_factory=list)
-    targets: list[dict[str, Any]] = field(default_factory=list)
+    targets: list[TargetOut] = field(default_factory=list)
     initiation: dict[str, float] = field(default_factory=dict)
     termination: dict[str, float] = field(default_factory=dict)
     #: objects this step placed at a sampled pose: a later step blocked by one of them

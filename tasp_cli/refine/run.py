@@ -58,10 +58,10 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
     first = prefetch.start(lp, limit, initial_poses=req.settings.learning,
                            planner=req.settings.planner)
     from tasp_cli.refine import output
-    from tasp_cli.refine.atam import refine_problem
+    from tasp_cli.refine.atam import OutcomeStatus, refine_problem
 
     outcome = refine_problem(lp, req.settings, progress, first)
-    if outcome.status != "solved":
+    if outcome.status is not OutcomeStatus.SOLVED:
         f = outcome.failure
         facts = "; ".join(str(x) for x in outcome.facts)
         err = RefinementError(

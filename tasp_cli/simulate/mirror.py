@@ -63,14 +63,10 @@ def sync(world: World, obs: Observation) -> None:
 
 
 def supports(world: World, names: frozenset[str], gap: float = 0.005) -> frozenset[str]:
-    """Fixed objects touching (within ``gap``) one of ``names`` that nothing holds."""
+    """Fixed objects touching (within ``gap``) one of ``names`` that nothing holds: the
+    world's one "what touches this object" query (:meth:`World.touching`), fixed ones."""
     held = set(world.attached())
-    out = set()
-    boxes = [world.aabb(n) for n in names if n not in held and n in world.object_names()]
-    for other in world.object_names():
-        if other in names or other in held or other in world.movable_or_articulated():
-            continue
-        lo, hi = world.aabb(other)
-        if any(np.all(lo <= b[1] + gap) and np.all(hi >= b[0] - gap) for b in boxes):
-            out.add(other)
-    return frozenset(out)
+    candidates = set(world.movable_or_articulated())
+    return frozenset(o for n in names if n not in held and n in world.object_names()
+                     for o in world.touching(n, gap)
+                     if o not in names and o not in held and o not in candidates)

@@ -206,17 +206,14 @@ def compile_(
 
     Example: tasp compile problems/spot_erase_board.yaml -o build/spot
     """
-    from tasp_cli.symbolic.task import TaskProblem
+    from tasp_cli.refine.taskplan import compile_problem
 
     reply = _reply("compile", fmt)
-    tp = TaskProblem.from_file(problem)
-    domain, prob = tp.write_pddl(out)
-    n_obj, n_act = len(tp.task.objects), len(tp.task.actions)
-    reply.data = {"domain": str(domain), "problem": str(prob), "objects": n_obj,
-                  "actions": n_act}
-    reply.message = f"compiled '{problem}': {n_obj} objects, {n_act} action schemas"
+    c = compile_problem(problem, out)
+    reply.data = c.to_json()
+    reply.message = f"compiled '{problem}': {c.objects} objects, {c.actions} action schemas"
     if fmt is Format.text:
-        sys.stdout.write(f"{domain}\n{prob}\n")
+        sys.stdout.write(f"{c.domain}\n{c.problem}\n")
         _stderr().print(reply.message, markup=False)
 
 
@@ -273,7 +270,7 @@ def plan(
 
     Example: tasp plan --task-only problems/spot_erase_board.yaml
     """
-    from tasp_cli.symbolic.task import solve_file
+    from tasp_cli.refine.taskplan import plan_task
 
     reply = _reply("plan", fmt)
     start = _state.get("started") or time.perf_counter()   # main(): the process start
@@ -287,19 +284,11 @@ def plan(
         _refine(reply, problem, out, planner, seed, time_limit, anytime, no_learning, fmt,
                 storyboard, force, start, replan)
         return
-    result = solve_file(problem, planner, time_limit, since=start)
-    from tasp_cli import hardstop
-
-    hardstop.disarm()   # solved: printing the plan is not cut short by the hard stop
-    reply.data = {"task_only": True, **result.to_json()}
+    result = plan_task(problem, planner, time_limit, since=start)
+    reply.data = result.data
     if fmt is Format.text:
-        sys.stdout.write("".join(f"{step}\n" for step in result.plan))
-    s = result.stats
-    quality = "optimal" if s.optimal else (
-        f"shortened from {s.shortened_from}" if s.shortened_from else "satisficing")
-    reply.message = (f"task plan: {len(result.plan)} steps ({quality}; planner {s.planner}, "
-                     f"{s.calls} call{'s' if s.calls != 1 else ''}, "
-                     f"{s.compile_s + s.solve_s:.2f} s)")
+        sys.stdout.write("".join(f"{step}\n" for step in result.steps))
+    reply.message = result.message
     _stderr().print(reply.message, markup=False)
 
 
@@ -324,28 +313,12 @@ def inspect(
 
     reply = _reply("inspect", fmt)
     report = run_inspect(bundle, geometry=not no_geometry)
-    s = report.summary
-    reply.data = {**s, "problems": report.problems}
-    reply.message = f"bundle {bundle}: {len(s['steps'])} steps, {len(report.problems)} problem(s)"
+    reply.data = report.to_json()
+    reply.message = report.headline(bundle)
     if fmt is Format.text:
         console = _stderr()
-        console.print(f"bundle {bundle}: problem '{s['problem']}', {len(s['steps'])} steps, "
-                      f"seed {s['seed']}, tasp {s['tasp_version']}", markup=False)
-        for st in s["steps"]:
-            refined = (f"; refined in {st['refine_s']:.2f} s, {st['attempts']} attempt(s)"
-                       if st.get("refine_s") is not None else "")
-            console.print(f"  {st['step']:>2}. {st['skill']}({', '.join(st['args'])})"
-                          f"  [{st['class']}; {' | '.join(st['segments'])}; "
-                          f"{st['duration_s']:.1f} s{refined}]", markup=False)
-        for f in s["facts"]:
-            console.print(f"  learned: {f['fact']} (at step {f['found_at_step']}: "
-                          f"{f['why']})", markup=False)
-        phases = s["statistics"].get("phases_s", {})
-        if phases:
-            console.print("  time: " + ", ".join(f"{k} {v:.2f} s" for k, v in phases.items())
-                          + f"; wall {s['statistics'].get('wall_s', 0):.2f} s", markup=False)
-        console.print("  checks: " + ", ".join(f"{k} {v}" for k, v in s["checks"].items()),
-                      markup=False)
+        for line in report.lines(bundle):
+            console.print(line, markup=False)
     raise_if_bad(bundle, report)
 
 

@@ -16,7 +16,7 @@ PKG = Path(__file__).resolve().parents[1] / "tasp_cli"
 BASE = {"errors", "atomic", "console", "hardstop", "__init__"}
 #: package -> the tasp_cli packages it may import (docs/architecture.md, "Dependency rules").
 ALLOWED: dict[str, set[str]] = {
-    "cli": {"refine", "simulate", "symbolic", "manifest", "result", "data", "batch", "cli_batch",
+    "cli": {"refine", "simulate", "manifest", "result", "data", "batch", "cli_batch",
             "learn"},
     "result": set(),
     "result_models": set(),

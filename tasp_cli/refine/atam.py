@@ -253,7 +253,7 @@ class Refiner:
         """The latest earlier step that changed an object in the way (moved it, switched
         its model), if it still has samples to try."""
         culprits = set(failure.colliders)
-        groups = set(failure.detail.get("groups", ()))
+        groups = set(failure.groups)
         for j in range(i - 1, -1, -1):
             r = refs[j]
             if r is None:
@@ -284,7 +284,7 @@ class Refiner:
                 snap = w.snapshot()
                 key = (round_, "blame", str(plan[i]))
                 try:
-                    if failure.detail.get("query") == "base_goals":
+                    if failure.base_goals:
                         return self._free_goal(plan, i, key)
                     return isinstance(self.refine_step(plan, i, key), StepRefinement)
                 finally:

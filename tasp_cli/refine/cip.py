@@ -218,7 +218,7 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
         w.restore(snap)
         reasons.append(out.reason)
         colliders += [c for c in out.colliders if c not in colliders]
-        groups += [g for g in out.detail.get("groups", []) if g not in groups]
+        groups += [g for g in out.groups if g not in groups]
         own += [c for c in out.self_contacts if c not in own]
         definite.append(bool(out.diagnosis.get("definite")))
         if out.diagnosis and not diagnosis:
@@ -234,7 +234,7 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
         # out of reach for certain only if every sample was (no other sample may work)
         diagnosis["definite"] = bool(definite) and all(definite)
     return StepFailure(reason=_summary(reasons), colliders=tuple(colliders), query=query,
-                       detail={"groups": groups} if groups else {}, self_contacts=tuple(own),
+                       groups=tuple(groups), self_contacts=tuple(own),
                        diagnosis=diagnosis)
 
 
@@ -293,7 +293,7 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         own = tuple(self_contacts(w, final.contacts))
         return StepFailure(f"no IK solution at the initiation target ({final.status.value})"
                            + own_suffix(own), tuple(hit),
-                           detail={"groups": _other_groups(ctx, group, final.contacts)},
+                           groups=tuple(_other_groups(ctx, group, final.contacts)),
                            self_contacts=own,
                            diagnosis=ik_diagnosis(ctx, skill, binding, goal, final))
     q_init = final.q
@@ -306,7 +306,7 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         from tasp_cli.refine.diagnose import joint_limit
 
         return StepFailure("the initiation puts a joint at its limit (no room for the skill)",
-                           detail={"groups": [group]} if goal.tool else {},
+                           groups=(group,) if goal.tool else (),
                            diagnosis=joint_limit(w, joints, q_init))
     segments: list[SegmentOut] = []
     q_pre = q_init
@@ -319,7 +319,7 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
             own = tuple(self_contacts(w, pre_ik.contacts))
             return StepFailure(f"no IK solution at the pre-pose ({pre_ik.status.value})"
                                + own_suffix(own), tuple(hit),
-                               detail={"groups": _other_groups(ctx, group, pre_ik.contacts)},
+                               groups=tuple(_other_groups(ctx, group, pre_ik.contacts)),
                                self_contacts=own, diagnosis=ik_diagnosis(ctx, skill, binding, pre,
                                                                 pre_ik))
         q_pre = pre_ik.q
@@ -359,7 +359,7 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
         if seg is None:
             return StepFailure("the skill's nominal motion cannot follow its envelope"
                                + (f" (hits {', '.join(hit)})" if hit else ""), tuple(hit),
-                               detail={"groups": [group]} if goal.tool else {})
+                               groups=(group,) if goal.tool else ())
         segments.append(seg)
         q_term = seg.positions[-1]
         targets.append(target_out(tgoal))

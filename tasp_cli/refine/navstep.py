@@ -101,7 +101,7 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
         query = ((float(lo[0]), float(lo[1]), 0.0), (float(hi[0]), float(hi[1]), 2.0))
         return StepFailure("every base pose of the envelope collides" if from_next else
                            f"the base pose of place '{to}' collides", tuple(colliders),
-                           (query,), blame_next=from_next, detail={"query": "base_goals"})
+                           (query,), blame_next=from_next, base_goals=True)
     w.set_positions(base, start)
     manifest = ctx.manifest
     assert isinstance(manifest.robot.base, PlanarBase)

@@ -133,7 +133,11 @@ class StepFailure:
     colliders: tuple[str, ...] = ()
     query: tuple[tuple[tuple[float, ...], tuple[float, ...]], ...] = ()
     blame_next: bool = False
-    detail: dict[str, Any] = field(default_factory=dict)
+    #: joint groups whose earlier configuration may be in the way (another arm, or the
+    #: arm holding the tool): a back-jump may go to the step that last moved one
+    groups: tuple[str, ...] = ()
+    #: the failure is that every base goal collides: blame retests the goals alone
+    base_goals: bool = False
     #: the robot's own parts (or what it holds) that collided, named
     self_contacts: tuple[SelfContact, ...] = ()
     #: set by ``Refiner.refine_plan``: the earlier continuous choices this step read

@@ -30,6 +30,35 @@ class Report:
     def ok(self) -> bool:
         return not self.problems
 
+    def to_json(self) -> dict[str, Any]:
+        """``tasp inspect``'s result document data: the summary and the problems."""
+        return {**self.summary, "problems": self.problems}
+
+    def headline(self, bundle: Path | str) -> str:
+        return (f"bundle {bundle}: {len(self.summary['steps'])} steps, "
+                f"{len(self.problems)} problem(s)")
+
+    def lines(self, bundle: Path | str) -> list[str]:
+        """The text report: the bundle, one line a step, the learned facts, the time
+        spent per phase and the checks."""
+        s = self.summary
+        out = [f"bundle {bundle}: problem '{s['problem']}', {len(s['steps'])} steps, "
+               f"seed {s['seed']}, tasp {s['tasp_version']}"]
+        for st in s["steps"]:
+            refined = (f"; refined in {st['refine_s']:.2f} s, {st['attempts']} attempt(s)"
+                       if st.get("refine_s") is not None else "")
+            out.append(f"  {st['step']:>2}. {st['skill']}({', '.join(st['args'])})"
+                       f"  [{st['class']}; {' | '.join(st['segments'])}; "
+                       f"{st['duration_s']:.1f} s{refined}]")
+        out += [f"  learned: {f['fact']} (at step {f['found_at_step']}: {f['why']})"
+                for f in s["facts"]]
+        phases = s["statistics"].get("phases_s", {})
+        if phases:
+            out.append("  time: " + ", ".join(f"{k} {v:.2f} s" for k, v in phases.items())
+                       + f"; wall {s['statistics'].get('wall_s', 0):.2f} s")
+        out.append("  checks: " + ", ".join(f"{k} {v}" for k, v in s["checks"].items()))
+        return out
+
 
 def summarize(b: Bundle) -> dict[str, Any]:
     st = b.info.statistics

@@ -88,6 +88,17 @@ class Compiled:
     vocab: Vocabulary
 
 
+@dataclass(frozen=True)
+class PoseSymbols:
+    """The placement encoding's names, when placements are symbolic: the pose type and
+    its three predicates (an object at a pose, a slot free, a slot on a surface)."""
+
+    type: str
+    at_pose: str
+    slot_free: str
+    slot_on: str
+
+
 class Namer:
     """Fresh names in the one lowercase PDDL namespace shared by everything."""
 
@@ -203,7 +214,7 @@ class _Builder(KinematicSymbols):
         self.lp, self.types, self.objects = lp, types, objects
         self.predicates, self.namer, self.state_preds, self.init = (
             predicates, namer, state_preds, init)
-        self.pose: dict[str, str] = {}  # placement predicates and type, when enabled
+        self.pose: PoseSymbols | None = None  # placement predicates and type, when enabled
         self.initial: dict[str, str] = {}  # initial pose symbol -> its movable object
         self.unmoved: str | None = None    # the initial-pose predicate, when enabled
         #: the attachment predicate and the task-level groups it names (empty: unary)
@@ -259,15 +270,14 @@ class _Builder(KinematicSymbols):
             if isinstance(ch, AttachChange) and self.unmoved:
                 eff.append(Lit(predicate=self.unmoved, args=(ch.attach,), negated=True))
             elif isinstance(ch, AttachChange) and self.pose:
-                at, free = self.pose["at_pose"], self.pose["slot_free"]
-                v = hidden("pose", self.pose["type"])
+                at, free = self.pose.at_pose, self.pose.slot_free
+                v = hidden("pose", self.pose.type)
                 pre.append(Lit(predicate=at, args=(ch.attach, v)))
                 eff += [Lit(predicate=at, args=(ch.attach, v), negated=True),
                         Lit(predicate=free, args=(v,))]
             elif isinstance(ch, DetachChange) and ch.onto and self.pose:
-                at, free, on = (self.pose["at_pose"], self.pose["slot_free"],
-                                self.pose["slot_on"])
-                v = hidden("slot", self.pose["type"])
+                at, free, on = self.pose.at_pose, self.pose.slot_free, self.pose.slot_on
+                v = hidden("slot", self.pose.type)
                 pre += [Lit(predicate=on, args=(v, ch.onto)), Lit(predicate=free, args=(v,))]
                 eff += [Lit(predicate=at, args=(ch.detach, v)),
                         Lit(predicate=free, args=(v,), negated=True)]
@@ -406,16 +416,16 @@ class _Builder(KinematicSymbols):
         self.initial = dict(initial)
         slots = {self.namer.fresh(f"{o}_slot{i}"): o
                  for o in targets for i in range(1, surfaces[o].slots + 1)}
-        self.pose = {"type": ptype, "at_pose": self.namer.fresh("at_pose"),
-                     "slot_free": self.namer.fresh("slot_free"),
-                     "slot_on": self.namer.fresh("slot_on")}
-        self.predicates[self.pose["at_pose"]] = (_lca(self.types, attach_types), ptype)
-        self.predicates[self.pose["slot_free"]] = (ptype,)
-        self.predicates[self.pose["slot_on"]] = (ptype, _lca(self.types, onto_types))
+        pose = self.pose = PoseSymbols(type=ptype, at_pose=self.namer.fresh("at_pose"),
+                                       slot_free=self.namer.fresh("slot_free"),
+                                       slot_on=self.namer.fresh("slot_on"))
+        self.predicates[pose.at_pose] = (_lca(self.types, attach_types), ptype)
+        self.predicates[pose.slot_free] = (ptype,)
+        self.predicates[pose.slot_on] = (ptype, _lca(self.types, onto_types))
         for sym, owner in initial.items():
             self.objects[sym] = ptype
-            self.init.add((self.pose["at_pose"], owner, sym))
+            self.init.add((pose.at_pose, owner, sym))
         for sym, owner in slots.items():
             self.objects[sym] = ptype
-            self.init |= {(self.pose["slot_free"], sym), (self.pose["slot_on"], sym, owner)}
-        return self.pose["at_pose"], {**initial, **slots}
+            self.init |= {(pose.slot_free, sym), (pose.slot_on, sym, owner)}
+        return pose.at_pose, {**initial, **slots}

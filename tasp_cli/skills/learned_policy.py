@@ -2,8 +2,9 @@
 
 CloseDoor is a behaviour-cloned multilayer perceptron (numpy only) that pushes an open
 hinged door shut with the robot's tool tip, closed loop, from observations. It is trained
-by :mod:`tasp_cli.skills.training.close_door` on scripted demonstrations in the door's
-articulated ``sim_model`` (:mod:`tasp_cli.skills.door_sim`); the weights ship in
+by ``scripts/train_close_door.py`` (outside the package: nothing runs it at runtime) on
+scripted demonstrations in the door's articulated ``sim_model``
+(:mod:`tasp_cli.skills.door_sim`); the weights ship in
 ``tasp_cli/skills/data/close_door.npz`` with their training record in ``close_door.json``.
 
 Why a tip-space policy: the planner treats the skill as a black box whose envelope is

@@ -7,10 +7,12 @@ which training never draws from (its streams are ``default_rng([seed, tag, i])``
 
 from __future__ import annotations
 
+import importlib.util
 import json
+import sys
 from collections.abc import Iterator
 from pathlib import Path
-from types import SimpleNamespace
+from types import ModuleType, SimpleNamespace
 
 import numpy as np
 import pytest
@@ -25,11 +27,24 @@ from tasp_cli.skills.learned_policy import (
     run_close_door,
 )
 from tasp_cli.skills.protocol import Status
-from tasp_cli.skills.training import close_door as training
 from tasp_cli.world._pb import p
 
 ROOT = Path(__file__).resolve().parents[2]
 SPOT = ROOT / "problems" / "spot_erase_board.yaml"
+
+
+def _training_script() -> ModuleType:
+    """scripts/train_close_door.py (outside the runtime package), loaded as a module."""
+    path = ROOT / "scripts" / "train_close_door.py"
+    spec = importlib.util.spec_from_file_location("train_close_door", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module   # its dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
+
+
+training = _training_script()
 MAX_STEPS = 400  # manifests/spot.yaml, CloseDoor params
 
 

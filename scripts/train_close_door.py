@@ -2,7 +2,7 @@
 
 Run from the repository (it reads the problem for the door, its walls and its handle)::
 
-    python -m tasp_cli.skills.training.close_door --out tasp_cli/skills/data/close_door.npz
+    python scripts/train_close_door.py --out tasp_cli/skills/data/close_door.npz
 
 and it writes the weights plus ``close_door.json`` (seed, dataset size, losses, success
 rates) next to them. The same seed gives the same files: every random draw comes from a
@@ -46,7 +46,7 @@ from tasp_cli.skills.learned_policy import (
     run_close_door,
 )
 
-ROOT = Path(__file__).resolve().parents[3]
+ROOT = Path(__file__).resolve().parents[1]
 PROBLEM = ROOT / "problems" / "spot_erase_board.yaml"
 CRUISE = 0.25  # m/s, the expert's travel speed (policy clip: 0.3)
 GAIN = 4.0  # 1/s, position gain towards a waypoint

@@ -1,1 +1,0 @@
-"""Scripts that produce the shipped learned skills' weights (run once, results committed)."""

@@ -2,12 +2,15 @@
 
 Why a test: a one-way dependency graph is what lets refine and simulate evolve apart
 (the bundle is their only contract) and keeps `tasp validate` free of the geometric
-stack; an import that runs back up is easy to add by accident and costly to undo.
+stack; an import that runs back up is easy to add by accident and costly to undo. The
+same holds for PyBullet: world/ is its only user, so the physics engine can be read (and
+replaced) in one package.
 """
 
 from __future__ import annotations
 
 import ast
+from collections.abc import Iterator
 from pathlib import Path
 
 PKG = Path(__file__).resolve().parents[1] / "tasp_cli"
@@ -36,55 +39,19 @@ ALLOWED: dict[str, set[str]] = {
 }
 
 
+def _imported(path: Path) -> Iterator[str]:
+    """Every absolute module name a file imports."""
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            yield node.module
+        elif isinstance(node, ast.Import):
+            yield from (a.name for a in node.names)
+
+
 def _imports(path: Path) -> set[str]:
-    out = set()
-    for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            names = [node.module]
-        elif isinstance(node, ast.Import):
-            names = [a.name for a in node.names]
-        else:
-            continue
-        for name in names:
-            parts = name.split(".")
-            if parts[0] == "tasp_cli" and len(parts) > 1:
-                out.add(parts[1])
-    return out
-
-
-#: Modules outside world/ that still import PyBullet, each pending its move behind world/'s
-#: methods (docs/architecture.md, "Dependency rules"). Only shrinks.
-PYBULLET_PENDING = {"simulate/record.py"}
-
-
-def _pybullet_imports(path: Path) -> list[str]:
-    """PyBullet (or world's private handle on it, ``world._pb``) imported by a module."""
-    out = []
-    for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            names = [node.module]
-        elif isinstance(node, ast.Import):
-            names = [a.name for a in node.names]
-        else:
-            continue
-        out += [n for n in names if n.split(".")[0] in ("pybullet", "pybullet_data")
-                or n == "tasp_cli.world._pb"]
-    return out
-
-
-def test_only_world_imports_pybullet() -> None:
-    wrong = []
-    for path in sorted(PKG.rglob("*.py")):
-        rel = path.relative_to(PKG)
-        if rel.parts[0] == "world" or rel.as_posix() in PYBULLET_PENDING:
-            continue
-        wrong += [f"{rel} imports {name}" for name in _pybullet_imports(path)]
-    assert wrong == []
-
-
-def test_the_pending_pybullet_allowance_is_still_needed() -> None:
-    stale = [m for m in sorted(PYBULLET_PENDING) if not _pybullet_imports(PKG / m)]
-    assert stale == [], f"{stale} no longer import PyBullet: drop them from PYBULLET_PENDING"
+    """The tasp_cli packages a file imports."""
+    return {parts[1] for parts in (n.split(".") for n in _imported(path))
+            if parts[0] == "tasp_cli" and len(parts) > 1}
 
 
 def test_every_import_follows_the_documented_directions() -> None:
@@ -101,3 +68,29 @@ def test_every_import_follows_the_documented_directions() -> None:
             if dst not in allowed:
                 wrong.append(f"{path.relative_to(PKG)} imports tasp_cli.{dst}")
     assert wrong == []
+
+
+#: Modules outside world/ that still import PyBullet, each pending its move behind world/'s
+#: methods (docs/architecture.md, "Dependency rules"). Only shrinks.
+PYBULLET_PENDING = {"simulate/record.py"}
+
+
+def _pybullet_imports(path: Path) -> list[str]:
+    """PyBullet (or world's private handle on it, ``world._pb``) imported by a module."""
+    return [n for n in _imported(path) if n.split(".")[0] in ("pybullet", "pybullet_data")
+            or n == "tasp_cli.world._pb"]
+
+
+def test_only_world_imports_pybullet() -> None:
+    wrong = []
+    for path in sorted(PKG.rglob("*.py")):
+        rel = path.relative_to(PKG)
+        if rel.parts[0] == "world" or rel.as_posix() in PYBULLET_PENDING:
+            continue
+        wrong += [f"{rel} imports {name}" for name in _pybullet_imports(path)]
+    assert wrong == []
+
+
+def test_the_pending_pybullet_allowance_is_still_needed() -> None:
+    stale = [m for m in sorted(PYBULLET_PENDING) if not _pybullet_imports(PKG / m)]
+    assert stale == [], f"{stale} no longer import PyBullet: drop them from PYBULLET_PENDING"

@@ -80,6 +80,52 @@ def any_free_goal(ctx: StepContext, to: str, next_skill: Skill | None,
         w.set_positions(base, start)
 
 
+def _goals_collide(ctx: StepContext, to: str, goals: Sequence[Any], from_next: bool,
+                   start: Any) -> StepFailure:
+    """Every base goal collides: what they touch, and a query box around them."""
+    w = ctx.world
+    base = w.group_joints("base")
+    colliders = w.checker.touched(c for g in goals[:8] for c in w.checker.contacts_at(base, g))
+    w.set_positions(base, start)
+    lo = np.min([g[:2] for g in goals], axis=0) - 0.6
+    hi = np.max([g[:2] for g in goals], axis=0) + 0.6
+    query = ((float(lo[0]), float(lo[1]), 0.0), (float(hi[0]), float(hi[1]), 2.0))
+    return StepFailure("every base pose of the envelope collides" if from_next else
+                       f"the base pose of place '{to}' collides", tuple(colliders),
+                       (query,), blame_next=from_next, base_goals=True)
+
+
+def _walk(ctx: StepContext, start: Any, goals: Any, key: tuple[Any, ...]) -> Any:
+    """The base's path to the nearest reachable of ``goals`` on the lattice.
+
+    First on the part of the world around the start and the goals (a path found there
+    is a path; the grid and its cost stay those of the neighbourhood however large the
+    world is); only when that fails, on the whole world, which also gives the definite
+    "no path" and the objects that close it."""
+    w = ctx.world
+    base = w.group_joints("base")
+    manifest = ctx.manifest
+    assert isinstance(manifest.robot.base, PlanarBase)
+    fk = footprint_kernels(footprint_polygon(manifest.robot.base), RESOLUTION, HEADINGS)
+    lo, hi = w.joint_limits(base)
+    bound = bind_space(w, JointSpace(tuple(base), lo, hi, kind="se2"))
+    pts = np.vstack([start[None, :2], goals[:, :2]])
+    window = (pts.min(axis=0) - WINDOW_MARGIN, pts.max(axis=0) + WINDOW_MARGIN)
+    res = None
+    for win in (window, None):
+        grid = world_occupancy(w, resolution=RESOLUTION, window=win)
+        res = navigate(grid, fk, bound.space, start, goals,
+                       is_valid=bound.problem.is_valid, velocity=bound.problem.velocity,
+                       seed=sub_seed(ctx.settings.seed, *key, "nav"),
+                       explain=bound.problem.explain,
+                       candidates=w.movable_or_articulated())
+        w.set_positions(base, start)
+        if res.solved:
+            break
+    assert res is not None
+    return res
+
+
 def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
                       next_args: Sequence[str] | None, key: tuple[Any, ...]
                       ) -> StepRefinement | StepFailure:
@@ -93,40 +139,9 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
     valid = w.checker.validity_fn(base)
     free = [g for g in goals if valid(g)]
     if not free:
-        colliders = w.checker.touched(c for g in goals[:8]
-                                      for c in w.checker.contacts_at(base, g))
-        w.set_positions(base, start)
-        lo = np.min([g[:2] for g in goals], axis=0) - 0.6
-        hi = np.max([g[:2] for g in goals], axis=0) + 0.6
-        query = ((float(lo[0]), float(lo[1]), 0.0), (float(hi[0]), float(hi[1]), 2.0))
-        return StepFailure("every base pose of the envelope collides" if from_next else
-                           f"the base pose of place '{to}' collides", tuple(colliders),
-                           (query,), blame_next=from_next, base_goals=True)
+        return _goals_collide(ctx, to, goals, from_next, start)
     w.set_positions(base, start)
-    manifest = ctx.manifest
-    assert isinstance(manifest.robot.base, PlanarBase)
-    fk = footprint_kernels(footprint_polygon(manifest.robot.base), RESOLUTION, HEADINGS)
-    lo, hi = w.joint_limits(base)
-    bound = bind_space(w, JointSpace(tuple(base), lo, hi, kind="se2"))
-    goals_now = np.array(free[: ctx.settings.samples_per_step])
-    # First on the part of the world around the start and the goals (a path found there
-    # is a path; the grid and its cost stay those of the neighbourhood however large
-    # the world is); only when that fails, on the whole world, which also gives the
-    # definite "no path" and the objects that close it.
-    pts = np.vstack([start[None, :2], goals_now[:, :2]])
-    window = (pts.min(axis=0) - WINDOW_MARGIN, pts.max(axis=0) + WINDOW_MARGIN)
-    res = None
-    for win in (window, None):
-        grid = world_occupancy(w, resolution=RESOLUTION, window=win)
-        res = navigate(grid, fk, bound.space, start, goals_now,
-                       is_valid=bound.problem.is_valid, velocity=bound.problem.velocity,
-                       seed=sub_seed(ctx.settings.seed, *key, "nav"),
-                       explain=bound.problem.explain,
-                       candidates=w.movable_or_articulated())
-        w.set_positions(base, start)
-        if res.solved:
-            break
-    assert res is not None
+    res = _walk(ctx, start, np.array(free[: ctx.settings.samples_per_step]), key)
     if not res.solved:
         blocked = tuple(res.blame) or tuple(getattr(res, "bounding", ()))
         g = free[0]

@@ -62,32 +62,9 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
 
     outcome = refine_problem(lp, req.settings, progress, first)
     if outcome.status is not OutcomeStatus.SOLVED:
-        f = outcome.failure
-        facts = "; ".join(str(x) for x in outcome.facts)
-        err = RefinementError(
-            "no task plan could be refined geometrically within the limits"
-            + (f": {f.describe()}" if f else "")
-            + (f" (learned: {facts})" if facts else "")
-            + ("" if req.settings.learning else " [learning disabled: --no-learning]"))
-        err.details = {"step": f.step + 1 if f else None, "skill": f.skill if f else None,
-                       "args": list(f.args) if f else [], "reason": f.reason if f else "",
-                       "blamed": list(f.blamed) if f else [],
-                       "fixed": list(f.fixed) if f else [],
-                       "diagnosis": f.diagnosis if f else {},
-                       "facts": [_fact_json(x) for x in outcome.facts],
-                       "learning": req.settings.learning,
-                       "statistics": {**outcome.stats,
-                                      "wall_s": round(time.perf_counter() - t0, 3)}}
-        raise err
+        raise _refinement_error(outcome, req, t0)
     if progress is not None:
-        from tasp_cli.refine.output import replaced_places
-
-        for r in replaced_places(outcome):
-            why = (f"; the nominal pose collides with {', '.join(r['nominal_collides'])}"
-                   if r["nominal_collides"] else "")
-            progress(f"note: step {r['step']} stopped at ({_xy(r['used'])}), sampled from "
-                     f"{r['by']}'s base envelope, not at place '{r['place']}''s nominal "
-                     f"base pose ({_xy(r['nominal'])}){why}")
+        _note_replaced(outcome, progress)
     extra: dict[str, bytes] = {}
     if req.storyboard:
         from tasp_cli.refine.output import build_plan
@@ -118,6 +95,39 @@ def run(req: PlanRequest, progress: Callable[[str], None] | None = None) -> Plan
         "cost_curve": outcome.cost_curve,
     }
     return PlanReport(bundle, summary)
+
+
+def _refinement_error(outcome: Any, req: PlanRequest, t0: float) -> RefinementError:
+    """Exit 4: the failed step, the skill, the blamed objects and what was learned."""
+    f = outcome.failure
+    facts = "; ".join(str(x) for x in outcome.facts)
+    err = RefinementError(
+        "no task plan could be refined geometrically within the limits"
+        + (f": {f.describe()}" if f else "")
+        + (f" (learned: {facts})" if facts else "")
+        + ("" if req.settings.learning else " [learning disabled: --no-learning]"))
+    err.details = {"step": f.step + 1 if f else None, "skill": f.skill if f else None,
+                   "args": list(f.args) if f else [], "reason": f.reason if f else "",
+                   "blamed": list(f.blamed) if f else [],
+                   "fixed": list(f.fixed) if f else [],
+                   "diagnosis": f.diagnosis if f else {},
+                   "facts": [_fact_json(x) for x in outcome.facts],
+                   "learning": req.settings.learning,
+                   "statistics": {**outcome.stats,
+                                  "wall_s": round(time.perf_counter() - t0, 3)}}
+    return err
+
+
+def _note_replaced(outcome: Any, progress: Callable[[str], None]) -> None:
+    """A note for each navigation that stopped away from its place's nominal base pose."""
+    from tasp_cli.refine.output import replaced_places
+
+    for r in replaced_places(outcome):
+        why = (f"; the nominal pose collides with {', '.join(r['nominal_collides'])}"
+               if r["nominal_collides"] else "")
+        progress(f"note: step {r['step']} stopped at ({_xy(r['used'])}), sampled from "
+                 f"{r['by']}'s base envelope, not at place '{r['place']}''s nominal "
+                 f"base pose ({_xy(r['nominal'])}){why}")
 
 
 def _fact_json(fact: Any) -> dict[str, Any]:

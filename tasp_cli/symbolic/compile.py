@@ -18,7 +18,7 @@ Why skills keep their declared parameters first: plans are printed in the user's
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from tasp_cli.errors import UserError
@@ -30,10 +30,12 @@ from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Skill
 from tasp_cli.manifest.names import is_subtype
 from tasp_cli.symbolic import abstraction
+from tasp_cli.symbolic.initial import initial_facts, state_predicates
 from tasp_cli.symbolic.ir import ROOT, Action, Atom, Param, Task
 from tasp_cli.symbolic.kinematic import KinematicSymbols
 from tasp_cli.symbolic.kinematic import lca as _lca
 from tasp_cli.symbolic.kinematic import ref_type as _ref_type
+from tasp_cli.symbolic.naming import Namer, PoseSymbols
 
 
 @dataclass(frozen=True)
@@ -88,31 +90,6 @@ class Compiled:
     vocab: Vocabulary
 
 
-@dataclass(frozen=True)
-class PoseSymbols:
-    """The placement encoding's names, when placements are symbolic: the pose type and
-    its three predicates (an object at a pose, a slot free, a slot on a surface)."""
-
-    type: str
-    at_pose: str
-    slot_free: str
-    slot_on: str
-
-
-class Namer:
-    """Fresh names in the one lowercase PDDL namespace shared by everything."""
-
-    def __init__(self, taken: Iterable[str]) -> None:
-        self.taken = {t.lower() for t in taken}
-
-    def fresh(self, base: str) -> str:
-        name, i = base, 2
-        while name in self.taken:
-            name, i = f"{base}_{i}", i + 1
-        self.taken.add(name)
-        return name
-
-
 def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
                     initial_poses: bool = False) -> Compiled:
     """Build the task. ``placements`` forces placement symbols on or off (default: only
@@ -134,41 +111,13 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
         name: tuple(spec.args) for name, spec in specs.items() if spec is not None}
     namer = Namer([*types, *predicates, *(s.lower() for s in m.skills), *objects,
                     *p.rooms, ROOT])
-    init: set[Atom] = {(lit.predicate, *lit.args) for lit in p.init}
-    for skill in m.skills.values():  # the robot's start place, also when init omits it
-        if skill.navigate and p.robot.place:
-            init.add((skill.navigate.at, p.robot.place))
-
-    # Rooms become objects only when a derived in_room predicate needs to name them.
-    for name in p.derive:
-        spec = specs.get(name)
-        if spec and spec.relation == "in_room" and len(spec.args) == 2:
-            objects.update({r: spec.args[1] for r in sorted(p.rooms)})
-    init |= abstraction.derive_facts(p, {k: v for k, v in specs.items() if v}, p.derive,
-                                     objects, known_types(m))
+    init = initial_facts(lp, specs, objects)
     underived = {name: frozenset(abstraction.derive_facts(p, {name: spec}, [name], objects,
                                                           known_types(m)))
                  for name, spec in specs.items()
                  if spec and spec.kind == "derived" and name not in p.derive}
 
-    # Static models -> one state predicate per model name.
-    models = {o: tuple(obj.models) for o, obj in sorted(p.objects.items())
-              if obj.type and obj.models and o in objects}
-    state_types: dict[str, list[str]] = {}
-    for o, names in models.items():
-        for s in names:
-            state_types.setdefault(s, []).append(objects[o])
-    for skill in m.skills.values():
-        for ch in (skill.envelope.changes if skill.envelope else []):
-            if isinstance(ch, ModelChange):
-                t = _ref_type(skill, ch.model, objects)
-                for s in (ch.from_, ch.to):
-                    state_types.setdefault(s, []).append(t)
-    state_preds = {s: namer.fresh(f"state_{s}") for s in sorted(state_types)}
-    for s, pred in state_preds.items():
-        predicates[pred] = (_lca(types, state_types[s]),)
-    for o in models:
-        init.add((state_preds[str(p.objects[o].state)], o))
+    models, state_preds = state_predicates(lp, types, objects, predicates, namer, init)
 
     builder = _Builder(lp, types, objects, predicates, namer, state_preds, init)
     at_pose, symbols = builder.placements(placements)

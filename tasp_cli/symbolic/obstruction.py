@@ -27,8 +27,9 @@ from typing import Any, Literal
 from tasp_cli.errors import UserError, did_you_mean
 from tasp_cli.manifest.common import param_ref
 from tasp_cli.manifest.literals import Lit
-from tasp_cli.symbolic.compile import Namer, Vocabulary
+from tasp_cli.symbolic.compile import Vocabulary
 from tasp_cli.symbolic.ir import Action, Atom, Task
+from tasp_cli.symbolic.naming import Namer
 
 FactKind = Literal["model", "pose", "support"]
 WILDCARD = "*"

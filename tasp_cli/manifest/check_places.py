@@ -178,15 +178,8 @@ def _world_boxes(lp: LoadedProblem) -> dict[str, tuple[tuple[float, ...], tuple[
 
 
 def _rpy(pose: Any) -> tuple[float, float, float]:
-    if pose.rpy is not None:
-        return (float(pose.rpy[0]), float(pose.rpy[1]), float(pose.rpy[2]))
-    if pose.quat is None:
-        return (0.0, 0.0, 0.0)
-    x, y, z, w = (float(v) for v in pose.quat)
-    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
-    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    return (roll, pitch, yaw)
+    r = pose.orientation_rpy()
+    return (float(r[0]), float(r[1]), float(r[2]))
 
 
 def _footprint(fp: Any) -> list[tuple[float, float]]:

@@ -17,6 +17,8 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from tasp_cli.manifest.common import quat_to_rpy as _quat_to_rpy
+
 Array = NDArray[np.float64]
 PoseT = tuple[Array, Array]
 
@@ -52,12 +54,9 @@ def rpy_to_quat(rpy: Sequence[float]) -> Array:
 
 
 def quat_to_rpy(q: ArrayLike) -> Array:
-    """xyzw -> URDF rpy; pitch in [-pi/2, pi/2]."""
-    x, y, z, w = normalize(q)
-    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
-    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    return np.array([roll, pitch, yaw])
+    """xyzw -> URDF rpy; pitch in [-pi/2, pi/2] (the manifest's conversion, on numpy
+    input; a zero or non-finite quaternion is an error here)."""
+    return np.array(_quat_to_rpy(tuple(float(v) for v in normalize(q))))
 
 
 def yaw_quat(yaw: float) -> Array:

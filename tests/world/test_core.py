@@ -52,3 +52,39 @@ def test_first_joint_position_is_where_the_joint_sits(spot_lp: LoadedProblem) ->
         w.set_positions(base, q + np.array([0.5, -0.25, 0.0]))
         np.testing.assert_allclose(w.first_joint_position(arm) - before, [0.5, -0.25, 0.0],
                                    atol=1e-9)
+
+
+def test_touching_names_what_an_object_rests_on_and_nothing_once_apart(
+        spot_lp: LoadedProblem) -> None:
+    with World.from_problem(spot_lp) as w:
+        movable = [n for n in w.object_names() if w.is_movable(n) and n not in w.attached()]
+        resting = {n: w.touching(n) for n in movable}
+        assert any(resting.values())          # something stands on something
+        for n, near in resting.items():
+            assert n not in near and set(near) <= set(w.object_names())
+        n = next(k for k, v in resting.items() if v)
+        w.set_object_pose(n, [50.0, 50.0, 50.0], [0.0, 0.0, 0.0, 1.0])
+        assert w.touching(n) == []
+
+
+def test_scene_events_apply_to_the_planning_world(spot_lp: LoadedProblem) -> None:
+    from types import SimpleNamespace
+
+    def event(kind: str, obj: str, **kw: object) -> SimpleNamespace:
+        return SimpleNamespace(**{"kind": kind, "object": obj, "group": None, "state": None,
+                                  "pose_xyz": None, "pose_quat": None, **kw})
+
+    with World.from_problem(spot_lp) as w:
+        art = next(n for n in w.object_names() if w.model_of(n) is not None)
+        other = next(m for m in w.models(art) if m != w.model_of(art))
+        w.apply_event(event("model", art, state=other))
+        assert w.model_of(art) == other
+        obj = next(n for n in w.object_names() if w.is_movable(n) and n not in w.attached())
+        arm = next(g for g in w.groups() if g != "base")
+        w.apply_event(event("attach", obj, group=arm))
+        w.apply_event(event("attach", obj, group=arm))     # already held: no-op
+        assert w.attached()[obj] == arm
+        w.apply_event(event("detach", obj, pose_xyz=(3.0, 3.0, 0.5),
+                            pose_quat=(0.0, 0.0, 0.0, 1.0)))
+        assert obj not in w.attached()
+        np.testing.assert_allclose(w.object_pose(obj)[0], [3.0, 3.0, 0.5])

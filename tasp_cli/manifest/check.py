@@ -197,13 +197,8 @@ def _check_lits(r: Reporter, m: Manifest, types: dict[str, str | None], path: tu
                 lits: list[Lit], params: dict[str, str]) -> None:
     for i, lit in enumerate(lits):
         lp = (*path, i)
-        spec = m.predicate(lit.predicate)
+        spec = literal_spec(r, m, lp, lit)
         if spec is None:
-            r.unknown(lp, "predicate", lit.predicate, m.predicates,
-                      offset=literal_offset(r.doc, lp, lit, None))
-            continue
-        if len(lit.args) != len(spec.args):
-            r.error(lp, "wrong-arity", arity_message(lit, spec.args))
             continue
         for k, (arg, want) in enumerate(zip(lit.args, spec.args, strict=True)):
             off = literal_offset(r.doc, lp, lit, k)
@@ -219,6 +214,20 @@ def _check_lits(r: Reporter, m: Manifest, types: dict[str, str | None], path: tu
             if have in types and want in types and not is_subtype(types, have, want):
                 r.error(lp, "type-mismatch", f"'{lit.predicate}' expects a {want} as argument "
                         f"{k + 1}, but '{arg}' is a {have}", offset=off)
+
+
+def literal_spec(r: Reporter, m: Manifest, path: tuple[Any, ...], lit: Lit) -> Any:
+    """The predicate a literal names, with as many arguments as it declares; None (and
+    the error reported at ``path``) when it is unknown or has another arity."""
+    spec = m.predicate(lit.predicate)
+    if spec is None:
+        r.unknown(path, "predicate", lit.predicate, m.predicates,
+                  offset=literal_offset(r.doc, path, lit, None))
+        return None
+    if len(lit.args) != len(spec.args):
+        r.error(path, "wrong-arity", arity_message(lit, spec.args))
+        return None
+    return spec
 
 
 def arity_message(lit: Lit, args: list[str]) -> str:

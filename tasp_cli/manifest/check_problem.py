@@ -13,7 +13,7 @@ from __future__ import annotations
 from typing import Any
 
 from tasp_cli.errors import Diagnostic
-from tasp_cli.manifest.check import arity_message, known_types, robot_urdf
+from tasp_cli.manifest.check import known_types, literal_spec, robot_urdf
 from tasp_cli.manifest.check_frames import check_pose_frames, check_skill_needs
 from tasp_cli.manifest.check_world import check_geometry
 from tasp_cli.manifest.common import MeshShape, is_param, param_name
@@ -320,13 +320,8 @@ def _facts(r: Reporter, lp: LoadedProblem, types: dict[str, str | None], objs: d
     m = lp.manifest.model
     for i, lit in enumerate(lits):
         path = (key, i)
-        spec = m.predicate(lit.predicate)
+        spec = literal_spec(r, m, path, lit)
         if spec is None:
-            r.unknown(path, "predicate", lit.predicate, m.predicates,
-                      offset=literal_offset(r.doc, path, lit, None))
-            continue
-        if len(lit.args) != len(spec.args):
-            r.error(path, "wrong-arity", arity_message(lit, spec.args))
             continue
         if key == "init" and lit.negated:
             r.error(path, "negated-init", "initial facts are positive: whatever is not listed "

@@ -1,0 +1,67 @@
+"""The geometry inside the simulated skills, on its own: the wiping pattern
+(``force_control``'s rows, strokes and gaps) and the playback's waypoints
+(``trajectory_playback``). The skills run end to end in tests/simulate; these pin down
+what their planning parts decide, with no simulation.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+
+from tasp_cli.skills.trajectory_playback import waypoints
+from tasp_cli.skills.wipe_plan import densify, pattern, rows_for, same_base, uncovered
+
+
+def test_rows_cover_the_surface_across_with_the_fewest_strokes() -> None:
+    size = np.array([0.0, 0.3, 1.0])        # (normal, y, z) extent of the surface
+    foot = np.array([0.0, 0.1, 0.1])
+    rows, horizontal = rows_for(size, foot, 1)
+    # 1.0 m across z in 0.1 m rows overlapping 20 %: (1.0 - 0.1) / 0.08 + 1 rows, up
+    # against 0.3 m across y: fewer rows, so the strokes run along z
+    assert (rows, horizontal) == (math.ceil((0.3 - 0.1) / 0.08) + 1, False)
+    assert rows_for(size, foot, 9) == (9, False)                  # at least as asked
+    assert rows_for(np.array([0.0, 0.05, 0.05]), foot, 1) == (1, True)   # one stroke does
+
+
+def test_the_pattern_zigzags_inside_the_surface() -> None:
+    lo, hi = np.array([0.0, -0.5, 0.0]), np.array([0.0, 0.5, 0.4])
+    foot = np.array([0.0, 0.2, 0.1])
+    pts = pattern(lo, hi, foot, 3, True)
+    assert len(pts) == 6
+    for y, z in pts:   # the tool stays inset by half its footprint
+        assert -0.4 - 1e-12 <= y <= 0.4 + 1e-12 and 0.05 - 1e-12 <= z <= 0.35 + 1e-12
+    # rows alternate direction (a zigzag, no jump back across the surface)
+    assert pts[0][0] > pts[1][0] and pts[2][0] < pts[3][0] and pts[4][0] > pts[5][0]
+    np.testing.assert_allclose([pts[1], pts[2]], [(-0.4, 0.35), (-0.4, 0.2)])
+
+
+def test_densify_keeps_the_ends_and_bounds_the_step() -> None:
+    pts = densify([(0.0, 0.0), (0.1, 0.0), (0.1, 0.25)], 0.03)
+    assert pts[0] == (0.0, 0.0) and pts[-1] == (0.1, 0.25)
+    assert max(math.dist(a, b) for a, b in itertools.pairwise(pts)) <= 0.03 + 1e-12
+
+
+def test_uncovered_stretches_are_what_no_stroke_reached() -> None:
+    row = [(x / 10, 0.0) for x in range(11)]
+    covered = [((0.0, 0.0), (0.3, 0.0)), ((0.6, 0.0), (0.65, 0.0))]
+    assert uncovered(row, covered) == [[(0.4, 0.0), (0.5, 0.0)], row[7:]]
+    assert uncovered(row, [((0.0, 0.0), (1.0, 0.0))]) == []
+    assert uncovered(row, [((0.0, 0.1), (1.0, 0.1))]) == [row]   # another row's stroke
+    assert same_base(None, None) and not same_base(None, np.zeros(3))
+    assert same_base(np.zeros(3), np.full(3, 1e-7))
+
+
+def test_playback_waypoints_follow_the_path_and_turn_back() -> None:
+    path = np.array([[1.0, 2.0, 3.0], [1.1, 2.0, 3.0], [1.1, 2.2, 3.0]])
+    pts = waypoints(path, 0.0, step=0.01)
+    np.testing.assert_allclose(pts[0][0], [0.0, 0.0, 0.0])
+    np.testing.assert_allclose(pts[-1][0], path[-1] - path[0])
+    gaps = [float(np.linalg.norm(b[0] - a[0])) for a, b in itertools.pairwise(pts)]
+    assert max(gaps) <= 0.01 + 1e-12 and all(t == 0.0 for _, t in pts)
+    twisted = waypoints(path, 1.0, step=0.05, turn=0.1)
+    turns = [t for _, t in twisted]
+    assert max(turns) == 1.0 and turns[-1] == 0.0     # turned, then back where it ends
+    assert max(abs(b - a) for a, b in itertools.pairwise(turns)) <= 0.1 + 1e-12

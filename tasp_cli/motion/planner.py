@@ -109,6 +109,42 @@ def plan_motion(problem: MotionProblem, start: ArrayLike | None,
     unknown planner); every other outcome is a MotionResult with a status."""
     cfg = settings or PlannerSettings()
     space = problem.space
+    q0, goals = _query(space, start, goal, cfg)
+    step = cfg.step if cfg.step is not None else \
+        ompl_backend.default_step(space) * cfg.step_scale
+    fine = step / cfg.validate_factor
+    stats = PlanStats(planner=cfg.planner, seed=seed)
+    valid_goals = _valid_ends(problem, q0, goals, stats)
+    if isinstance(valid_goals, MotionResult):
+        return valid_goals
+    check = _Counter(problem.is_valid)
+    path = _search(problem, q0, valid_goals, check, step, seed, cfg, stats)
+    if isinstance(path, MotionResult):
+        return path
+    t1 = time.perf_counter()
+    rng = np.random.default_rng(derive_seed(seed, "simplify"))
+    path, _ = shortcut(space, path, check, step, rng, max_attempts=cfg.simplify_attempts,
+                       max_checks=cfg.simplify_checks)
+    stats.simplify_checks = check.n - stats.plan_checks
+    stats.simplify_time = time.perf_counter() - t1
+
+    t2 = time.perf_counter()
+    path, ok = _validate_and_repair(problem, check, path, fine, seed, cfg, stats)
+    stats.validate_checks = check.n - stats.plan_checks - stats.simplify_checks
+    stats.validate_time = time.perf_counter() - t2
+    if not ok:
+        return _fail(problem, PlanStatus.BUDGET_EXHAUSTED,
+                     f"the path still clips obstacles at resolution {fine:.2g} after "
+                     f"{stats.repairs} repairs", stats)
+    stats.waypoints, stats.length = len(path), space.path_length(path)
+    traj = time_parameterize(space, path, problem.velocity, amax=problem.acceleration,
+                             scale=cfg.velocity_scale)
+    return MotionResult(PlanStatus.SOLVED, space.names, path, traj, "", (), stats)
+
+def _query(space: JointSpace, start: ArrayLike | None,
+           goal: ArrayLike | Sequence[ArrayLike] | None, cfg: PlannerSettings
+           ) -> tuple[Array, list[Array]]:
+    """The start and the goals, checked, normalized and snapped (MotionError if not)."""
     if start is None:
         raise MotionError("no start configuration given")
     if goal is None:
@@ -123,11 +159,14 @@ def plan_motion(problem: MotionProblem, start: ArrayLike | None,
              for i, g in enumerate(goals)]
     if cfg.validate_factor < 1:
         raise MotionError("validate_factor must be >= 1")
-    step = cfg.step if cfg.step is not None else \
-        ompl_backend.default_step(space) * cfg.step_scale
-    fine = step / cfg.validate_factor
-    stats = PlanStats(planner=cfg.planner, seed=seed)
+    return q0, goals
 
+
+def _valid_ends(problem: MotionProblem, q0: Array, goals: list[Array], stats: PlanStats
+                ) -> list[Array] | MotionResult:
+    """The goals within limits and free, or the failure when the start or every goal
+    is not (named by what it collides with)."""
+    space = problem.space
     bad = space.out_of_bounds(q0)
     if bad:
         return _fail(problem, PlanStatus.INVALID_START,
@@ -143,8 +182,14 @@ def plan_motion(problem: MotionProblem, start: ArrayLike | None,
             "outside the joint limits or in collision"
         return _fail(problem, PlanStatus.INVALID_GOAL,
                      f"all {len(goals)} goal configurations are {why}", stats, names)
+    return valid_goals
 
-    check = _Counter(problem.is_valid)
+
+def _search(problem: MotionProblem, q0: Array, valid_goals: list[Array], check: _Counter,
+            step: float, seed: int, cfg: PlannerSettings, stats: PlanStats
+            ) -> Array | MotionResult:
+    """The raw path: straight to the nearest goal it can reach so, else OMPL's."""
+    space = problem.space
     t0 = time.perf_counter()
     path = None
     if cfg.try_direct:                  # head motions in free space are often straight
@@ -168,26 +213,8 @@ def plan_motion(problem: MotionProblem, start: ArrayLike | None,
     stats.plan_time = time.perf_counter() - t0
     stats.plan_checks = check.n
     stats.raw_waypoints, stats.raw_length = len(path), space.path_length(path)
+    return path
 
-    t1 = time.perf_counter()
-    rng = np.random.default_rng(derive_seed(seed, "simplify"))
-    path, _ = shortcut(space, path, check, step, rng, max_attempts=cfg.simplify_attempts,
-                       max_checks=cfg.simplify_checks)
-    stats.simplify_checks = check.n - stats.plan_checks
-    stats.simplify_time = time.perf_counter() - t1
-
-    t2 = time.perf_counter()
-    path, ok = _validate_and_repair(problem, check, path, fine, seed, cfg, stats)
-    stats.validate_checks = check.n - stats.plan_checks - stats.simplify_checks
-    stats.validate_time = time.perf_counter() - t2
-    if not ok:
-        return _fail(problem, PlanStatus.BUDGET_EXHAUSTED,
-                     f"the path still clips obstacles at resolution {fine:.2g} after "
-                     f"{stats.repairs} repairs", stats)
-    stats.waypoints, stats.length = len(path), space.path_length(path)
-    traj = time_parameterize(space, path, problem.velocity, amax=problem.acceleration,
-                             scale=cfg.velocity_scale)
-    return MotionResult(PlanStatus.SOLVED, space.names, path, traj, "", (), stats)
 
 
 def _validate_and_repair(problem: MotionProblem, check: Validity, path: Array,

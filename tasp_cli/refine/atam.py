@@ -20,6 +20,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any
 
 from tasp_cli.errors import TimeLimitError
@@ -63,11 +64,18 @@ class Failure:
                 "fixed": list(self.fixed), "diagnosis": self.diagnosis}
 
 
+class OutcomeStatus(StrEnum):
+    """How a refinement run ended."""
+
+    SOLVED = "solved"
+    REFINEMENT_FAILED = "refinement_failed"
+
+
 @dataclass
 class Outcome:
     """A refined plan (``status`` solved) or what was learned on the way."""
 
-    status: str                                   # solved | refinement_failed
+    status: OutcomeStatus
     plan: tuple[Any, ...] = ()                    # PlanSteps
     refinements: list[StepRefinement] = field(default_factory=list)
     task: Any = None                              # the final TaskProblem
@@ -213,8 +221,8 @@ class Refiner:
         back at home), planned after the last step, as part of its tail."""
         import numpy as np
 
+        from tasp_cli.motion.seeding import sub_seed
         from tasp_cli.refine.arm import from_motion, plan_free
-        from tasp_cli.refine.seeding import sub_seed
 
         w = self.world
         goal = self.lp.model.goal_configuration or {}
@@ -245,7 +253,7 @@ class Refiner:
         """The latest earlier step that changed an object in the way (moved it, switched
         its model), if it still has samples to try."""
         culprits = set(failure.colliders)
-        groups = set(failure.detail.get("groups", ()))
+        groups = set(failure.groups)
         for j in range(i - 1, -1, -1):
             r = refs[j]
             if r is None:
@@ -276,7 +284,7 @@ class Refiner:
                 snap = w.snapshot()
                 key = (round_, "blame", str(plan[i]))
                 try:
-                    if failure.detail.get("query") == "base_goals":
+                    if failure.base_goals:
                         return self._free_goal(plan, i, key)
                     return isinstance(self.refine_step(plan, i, key), StepRefinement)
                 finally:
@@ -313,7 +321,7 @@ class Refiner:
 def _groups_moved(r: StepRefinement) -> set[str]:
     """The groups whose joints a refined step moved (segments name their joints; group
     names are recovered from the joints' prefix-free membership stored in targets)."""
-    return {t["group"] for t in r.targets if t.get("group")}
+    return {t.group for t in r.targets if t.group}
 
 
 def refine_problem(lp: LoadedProblem, settings: RefineSettings,

@@ -18,13 +18,14 @@ import numpy as np
 
 from tasp_cli.manifest.model import PlanarBase, Skill
 from tasp_cli.motion import envelope as env
+from tasp_cli.motion.bind import bind_space
 from tasp_cli.motion.grid import footprint_kernels
 from tasp_cli.motion.navigate import navigate
 from tasp_cli.motion.occupancy import world_occupancy
+from tasp_cli.motion.seeding import stream, sub_seed
 from tasp_cli.motion.space import JointSpace
 from tasp_cli.refine.cip import StepContext
-from tasp_cli.refine.result import SegmentOut, StepFailure, StepRefinement
-from tasp_cli.refine.seeding import stream, sub_seed
+from tasp_cli.refine.result import SegmentOut, StepFailure, StepRefinement, TargetOut
 from tasp_cli.world.kinematics import sample_base
 
 #: navigation lattice: cell size (m) and headings
@@ -79,6 +80,52 @@ def any_free_goal(ctx: StepContext, to: str, next_skill: Skill | None,
         w.set_positions(base, start)
 
 
+def _goals_collide(ctx: StepContext, to: str, goals: Sequence[Any], from_next: bool,
+                   start: Any) -> StepFailure:
+    """Every base goal collides: what they touch, and a query box around them."""
+    w = ctx.world
+    base = w.group_joints("base")
+    colliders = w.checker.touched(c for g in goals[:8] for c in w.checker.contacts_at(base, g))
+    w.set_positions(base, start)
+    lo = np.min([g[:2] for g in goals], axis=0) - 0.6
+    hi = np.max([g[:2] for g in goals], axis=0) + 0.6
+    query = ((float(lo[0]), float(lo[1]), 0.0), (float(hi[0]), float(hi[1]), 2.0))
+    return StepFailure("every base pose of the envelope collides" if from_next else
+                       f"the base pose of place '{to}' collides", tuple(colliders),
+                       (query,), blame_next=from_next, base_goals=True)
+
+
+def _walk(ctx: StepContext, start: Any, goals: Any, key: tuple[Any, ...]) -> Any:
+    """The base's path to the nearest reachable of ``goals`` on the lattice.
+
+    First on the part of the world around the start and the goals (a path found there
+    is a path; the grid and its cost stay those of the neighbourhood however large the
+    world is); only when that fails, on the whole world, which also gives the definite
+    "no path" and the objects that close it."""
+    w = ctx.world
+    base = w.group_joints("base")
+    manifest = ctx.manifest
+    assert isinstance(manifest.robot.base, PlanarBase)
+    fk = footprint_kernels(footprint_polygon(manifest.robot.base), RESOLUTION, HEADINGS)
+    lo, hi = w.joint_limits(base)
+    bound = bind_space(w, JointSpace(tuple(base), lo, hi, kind="se2"))
+    pts = np.vstack([start[None, :2], goals[:, :2]])
+    window = (pts.min(axis=0) - WINDOW_MARGIN, pts.max(axis=0) + WINDOW_MARGIN)
+    res = None
+    for win in (window, None):
+        grid = world_occupancy(w, resolution=RESOLUTION, window=win)
+        res = navigate(grid, fk, bound.space, start, goals,
+                       is_valid=bound.problem.is_valid, velocity=bound.problem.velocity,
+                       seed=sub_seed(ctx.settings.seed, *key, "nav"),
+                       explain=bound.problem.explain,
+                       candidates=w.movable_or_articulated())
+        w.set_positions(base, start)
+        if res.solved:
+            break
+    assert res is not None
+    return res
+
+
 def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
                       next_args: Sequence[str] | None, key: tuple[Any, ...]
                       ) -> StepRefinement | StepFailure:
@@ -92,52 +139,9 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
     valid = w.checker.validity_fn(base)
     free = [g for g in goals if valid(g)]
     if not free:
-        colliders: list[str] = []
-        for g in goals[:8]:
-            for c in w.checker.contacts_at(base, g):
-                for n in (c.body_a, c.body_b):
-                    if n not in (w.robot_name, *w.attached()) and n not in colliders:
-                        colliders.append(n)
-        w.set_positions(base, start)
-        lo = np.min([g[:2] for g in goals], axis=0) - 0.6
-        hi = np.max([g[:2] for g in goals], axis=0) + 0.6
-        query = ((float(lo[0]), float(lo[1]), 0.0), (float(hi[0]), float(hi[1]), 2.0))
-        return StepFailure("every base pose of the envelope collides" if from_next else
-                           f"the base pose of place '{to}' collides", tuple(colliders),
-                           (query,), blame_next=from_next, detail={"query": "base_goals"})
+        return _goals_collide(ctx, to, goals, from_next, start)
     w.set_positions(base, start)
-    manifest = ctx.manifest
-    assert isinstance(manifest.robot.base, PlanarBase)
-    fk = footprint_kernels(footprint_polygon(manifest.robot.base), RESOLUTION, HEADINGS)
-    lo, hi = w.joint_limits(base)
-    space = JointSpace(tuple(base), lo, hi, kind="se2")
-
-    def explain(q: np.ndarray) -> list[str]:
-        out: list[str] = []
-        for c in w.checker.contacts_at(base, q):
-            for n in (c.body_a, c.body_b):
-                if n not in (w.robot_name, *w.attached()) and n not in out:
-                    out.append(n)
-        return out
-
-    goals_now = np.array(free[: ctx.settings.samples_per_step])
-    # First on the part of the world around the start and the goals (a path found there
-    # is a path; the grid and its cost stay those of the neighbourhood however large
-    # the world is); only when that fails, on the whole world, which also gives the
-    # definite "no path" and the objects that close it.
-    pts = np.vstack([start[None, :2], goals_now[:, :2]])
-    window = (pts.min(axis=0) - WINDOW_MARGIN, pts.max(axis=0) + WINDOW_MARGIN)
-    res = None
-    for win in (window, None):
-        grid = world_occupancy(w, resolution=RESOLUTION, window=win)
-        res = navigate(grid, fk, space, start, goals_now,
-                       is_valid=lambda q: bool(valid(q)), velocity=w.velocity_limits(base),
-                       seed=sub_seed(ctx.settings.seed, *key, "nav"), explain=explain,
-                       candidates=w.movable_or_articulated())
-        w.set_positions(base, start)
-        if res.solved:
-            break
-    assert res is not None
+    res = _walk(ctx, start, np.array(free[: ctx.settings.samples_per_step]), key)
     if not res.solved:
         blocked = tuple(res.blame) or tuple(getattr(res, "bounding", ()))
         g = free[0]
@@ -154,11 +158,10 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
     yaw = math.atan2(math.sin(end[2]), math.cos(end[2]))
     return StepRefinement(
         segments=[seg],
-        targets=[{"kind": "base", "group": None, "relative_to": "world", "frame": None,
-                  "tool": None, "xyz": [float(end[0]), float(end[1]), 0.0],
-                  "rpy": [0.0, 0.0, float(yaw)], "tol_xyz": 0.0, "tol_rpy": 0.0,
-                  "world_xyz": [float(end[0]), float(end[1]), 0.0],
-                  "world_quat": [0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)]}],
+        targets=[TargetOut("base", None, "world", None, None,
+                           (float(end[0]), float(end[1]), 0.0), (0.0, 0.0, float(yaw)), 0.0, 0.0,
+                           (float(end[0]), float(end[1]), 0.0),
+                           (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)))],
         initiation=dict(zip(base, map(float, start), strict=True)),
         termination=dict(zip(base, map(float, end), strict=True)), replaced=replaced)
 
@@ -176,9 +179,7 @@ def _replaced(ctx: StepContext, to: str, next_skill: Skill | None, end: np.ndarr
     nominal = np.asarray(place.base, dtype=float)
     hits: list[str] = []
     if not valid(nominal):
-        for c in w.checker.contacts_at(base, nominal):
-            if c.body_b not in (w.robot_name, *w.attached()) and c.body_b not in hits:
-                hits.append(c.body_b)
+        hits = w.checker.touched(w.checker.contacts_at(base, nominal))
     w.set_positions(base, here)
     skill = next(n for n, s in ctx.manifest.skills.items() if s is next_skill)
     return {"place": to, "nominal": [round(float(v), 6) for v in nominal],

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import StrEnum
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -74,6 +74,25 @@ class Sampled:
     value: tuple[float, ...]
 
 
+@dataclass(frozen=True)
+class TargetOut:
+    """An envelope target a step was refined against, as plan.json stores it
+    (bundle/format.py ``Target``): relative to its reference (``relative_to`` and its
+    optional ``frame``) and resolved in the world."""
+
+    kind: Literal["base", "tip"]
+    group: str | None
+    relative_to: str
+    frame: str | None
+    tool: tuple[str, str] | None
+    xyz: tuple[float, ...]
+    rpy: tuple[float, ...]
+    tol_xyz: float
+    tol_rpy: float
+    world_xyz: tuple[float, ...]
+    world_quat: tuple[float, ...]
+
+
 @dataclass
 class StepRefinement:
     """A refined CIP: its segments in order, the scene events between them, the targets
@@ -81,7 +100,7 @@ class StepRefinement:
 
     segments: list[SegmentOut] = field(default_factory=list)
     events: list[EventOut] = field(default_factory=list)
-    targets: list[dict[str, Any]] = field(default_factory=list)
+    targets: list[TargetOut] = field(default_factory=list)
     initiation: dict[str, float] = field(default_factory=dict)
     termination: dict[str, float] = field(default_factory=dict)
     #: objects this step placed at a sampled pose: a later step blocked by one of them
@@ -114,7 +133,16 @@ class StepFailure:
     colliders: tuple[str, ...] = ()
     query: tuple[tuple[tuple[float, ...], tuple[float, ...]], ...] = ()
     blame_next: bool = False
-    detail: dict[str, Any] = field(default_factory=dict)
+    #: joint groups whose earlier configuration may be in the way (another arm, or the
+    #: arm holding the tool): a back-jump may go to the step that last moved one
+    groups: tuple[str, ...] = ()
+    #: the failure is that every base goal collides: blame retests the goals alone
+    base_goals: bool = False
+    #: the initiation IK itself failed (not a later part of the CIP)
+    ik_initiation: bool = False
+    #: every sample ended in another arm that an earlier step put there: more samples
+    #: re-draw the same collision, so the search jumps back at once (plansearch)
+    other_arm: bool = False
     #: the robot's own parts (or what it holds) that collided, named
     self_contacts: tuple[SelfContact, ...] = ()
     #: set by ``Refiner.refine_plan``: the earlier continuous choices this step read

@@ -23,7 +23,6 @@ def storyboard_png(lp: LoadedProblem, plan: Plan, *, width: int = 320, height: i
                    columns: int = 4) -> bytes:
     from PIL import Image, ImageDraw
 
-    from tasp_cli.refine.verify import apply_event
     from tasp_cli.world.scene import World
 
     frames: list[tuple[str, np.ndarray]] = []
@@ -36,7 +35,7 @@ def storyboard_png(lp: LoadedProblem, plan: Plan, *, width: int = 320, height: i
                     w.set_positions(list(seg.joint_names), seg.points[-1].positions)
                 for ev in st.events:
                     if ev.after == k:
-                        apply_event(w, ev)
+                        w.apply_event(ev)
             frames.append((f"{st.index + 1}. {st.skill}({', '.join(st.args)})",
                            _picture(w, st, width, height)))
     cols = max(1, min(columns, len(frames)))

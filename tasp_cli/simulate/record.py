@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 if TYPE_CHECKING:
-    from tasp_cli.simulate.physics import PhysicsWorld
+    from tasp_cli.world.physics import PhysicsWorld
 
 #: Height of the caption band under each GIF frame (px).
 CAPTION_PX = 26

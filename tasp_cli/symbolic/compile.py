@@ -18,7 +18,7 @@ Why skills keep their declared parameters first: plans are printed in the user's
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from tasp_cli.errors import UserError
@@ -30,10 +30,12 @@ from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Skill
 from tasp_cli.manifest.names import is_subtype
 from tasp_cli.symbolic import abstraction
+from tasp_cli.symbolic.initial import initial_facts, state_predicates
 from tasp_cli.symbolic.ir import ROOT, Action, Atom, Param, Task
 from tasp_cli.symbolic.kinematic import KinematicSymbols
 from tasp_cli.symbolic.kinematic import lca as _lca
 from tasp_cli.symbolic.kinematic import ref_type as _ref_type
+from tasp_cli.symbolic.naming import Namer, PoseSymbols
 
 
 @dataclass(frozen=True)
@@ -88,20 +90,6 @@ class Compiled:
     vocab: Vocabulary
 
 
-class Namer:
-    """Fresh names in the one lowercase PDDL namespace shared by everything."""
-
-    def __init__(self, taken: Iterable[str]) -> None:
-        self.taken = {t.lower() for t in taken}
-
-    def fresh(self, base: str) -> str:
-        name, i = base, 2
-        while name in self.taken:
-            name, i = f"{base}_{i}", i + 1
-        self.taken.add(name)
-        return name
-
-
 def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
                     initial_poses: bool = False) -> Compiled:
     """Build the task. ``placements`` forces placement symbols on or off (default: only
@@ -123,41 +111,13 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
         name: tuple(spec.args) for name, spec in specs.items() if spec is not None}
     namer = Namer([*types, *predicates, *(s.lower() for s in m.skills), *objects,
                     *p.rooms, ROOT])
-    init: set[Atom] = {(lit.predicate, *lit.args) for lit in p.init}
-    for skill in m.skills.values():  # the robot's start place, also when init omits it
-        if skill.navigate and p.robot.place:
-            init.add((skill.navigate.at, p.robot.place))
-
-    # Rooms become objects only when a derived in_room predicate needs to name them.
-    for name in p.derive:
-        spec = specs.get(name)
-        if spec and spec.relation == "in_room" and len(spec.args) == 2:
-            objects.update({r: spec.args[1] for r in sorted(p.rooms)})
-    init |= abstraction.derive_facts(p, {k: v for k, v in specs.items() if v}, p.derive,
-                                     objects, known_types(m))
+    init = initial_facts(lp, specs, objects)
     underived = {name: frozenset(abstraction.derive_facts(p, {name: spec}, [name], objects,
                                                           known_types(m)))
                  for name, spec in specs.items()
                  if spec and spec.kind == "derived" and name not in p.derive}
 
-    # Static models -> one state predicate per model name.
-    models = {o: tuple(obj.models) for o, obj in sorted(p.objects.items())
-              if obj.type and obj.models and o in objects}
-    state_types: dict[str, list[str]] = {}
-    for o, names in models.items():
-        for s in names:
-            state_types.setdefault(s, []).append(objects[o])
-    for skill in m.skills.values():
-        for ch in (skill.envelope.changes if skill.envelope else []):
-            if isinstance(ch, ModelChange):
-                t = _ref_type(skill, ch.model, objects)
-                for s in (ch.from_, ch.to):
-                    state_types.setdefault(s, []).append(t)
-    state_preds = {s: namer.fresh(f"state_{s}") for s in sorted(state_types)}
-    for s, pred in state_preds.items():
-        predicates[pred] = (_lca(types, state_types[s]),)
-    for o in models:
-        init.add((state_preds[str(p.objects[o].state)], o))
+    models, state_preds = state_predicates(lp, types, objects, predicates, namer, init)
 
     builder = _Builder(lp, types, objects, predicates, namer, state_preds, init)
     at_pose, symbols = builder.placements(placements)
@@ -203,7 +163,7 @@ class _Builder(KinematicSymbols):
         self.lp, self.types, self.objects = lp, types, objects
         self.predicates, self.namer, self.state_preds, self.init = (
             predicates, namer, state_preds, init)
-        self.pose: dict[str, str] = {}  # placement predicates and type, when enabled
+        self.pose: PoseSymbols | None = None  # placement predicates and type, when enabled
         self.initial: dict[str, str] = {}  # initial pose symbol -> its movable object
         self.unmoved: str | None = None    # the initial-pose predicate, when enabled
         #: the attachment predicate and the task-level groups it names (empty: unary)
@@ -259,15 +219,14 @@ class _Builder(KinematicSymbols):
             if isinstance(ch, AttachChange) and self.unmoved:
                 eff.append(Lit(predicate=self.unmoved, args=(ch.attach,), negated=True))
             elif isinstance(ch, AttachChange) and self.pose:
-                at, free = self.pose["at_pose"], self.pose["slot_free"]
-                v = hidden("pose", self.pose["type"])
+                at, free = self.pose.at_pose, self.pose.slot_free
+                v = hidden("pose", self.pose.type)
                 pre.append(Lit(predicate=at, args=(ch.attach, v)))
                 eff += [Lit(predicate=at, args=(ch.attach, v), negated=True),
                         Lit(predicate=free, args=(v,))]
             elif isinstance(ch, DetachChange) and ch.onto and self.pose:
-                at, free, on = (self.pose["at_pose"], self.pose["slot_free"],
-                                self.pose["slot_on"])
-                v = hidden("slot", self.pose["type"])
+                at, free, on = self.pose.at_pose, self.pose.slot_free, self.pose.slot_on
+                v = hidden("slot", self.pose.type)
                 pre += [Lit(predicate=on, args=(v, ch.onto)), Lit(predicate=free, args=(v,))]
                 eff += [Lit(predicate=at, args=(ch.detach, v)),
                         Lit(predicate=free, args=(v,), negated=True)]
@@ -406,16 +365,16 @@ class _Builder(KinematicSymbols):
         self.initial = dict(initial)
         slots = {self.namer.fresh(f"{o}_slot{i}"): o
                  for o in targets for i in range(1, surfaces[o].slots + 1)}
-        self.pose = {"type": ptype, "at_pose": self.namer.fresh("at_pose"),
-                     "slot_free": self.namer.fresh("slot_free"),
-                     "slot_on": self.namer.fresh("slot_on")}
-        self.predicates[self.pose["at_pose"]] = (_lca(self.types, attach_types), ptype)
-        self.predicates[self.pose["slot_free"]] = (ptype,)
-        self.predicates[self.pose["slot_on"]] = (ptype, _lca(self.types, onto_types))
+        pose = self.pose = PoseSymbols(type=ptype, at_pose=self.namer.fresh("at_pose"),
+                                       slot_free=self.namer.fresh("slot_free"),
+                                       slot_on=self.namer.fresh("slot_on"))
+        self.predicates[pose.at_pose] = (_lca(self.types, attach_types), ptype)
+        self.predicates[pose.slot_free] = (ptype,)
+        self.predicates[pose.slot_on] = (ptype, _lca(self.types, onto_types))
         for sym, owner in initial.items():
             self.objects[sym] = ptype
-            self.init.add((self.pose["at_pose"], owner, sym))
+            self.init.add((pose.at_pose, owner, sym))
         for sym, owner in slots.items():
             self.objects[sym] = ptype
-            self.init |= {(self.pose["slot_free"], sym), (self.pose["slot_on"], sym, owner)}
-        return self.pose["at_pose"], {**initial, **slots}
+            self.init |= {(pose.slot_free, sym), (pose.slot_on, sym, owner)}
+        return pose.at_pose, {**initial, **slots}

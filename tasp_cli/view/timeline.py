@@ -39,7 +39,6 @@ class Samples:
 def build(lp: Any, plan: Plan) -> tuple[dict[str, Any], dict[str, Any]]:
     """(scene, timeline): nodes, meshes and the sampled poses; steps with their segments'
     times."""
-    from tasp_cli.refine.verify import apply_event
     from tasp_cli.world.scene import World
     from tasp_cli.world.visuals import describe, node_poses
 
@@ -59,14 +58,14 @@ def build(lp: Any, plan: Plan) -> tuple[dict[str, Any], dict[str, Any]]:
         for st in plan.steps:
             t_step, segs = t, []
             for ev in (e for e in st.events if e.after == -1):
-                apply_event(w, ev)
+                w.apply_event(ev)
                 sample(t)
             for k, seg in enumerate(st.segments):
                 t0 = t
                 t = _play(w, seg, t, sample)
                 segs.append({"kind": seg.kind, "t0": round(t0, 6), "t1": round(t, 6)})
                 for ev in (e for e in st.events if e.after == k):
-                    apply_event(w, ev)
+                    w.apply_event(ev)
                     sample(t)
             steps.append({"t0": round(t_step, 6), "t1": round(t, 6), "segments": segs})
         anchors = _label_anchors(w, vis.nodes)

@@ -74,7 +74,7 @@ def _robot_nodes(world: World, meshes: list[tuple[np.ndarray, np.ndarray]]
                  ) -> list[VisualNode]:
     from tasp_cli.world.meshload import load_mesh
 
-    rb = world._rb
+    rb = world.rb
     by_link: dict[int, VisualNode] = {}
     for v in p.getVisualShapeData(world.robot, physicsClientId=world.client):
         link, kind, dims, fname = v[1], _PB_KIND.get(v[2]), v[3], v[4]
@@ -105,7 +105,7 @@ def _object_nodes(world: World, meshes: list[tuple[np.ndarray, np.ndarray]]
 
     loader = _Meshes(world.problem.resolve)
     out = []
-    for name, obj in world._objects.by_name.items():
+    for name, obj in world.scene.by_name.items():
         spec = obj.spec
         if spec.models is not None:
             sets = {m: list(model.shapes) for m, model in spec.models.items()}
@@ -143,7 +143,7 @@ def _add_mesh(meshes: list[tuple[np.ndarray, np.ndarray]], mesh: Any) -> int:
 def node_poses(world: World, nodes: list[VisualNode]) -> tuple[np.ndarray, np.ndarray]:
     """Each node's world pose now (n, 7: xyz, xyzw) and whether it is shown (n,)."""
     cid, robot = world.client, world.robot
-    rb = world._rb
+    rb = world.rb
     out = np.zeros((len(nodes), 7))
     shown = np.ones(len(nodes), dtype=bool)
     links = {name: k for k, name in rb.link_name.items()}

@@ -160,6 +160,14 @@ class SimContext:
         self.sim.set_positions(joints, pts[-1])
         return Motion(True)
 
+    def collides(self, joints: Sequence[str], q: ArrayLike) -> tuple[str, ...]:
+        before = self.sim.get_positions(joints)
+        try:
+            hit = self.check(joints, np.asarray([q], dtype=float))
+        finally:             # checking against sim-only bodies poses the physics robot
+            self.sim.set_positions(joints, before)
+        return () if hit is None else tuple(hit[1])
+
     def drive(self, joints: Sequence[str], target: ArrayLike, duration: float) -> Motion:
         q1 = np.asarray(target, dtype=float)
         hit = self.check(joints, np.array([self.sim.get_positions(joints), q1]))

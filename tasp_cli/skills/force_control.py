@@ -34,13 +34,14 @@ it (the board of the Spot manifest); the tool frame's +x points out of the tool.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from tasp_cli.skills.protocol import SkillContext, SkillOutcome
 from tasp_cli.skills.wipe_plan import (
+    DEPTH,
     JUMP,
     Point,
     Stroke,
@@ -53,8 +54,6 @@ from tasp_cli.skills.wipe_plan import (
 )
 from tasp_cli.world.transforms import as_pose, compose, invert, quat_to_matrix
 
-#: Commanded depth limits, m (negative: off the surface).
-DEPTH = (-0.01, 0.015)
 #: Gain of the force loop, m per N per control step (for a pad of a few kN/m).
 KP = 1.5e-4
 #: How far the tool backs off the surface to change arm configuration, m.
@@ -84,6 +83,8 @@ class _Loop:
     out_run: int = 0           # control steps out of the band in a row
     reacquired: int = 0
     skipped: int = 0           # strokes left out (no way off or back onto the surface)
+    blocked: int = 0           # IK solutions left out: they would hit something
+    blocked_by: set[str] = field(default_factory=set)
     force_sum: float = 0.0
     covered: float = 0.0
 
@@ -133,8 +134,24 @@ class _Wiper(StrokePlanner):
             self.start[1]
 
     def ik(self, pt: Point, depth: float, seed: np.ndarray) -> np.ndarray | None:
-        return self.ctx.ik(self.group, self.pose_at(pt, depth), tool=self.tool, seed=seed,
-                           tol_xyz=0.002, tol_rpy=0.05, free_roll=True, base=self.plan_base)
+        """An arm configuration for the tool at ``pt``, or None when none near ``seed``
+        is free: IK knows nothing of the walls around the surface, and under pose noise
+        the planned branch can put the elbow into one, so strokes are planned (and
+        followed) only through configurations that hit nothing but the step's objects."""
+        sol = self.ctx.ik(self.group, self.pose_at(pt, depth), tool=self.tool, seed=seed,
+                          tol_xyz=0.002, tol_rpy=0.05, free_roll=True, base=self.plan_base)
+        if sol is None:
+            return None
+        if self.plan_base is not None and self.base_joints:
+            hit = self.ctx.collides([*self.base_joints, *self.joints],
+                                    np.concatenate([self.plan_base, sol]))
+        else:
+            hit = self.ctx.collides(self.joints, sol)
+        if hit:
+            self.loop.blocked += 1
+            self.loop.blocked_by.update(hit)
+            return None
+        return sol
 
     def track(self, points: list[Point], q: np.ndarray, depth: float = 0.0,
               jump: float = JUMP) -> list[np.ndarray]:
@@ -151,13 +168,19 @@ class _Wiper(StrokePlanner):
     # ------------------------------------------------------------------ motion
     def go(self, pt: Point, seed: np.ndarray) -> str | None:
         """One control step to ``pt`` at the commanded depth: '' when done, None when
-        the arm cannot get there from where it is (skipped), else why it failed."""
+        the arm cannot get there from where it is (skipped). A configuration that would
+        hit something is checked before anything moves, so it is skipped like an
+        unreachable one: under pose noise the surface can sit where a few of the planned
+        points put the elbow into a wall, and the rest of the surface is still wiped."""
         for s in (seed, self.loop.q):
             sol = self.ik(pt, self.loop.depth, s)
             if sol is not None and float(np.max(np.abs(sol - self.loop.q))) <= JUMP:
                 m = self.ctx.drive(self.joints, sol, 1.0 / self.rate)
-                self.loop.q = sol
-                return "" if m.ok else f"wiping {m.message}"
+                if m.ok:
+                    self.loop.q = sol
+                    return ""
+                self.loop.blocked += 1
+                self.loop.blocked_by.update(m.hit)
         return None
 
     def regulate(self) -> float:
@@ -334,7 +357,9 @@ class _Wiper(StrokePlanner):
             parts.append(f"{loop.skipped} stroke(s) left out (the arm could not leave or "
                          "reach the surface there)")
         if loop.missed:
-            parts.append(f"{loop.missed} point(s) out of the arm's reach")
+            blocked = (f", {loop.blocked} of them blocked by "
+                       f"{', '.join(sorted(loop.blocked_by))}" if loop.blocked_by else "")
+            parts.append(f"{loop.missed} point(s) out of the arm's reach{blocked}")
         n = max(1, loop.steps)
         if loop.in_band < n:
             parts.append(f"the force out of its band {1 - loop.in_band / n:.0%} of the time "
@@ -369,6 +394,7 @@ class _Wiper(StrokePlanner):
                 "mean_force": round(self.loop.force_sum / n, 2),
                 "in_band": round(self.loop.in_band / n, 3), "missed": self.loop.missed,
                 "reacquired": self.loop.reacquired, "skipped": self.loop.skipped,
+                "blocked": self.loop.blocked, "blocked_by": sorted(self.loop.blocked_by),
                 "depth_bias": round(self.loop.bias, 4)}
 
     def _fail(self, why: str) -> SkillOutcome:

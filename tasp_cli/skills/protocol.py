@@ -134,6 +134,10 @@ class SkillContext(Protocol):
     def drive(self, joints: Sequence[str], target: ArrayLike, duration: float) -> Motion:
         """Move joints to ``target`` over ``duration`` s while physics steps (contact)."""
         ...
+    def collides(self, joints: Sequence[str], q: ArrayLike) -> tuple[str, ...]:
+        """What the robot would hit with ``joints`` at ``q`` (the step's objects may be
+        touched); nothing moves. Lets a skill choose among configurations before acting."""
+        ...
     def move_tool(self, group: str, pose: Pose, *, tool: tuple[str, str] | None = None,
                   step: float = 0.01) -> Motion:
         """A straight tool motion to ``pose`` through IK (kinematic, checked)."""

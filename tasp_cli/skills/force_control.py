@@ -41,7 +41,6 @@ import numpy as np
 
 from tasp_cli.skills.protocol import SkillContext, SkillOutcome
 from tasp_cli.skills.wipe_plan import (
-    DEPTH,
     JUMP,
     Point,
     Stroke,
@@ -54,6 +53,8 @@ from tasp_cli.skills.wipe_plan import (
 )
 from tasp_cli.world.transforms import as_pose, compose, invert, quat_to_matrix
 
+#: Commanded depth limits, m (negative: off the surface).
+DEPTH = (-0.01, 0.015)
 #: Gain of the force loop, m per N per control step (for a pad of a few kN/m).
 KP = 1.5e-4
 #: How far the tool backs off the surface to change arm configuration, m.
@@ -219,9 +220,20 @@ class _Wiper(StrokePlanner):
         commanded depth saturates without reaching the band, the surface is not where
         the tool believes it is: the search shifts the depth along the surface normal
         (into it with too little force, out of it with too much), up to SEARCH."""
+        unreachable = 0
         for _ in range(int(4 * self.rate)):
-            if why := self.go(pt, seed):
+            why = self.go(pt, seed)
+            if why:
                 return why
+            if why is None:
+                # the arm cannot take the tool to the commanded depth here: that is the
+                # arm's reach, not a surface elsewhere, so the search must not go deeper
+                unreachable += 1
+                if unreachable >= OUT_OF_BAND:
+                    self.loop.missed += 1
+                    return ""
+                continue
+            unreachable = 0
             force = self.regulate()
             if self.band[0] <= force <= self.band[1]:
                 return ""

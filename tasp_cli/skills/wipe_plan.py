@@ -27,12 +27,6 @@ JUMP = 0.3
 STEP_IN = 0.1
 #: Spacing of the reachability check when planning strokes, m.
 PLAN_STEP = 0.04
-#: Commanded depth limits of the force loop, m (negative: off the surface).
-DEPTH = (-0.01, 0.015)
-#: The depth strokes are planned at: the deepest the force loop commands. A stroke the
-#: arm reaches only at the surface's face cannot press into it (a soft pad meets the
-#: force band about a centimetre in), so reach is checked where pressing needs it.
-PLAN_DEPTH = DEPTH[1]
 
 Point = tuple[float, float]
 
@@ -104,14 +98,14 @@ class StrokePlanner:
         base = None if self.plan_base is None else self.plan_base.copy()
         for (a, b), q_a in self._runs(coarse):
             fine = densify([a, b], self.step)
-            seeds = self.track(fine, q_a, PLAN_DEPTH)
+            seeds = self.track(fine, q_a)
             if len(seeds) < 2:
                 continue
             fine = fine[:len(seeds)]
             joined = False
             if strokes and same_base(strokes[-1].base, base):
                 link = densify([strokes[-1].points[-1], fine[0]], self.step)[1:]
-                got = self.track(link, strokes[-1].seeds[-1], PLAN_DEPTH)
+                got = self.track(link, strokes[-1].seeds[-1])
                 joined = len(got) == len(link) and float(np.max(np.abs(
                     got[-1] - seeds[0]))) <= JUMP
             strokes.append(Stroke(fine, seeds, joined, base))
@@ -143,7 +137,7 @@ class StrokePlanner:
         for seed in self._candidates():
             start, q_start, q = -1, seed, None
             for i, pt in enumerate(coarse):
-                sol = self.ik(pt, PLAN_DEPTH, seed if q is None else q)
+                sol = self.ik(pt, 0.0, seed if q is None else q)
                 if sol is not None and q is not None and float(np.max(np.abs(sol - q))) > jump:
                     sol = None
                 if sol is None:

@@ -74,3 +74,22 @@ def test_a_wipe_whose_tool_is_off_searches_for_the_surface(
     erase = report.steps[-1]
     assert erase.data["depth_bias"] >= 0.01   # the search went 1 cm or more further in
     assert erase.data["coverage"] >= 0.9
+
+
+@pytest.mark.slow
+def test_a_press_beyond_the_arms_reach_leaves_the_point_instead_of_searching_deeper(
+        spot_bundle: Path) -> None:
+    """Under 3 cm of noise (seed 5) the eraser is held so that the first stroke's start is
+    reachable at the board's face but not the centimetre into it that pressing needs.
+    The wipe must leave that point as missed, not read the missing force as a surface
+    further away, deepen its search to the limit and drive the hand into the wall behind
+    the board (what it did: 'wiping collides with wall_south', coverage 0)."""
+    from tasp_cli.simulate.settings import Perturbation
+
+    report = simulate(SimulateRequest(spot_bundle, seed=5,
+                                      perturbation=Perturbation.from_sigma(0.03)))
+    erase = report.steps[-1]
+    assert report.success, report.summary()
+    assert erase.data["depth_bias"] == 0.0     # no search: the surface was where believed
+    assert erase.data["missed"] >= 1           # the press out of reach was left out
+    assert erase.data["coverage"] >= 0.9

@@ -12,6 +12,7 @@ first failure stops the run with the step, the skill and the reason.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from typing import Any
@@ -54,6 +55,8 @@ class Runner:
         #: a DemoRecorder (simulate --record-demos), told when each skill starts and ends
         self.demos = demos
         self.explore = explore
+        #: other base poses the last navigation could have stopped at (see _restand)
+        self._stands: list[np.ndarray] = []
 
     # ------------------------------------------------------------------ plan
     def run(self, report: RunReport) -> None:
@@ -213,6 +216,8 @@ class Runner:
                 call.goals = [goal]
                 break
         if not plan.ok:
+            plan, goal = self._restand(step, skill, call, goal, rep, plan)
+        if not plan.ok:
             _fail(rep, Status.EXECUTION_FAILURE, f"head of step {step.index + 1} "
                   f"({step.skill}): {plan.failure}")
             return None
@@ -226,6 +231,37 @@ class Runner:
                 return None
         call.head = plan.paths
         return goal
+
+    def _restand(self, step: Step, skill: Skill, call: SkillCall, goal: Goal,
+                 rep: StepReport, failed: Any) -> tuple[Any, Goal]:
+        """No head reaches the target from where the base stopped: the object (or its
+        support) is far enough from where the plan saw it that the arm's reach or a
+        collision with the support rules out every grasp. Step the base to another pose
+        the navigation could have ended at (carried by translation only, the planned
+        pose, small steps towards the target), nearest first, and try the head again."""
+        try:
+            base = self.belief.group_joints("base")
+        except KeyError:        # a fixed base: nowhere else to stand
+            base = []
+        while base and self._stands:
+            stand = self._stands.pop(0)
+            here = self.belief.get_positions(base)
+            self.belief.set_positions(base, stand)
+            clear = self.belief.checker.is_valid(base, stand)
+            self.belief.set_positions(base, here)
+            if not clear:       # inside what the belief pads: later motions would start there
+                continue
+            # a straight, checked step: what it would hit leaves the robot where it is
+            if not self.ex.follow(Path("navigate", base, np.array([here, stand])), call).ok:
+                continue
+            self.observe()
+            for alt in [goal, *self._alternatives(step, skill, call, goal)]:
+                plan = self.adjust.head(step, skill, alt, call.named)
+                if plan.ok:
+                    rep.replanned.append("base")
+                    call.goals = [alt]
+                    return plan, alt
+        return failed, goal
 
     def _regrasp(self, step: Step, skill: Skill, call: SkillCall, target: Any,
                  failed: Any, rep: StepReport) -> Any:
@@ -322,6 +358,7 @@ class Runner:
         if self.explore is not None and self.explore.covers(nxt.skill if nxt else None):
             goals = [self.explore.base(g) for g in goals]
         goal = goals[0]
+        self._stands = stand_alternatives(goals)
         plan = self.adjust.navigation(step, np.array(goals))
         if not plan.ok:
             return _fail(rep, Status.EXECUTION_FAILURE, f"step {step.index + 1} "
@@ -364,6 +401,27 @@ class Runner:
             if t.kind == "tip" and t.relative_to in objects:
                 return t.relative_to
         return None
+
+
+#: How far the base may step from where it stopped to let a head reach, m.
+STAND_STEPS = (0.05, 0.1)
+
+
+def stand_alternatives(goals: list[np.ndarray]) -> list[np.ndarray]:
+    """Other base poses for the step after a navigation, nearest the first goal first:
+    the planned goal carried by translation only (the support may have turned without
+    the robot needing to), the other goals, then steps of STAND_STEPS along the base's
+    own x and y. The first goal is where the navigation goes."""
+    first = goals[0]
+    out: list[np.ndarray] = []
+    if len(goals) > 1:
+        out.append(np.array([first[0], first[1], goals[-1][2]]))
+        out += [np.asarray(g, dtype=float) for g in goals[1:]]
+    c, s = math.cos(float(first[2])), math.sin(float(first[2]))
+    for d in STAND_STEPS:
+        for dx, dy in ((d, 0.0), (0.0, d), (0.0, -d), (-d, 0.0)):
+            out.append(first + np.array([c * dx - s * dy, s * dx + c * dy, 0.0]))
+    return out
 
 
 def moved_base(goal: np.ndarray, ref_plan: PoseT, ref_now: PoseT) -> np.ndarray:

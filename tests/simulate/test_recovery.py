@@ -93,3 +93,18 @@ def test_a_press_beyond_the_arms_reach_leaves_the_point_instead_of_searching_dee
     assert erase.data["depth_bias"] == 0.0     # no search: the surface was where believed
     assert erase.data["missed"] >= 1           # the press out of reach was left out
     assert erase.data["coverage"] >= 0.9
+
+
+@pytest.mark.slow
+def test_a_grasp_out_of_reach_from_where_the_base_stopped_steps_the_base(
+        spot_bundle: Path) -> None:
+    """Under 2 cm of noise (seed 17) the eraser's support turned, and every grasp of the
+    set's pre-pose is out of reach or in the support from the pose the navigation
+    reached. The runner steps the base to another pose it could have stopped at, checked
+    in the truth and in the padded belief, and plans the head again from there."""
+    from tasp_cli.simulate.settings import Perturbation
+
+    report = simulate(SimulateRequest(spot_bundle, seed=17,
+                                      perturbation=Perturbation.from_sigma(0.02)))
+    assert report.success, report.summary()
+    assert any("base" in s.replanned for s in report.steps)

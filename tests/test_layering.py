@@ -74,7 +74,7 @@ def test_every_import_follows_the_documented_directions() -> None:
 
 #: Modules outside world/ that still import PyBullet, each pending its move behind world/'s
 #: methods (docs/architecture.md, "Dependency rules"). Only shrinks.
-PYBULLET_PENDING = {"simulate/record.py"}
+PYBULLET_PENDING: set[str] = set()
 
 
 def _pybullet_imports(path: Path) -> list[str]:

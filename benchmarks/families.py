@@ -60,9 +60,9 @@ def main(argv: list[str] | None = None) -> int:
         ap.error("a family and --out are required (or --list)")
     mod = load(args.family)
     sizes = args.size or list(mod.SIZES)
-    bad = [s for s in sizes if s not in mod.SIZES]
+    bad = [s for s in sizes if s < min(mod.SIZES)]
     if bad:
-        ap.error(f"{args.family} has sizes {list(mod.SIZES)}, not {bad}")
+        ap.error(f"{args.family} sizes start at {min(mod.SIZES)}, not {bad}")
     if args.out.exists() and (not args.out.is_dir() or any(args.out.iterdir())):
         ap.error(f"{args.out} exists and is not an empty folder")
     for size in sizes:

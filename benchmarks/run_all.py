@@ -66,8 +66,9 @@ class Job:
     out: Path
 
 
-def run_process(cmd: list[str], timeout_s: float) -> tuple[int, str, str, float, int]:
-    """Run `cmd`; return (exit, stdout, stderr, wall s, peak RSS of the tree in KiB).
+def run_process(cmd: list[str], timeout_s: float) -> tuple[int, str, str, float, int, float]:
+    """Run `cmd`; return (exit, stdout, stderr, wall s, peak RSS of the tree in KiB, CPU s
+    of the tree: user + system).
 
     The process runs as `tasp batch` runs an item (`tasp_cli/batch/process.py`): its
     own session, killed with its children at the deadline, and its resource use from
@@ -78,16 +79,16 @@ def run_process(cmd: list[str], timeout_s: float) -> tuple[int, str, str, float,
 
     res = run_isolated(cmd, timeout_s=timeout_s, cwd=ROOT)
     return (res.exit_code, res.stdout, res.stderr, res.wall_s,
-            round(res.peak_rss_mib * 1024))
+            round(res.peak_rss_mib * 1024), res.cpu_s)
 
 
 def run_plan(job: Job, timeout_s: float) -> dict[str, Any]:
     """Plan one problem with one seed in its own process and collect its figures."""
     cmd = [sys.executable, "-m", "tasp_cli.cli", "plan", str(job.problem), "-o", str(job.out),
            "--seed", str(job.seed), "--format", "json", *PLAN_ARGS]
-    code, out, err, wall, rss_kib = run_process(cmd, timeout_s)
+    code, out, err, wall, rss_kib, cpu = run_process(cmd, timeout_s)
     rec: dict[str, Any] = {"seed": job.seed, "exit": code, "wall_s": round(wall, 3),
-                           "peak_rss_mib": round(rss_kib / 1024, 1)}
+                           "cpu_s": round(cpu, 3), "peak_rss_mib": round(rss_kib / 1024, 1)}
     if code != 0:
         lines = [ln for ln in err.strip().splitlines() if ln.strip()]
         rec["error"] = lines[-1] if lines else f"exit {code}"
@@ -119,6 +120,7 @@ def summarize(name: str, runs: list[dict[str, Any]], target_s: float | None) -> 
         "wall_median_s": med, "wall_min_s": walls[0] if walls else None,
         "wall_max_s": walls[-1] if walls else None,
         "planning_median_s": _median([r["planning_s"] for r in ok]),
+        "cpu_median_s": _median([r["cpu_s"] for r in runs]),
         "startup_median_s": _median([r["startup_s"] for r in ok]),
         "phases_median_s": phases,
         "steps_median": _median([r["steps"] for r in ok]),
@@ -187,8 +189,11 @@ def run_family(mod: ModuleType, sizes: tuple[int, ...], seeds: range,
                           if m["solved"]])
     wall_slope = loglog_slope([(m["size"] + off, m["wall_median_s"]) for m in members
                                if m["solved"]])
+    cpu_slope = loglog_slope([(m["size"] + off, m["cpu_median_s"]) for m in members
+                              if m["solved"]])
     return {"family": mod.NAME, "sizes": list(sizes), "size_offset": off,
             "all_solved": solved_all, "slope_planning": slope, "slope_wall": wall_slope,
+            "slope_cpu": cpu_slope,
             "slope_target": SLOPE_TARGET,
             "meets_target": solved_all and slope is not None and slope <= SLOPE_TARGET,
             "members": members}
@@ -252,7 +257,8 @@ def print_table(report: dict[str, Any]) -> None:
     for f in report["families"]:
         print(f"family {f['family']:<10} sizes {f['sizes']} (+{f['size_offset']}): slope of "
               f"log(planning time) {_fmt(f['slope_planning'], '.2f')} (whole process "
-              f"{_fmt(f['slope_wall'], '.2f')}), all solved: {f['all_solved']}; target slope "
+              f"{_fmt(f['slope_wall'], '.2f')}, CPU {_fmt(f.get('slope_cpu'), '.2f')}), "
+              f"all solved: {f['all_solved']}; target slope "
               f"<= {f['slope_target']}: {'met' if f['meets_target'] else 'MISSED'}")
     for key, s in report["startup"].items():
         print(f"start-up {key:<14} median {s['median_s']:.3f} s (min {s['min_s']:.3f}); "
@@ -273,6 +279,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--plan-args", default="", metavar="ARGS",
                     help="extra options for every run, e.g. --plan-args='--replan root'")
     ap.add_argument("--max-size", type=int, help="run family sizes up to this one only")
+    ap.add_argument("--sizes", type=_sizes, metavar="N,N,...",
+                    help="the family sizes to run instead of each family's SIZES (any size "
+                    "its generator accepts, e.g. --only rooms --sizes 2,4,8,16,32)")
     args = ap.parse_args(argv)
     PLAN_ARGS[:] = args.plan_args.split()
     names = args.only or ([*QUICK_PROBLEMS, *FAMILIES] if args.quick
@@ -301,8 +310,8 @@ def main(argv: list[str] | None = None) -> int:
         for name in names:
             if name in FAMILIES:
                 mod = load_family(name)
-                sizes = tuple(n for n in (mod.QUICK_SIZES if args.quick else mod.SIZES)
-                              if args.max_size is None or n <= args.max_size)
+                given = args.sizes or (mod.QUICK_SIZES if args.quick else mod.SIZES)
+                sizes = tuple(n for n in given if args.max_size is None or n <= args.max_size)
                 report["families"].append(run_family(mod, sizes, family_seeds, tmp, timeout_s))
     reps = args.startup_reps if args.startup_reps is not None else (3 if args.quick else 7)
     report["startup"] = startup_figures(max(1, reps))
@@ -315,6 +324,17 @@ def main(argv: list[str] | None = None) -> int:
         tmp_out.write_text(json.dumps(report, indent=1) + "\n")
         os.replace(tmp_out, args.out)
     return unsolved_exit(report)
+
+
+def _sizes(text: str) -> tuple[int, ...]:
+    try:
+        out = tuple(int(v) for v in text.split(",") if v.strip())
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a comma-separated list of sizes: {text!r}"
+                                         ) from None
+    if not out:
+        raise argparse.ArgumentTypeError("no sizes given")
+    return out
 
 
 def unsolved_exit(report: dict[str, Any]) -> int:

@@ -15,8 +15,11 @@ the loader accepts, so an instance is one file.
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
+
+import numpy as np
 
 NAME = "packed"
 SIZES: tuple[int, ...] = tuple(range(1, 9))
@@ -25,8 +28,6 @@ SIZE_OFFSET = 0
 
 _REPO = Path(__file__).resolve().parents[2]
 MANIFEST = _REPO / "manifests" / "bench" / "blocks.yaml"
-
-
 
 
 def _rel(target: Path, folder: Path | str) -> str:
@@ -129,4 +130,193 @@ def write(size: int, folder: Path) -> Path:
     """Write the instance of ``size`` blocks under ``folder``; returns its path."""
     path = Path(folder) / f"packed_{size}.yaml"
     path.write_text(render(size, folder), encoding="utf-8")
+    return path
+
+
+# ----------------------------------------------------------------------------------------
+# packed_pr2like: PDDLStream's `packed` problem (examples/pybullet/tamp/problems.py) posed
+# for tasp. See problems/bench/README.md for the correspondence point by point.
+
+PR2LIKE_MANIFEST = _REPO / "manifests" / "bench" / "blocks_free_base.yaml"
+#: the peer's table (pybullet_tools create_table): a 0.6 x 1.2 m top 0.03 m thick whose
+#: top face is 0.73 m high, on four legs of radius 0.015 m at its corners
+TABLE = (0.6, 1.2, 0.73)
+TABLE_TOP = 0.03
+LEG_RADIUS = 0.015
+BLOCK = (0.07, 0.07, 0.1)
+PLATE = (0.27, 0.27, 0.001)
+#: the peer's sample_placements: a block keeps 0.05 m from the plate and every block
+#: placed before it (``min_distances``)
+MIN_DISTANCE = 0.05
+#: the peer's base limits: a 5 x 5 m square centred on the table
+BASE_EXTENT = 5.0
+#: draws per block before the layout is refused (the peer loops without a bound)
+MAX_DRAWS = 2000
+PR2LIKE_SIZES: tuple[int, ...] = tuple(range(1, 13))
+
+
+def _rect(x: float, y: float, yaw: float, sx: float, sy: float) -> list[tuple[float, float]]:
+    """The corners of an sx x sy rectangle centred at (x, y), turned by yaw."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return [(x + c * dx - s * dy, y + s * dx + c * dy)
+            for dx, dy in ((sx / 2, sy / 2), (-sx / 2, sy / 2), (-sx / 2, -sy / 2),
+                           (sx / 2, -sy / 2))]
+
+
+def _seg_dist(p: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
+    ax, ay, bx, by = a[0], a[1], b[0], b[1]
+    dx, dy = bx - ax, by - ay
+    t = max(0.0, min(1.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / (dx * dx + dy * dy)))
+    return math.hypot(p[0] - ax - t * dx, p[1] - ay - t * dy)
+
+
+def _separated(pa: list[tuple[float, float]], pb: list[tuple[float, float]]) -> bool:
+    """Whether two convex polygons are disjoint (a separating axis among their edges)."""
+    for poly in (pa, pb):
+        for i in range(len(poly)):
+            (x0, y0), (x1, y1) = poly[i], poly[(i + 1) % len(poly)]
+            nx, ny = y1 - y0, x0 - x1
+            a = [nx * x + ny * y for x, y in pa]
+            b = [nx * x + ny * y for x, y in pb]
+            if max(a) < min(b) or max(b) < min(a):
+                return True
+    return False
+
+
+def rect_distance(pa: list[tuple[float, float]], pb: list[tuple[float, float]]) -> float:
+    """The distance between two convex polygons in the plane (0 when they overlap).
+
+    Why in the plane: every block stands on the same table top, so the peer's 3-D
+    distance check between two blocks (or a block and the plate) is this one."""
+    if not _separated(pa, pb):
+        return 0.0
+    out = math.inf
+    for poly, other in ((pa, pb), (pb, pa)):
+        for p in poly:
+            for i in range(len(other)):
+                out = min(out, _seg_dist(p, other[i], other[(i + 1) % len(other)]))
+    return out
+
+
+def random_layout(size: int, seed: int) -> list[tuple[float, float, float]]:
+    """(x, y, yaw) of ``size`` blocks drawn as the peer draws them: a yaw uniform on the
+    circle, then a position uniform over the table top such that the block's box (at that
+    yaw) lies on the top, kept if it is at least MIN_DISTANCE from the plate and from
+    every block drawn before it. Deterministic in ``seed`` (numpy's PCG64)."""
+    rng = np.random.default_rng(seed)
+    plate = _rect(0.0, 0.0, 0.0, PLATE[0], PLATE[1])
+    placed: list[tuple[float, float, float]] = []
+    shapes: list[list[tuple[float, float]]] = [plate]
+    for i in range(size):
+        for _ in range(MAX_DRAWS):
+            yaw = float(rng.uniform(-math.pi, math.pi))
+            ex = (abs(math.cos(yaw)) * BLOCK[0] + abs(math.sin(yaw)) * BLOCK[1]) / 2
+            ey = (abs(math.sin(yaw)) * BLOCK[0] + abs(math.cos(yaw)) * BLOCK[1]) / 2
+            x = float(rng.uniform(-TABLE[0] / 2 + ex, TABLE[0] / 2 - ex))
+            y = float(rng.uniform(-TABLE[1] / 2 + ey, TABLE[1] / 2 - ey))
+            x, y, yaw = round(x, 4), round(y, 4), round(yaw, 4)
+            body = _rect(x, y, yaw, BLOCK[0], BLOCK[1])
+            if all(rect_distance(body, s) >= MIN_DISTANCE for s in shapes):
+                placed.append((x, y, yaw))
+                shapes.append(body)
+                break
+        else:
+            raise ValueError(f"packed_pr2like: no room for block {i + 1} of {size} after "
+                             f"{MAX_DRAWS} draws (seed {seed})")
+    return placed
+
+
+def _table_lines() -> list[str]:
+    w, ln, h = TABLE
+    lx, ly = round(w / 2 - LEG_RADIUS, 4), round(ln / 2 - LEG_RADIUS, 4)
+    leg = round(h - TABLE_TOP, 4)
+    lines = [
+        "  table:",
+        "    type: support",
+        "    pose: {xyz: [0.0, 0.0, 0.0]}",
+        "    shapes:",
+        f"      - {{box: [{w}, {ln}, {TABLE_TOP}], xyz: [0.0, 0.0, {round(h - TABLE_TOP / 2, 4)}],"
+        " color: [0.7, 0.7, 0.7, 1]}",
+    ]
+    for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1)):
+        lines.append(f"      - {{cylinder: {{radius: {LEG_RADIUS}, length: {leg}}}, "
+                     f"xyz: [{sx * lx}, {sy * ly}, {round(leg / 2, 4)}], "
+                     "color: [0.82, 0.71, 0.55, 1]}")
+    lines.append(f"    surface: {{size: [{w}, {ln}], xyz: [0.0, 0.0, {h}], margin: 0.0}}")
+    return lines
+
+
+def render_pr2like(size: int, seed: int = 0, folder: Path | str = ".") -> str:
+    """The packed_pr2like problem's YAML text: ``size`` blocks laid out from ``seed``."""
+    if size < 1:
+        raise ValueError(f"packed_pr2like: size {size} must be at least 1")
+    blocks = random_layout(size, seed)
+    names = [f"b{i + 1}" for i in range(size)]
+    half = BASE_EXTENT / 2
+    h = TABLE[2]
+    lines = [
+        "# yaml-language-server: $schema=../../docs/tasp.schema.json",
+        f"# packed_pr2like: PDDLStream's packed problem with {size} block(s), laid out from "
+        f"seed {seed}",
+        "# (generated by benchmarks/gen/packed.py; see problems/bench/README.md). Each place",
+        "# is a symbol with no pose: where the base stands is sampled around the object the",
+        "# next skill acts on (its envelope's base region), inside the 5 x 5 m area.",
+        "tasp: 1",
+        f"name: packed_pr2like_{size}" if size != 5 else "name: packed_pr2like",
+        f"description: Put {size} block(s) laid out at random (seed {seed}) onto a plate.",
+        f"manifest: {_rel(PR2LIKE_MANIFEST, folder)}",
+        "",
+        "rooms:",
+        f"  area: {{x: [{-half}, {half}], y: [{-half}, {half}]}}",
+        "",
+        "objects:",
+        f"  floor: {{shape: {{box: [{BASE_EXTENT}, {BASE_EXTENT}, 0.1], "
+        "color: [0.85, 0.85, 0.8, 1]},",
+        "          pose: {xyz: [0.0, 0.0, -0.05]}}",
+        *_table_lines(),
+        "  plate:",
+        "    type: support",
+        f"    pose: {{xyz: [0.0, 0.0, {h}]}}",
+        f"    shape: {{box: [{PLATE[0]}, {PLATE[1]}, {PLATE[2]}], xyz: [0.0, 0.0, "
+        f"{PLATE[2] / 2}], color: [0.2, 0.8, 0.2, 1]}}",
+        f"    surface: {{size: [{PLATE[0]}, {PLATE[1]}], xyz: [0.0, 0.0, {PLATE[2]}], "
+        "margin: 0.0}",
+    ]
+    for name, (x, y, yaw) in zip(names, blocks, strict=True):
+        lines += [
+            f"  {name}:",
+            "    type: block",
+            "    movable: true",
+            "    mass: 0.2",
+            f"    shape: {{box: [{BLOCK[0]}, {BLOCK[1]}, {BLOCK[2]}], xyz: [0.0, 0.0, "
+            f"{BLOCK[2] / 2}], color: [0.2, 0.2, 0.9, 1]}}",
+            f"    pose: {{xyz: [{x}, {y}, {h}], rpy: [0.0, 0.0, {yaw}]}}",
+        ]
+    lines += ["", "places:", "  p_start: {base: [-1.0, 0.0, 0.0]}"]
+    lines += [f"  at_{n}: {{room: area, near: [{n}]}}" for n in [*names, "plate"]]
+    lines += [
+        "",
+        "robot:",
+        "  base: [-1.0, 0.0, 0.0]",
+        "  place: p_start",
+        "  configuration: stow",
+        "",
+        "allowed_contacts:",
+        "  - [plate, table]",
+        "",
+        "init:",
+        "  - robot_at(p_start)",
+        "  - hand_empty()",
+        "derive: ['on', near]",
+        "",
+        "goal:",
+        *[f"  - on({n}, plate)" for n in names],
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def write_pr2like(size: int, folder: Path, seed: int = 0) -> Path:
+    """Write the packed_pr2like instance of ``size`` blocks for ``seed``; its path."""
+    path = Path(folder) / f"packed_pr2like_{size}.yaml"
+    path.write_text(render_pr2like(size, seed, folder), encoding="utf-8")
     return path

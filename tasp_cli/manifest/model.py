@@ -85,14 +85,36 @@ class FaceYaw(Strict):
 
 
 class BaseRegion(Strict):
-    """Where the base may stand: a box of x, y in the frame of ``relative_to`` and a yaw,
-    either a range in that frame or ``{face: obj, tol}``."""
+    """Where the base may stand: a box of x, y in the frame of ``relative_to``, or an
+    annulus (``radius``) around that frame's origin, and a yaw, either a range in that
+    frame or ``{face: obj, tol}``. Why an annulus: an arm reaches a target from any side
+    within a distance band, which a box around the target states only with its corners
+    out of reach."""
 
     relative_to: Ref = Field(description=f"frame of the region: {_REL}")
-    x: Range = Field(description="[min, max] of the base x in that frame, m")
-    y: Range = Field(description="[min, max] of the base y in that frame, m")
+    x: Range | None = Field(default=None, description="[min, max] of the base x in that "
+                            "frame, m (a box, with y)")
+    y: Range | None = Field(default=None, description="[min, max] of the base y in that "
+                            "frame, m (a box, with x)")
+    radius: Range | None = Field(default=None, description="[min, max] distance of the base "
+                                 "origin from the frame's origin, m (an annulus, instead of "
+                                 "x and y)")
     yaw: Range | FaceYaw = Field(default=(-3.141592653589793, 3.141592653589793),
                                  description="[min, max] in that frame, rad, or {face, tol}")
+
+    @model_validator(mode="after")
+    def _one_shape(self) -> BaseRegion:
+        box = self.x is not None or self.y is not None
+        if self.radius is not None:
+            if box:
+                raise rule("a base region is a box ('x' and 'y') or an annulus ('radius'), "
+                           "not both", "radius")
+            if self.radius[0] < 0 or self.radius[1] <= 0:
+                raise rule("'radius' is [min, max] with 0 <= min <= max and max > 0", "radius")
+        elif self.x is None or self.y is None:
+            raise rule("a base region needs 'x' and 'y' (a box) or 'radius' (an annulus)",
+                       "y" if self.x is not None else "x")
+        return self
 
 
 class Tolerance(Strict):

@@ -239,8 +239,9 @@ def placement_poses(world: World, surface_obj: str, held: str, rng: np.random.Ge
                     draws: int = 10) -> list[PoseT]:
     """Up to ``n`` stable poses of ``held`` on a surface: uniform in the surface's region
     less its margin and the object's half footprint, upright as it rested (``rest_quat``,
-    its orientation when it last stood on something), yaw in steps of a quarter turn, its
-    bottom on the surface. ``region`` is (size, xyz, margin) in the surface's frame.
+    its orientation when it last stood on something), yaw in quarter turns of the
+    surface's frame, its bottom on the surface. ``region`` is (size, xyz, margin) in the
+    surface's frame.
 
     Why ``avoid``: on a crowded surface most uniform draws land on objects already
     there, and each such draw costs a full IK with restarts before it is refused. A
@@ -248,15 +249,18 @@ def placement_poses(world: World, surface_obj: str, held: str, rng: np.random.Ge
     the objects standing around) is skipped for free; at most ``draws`` x ``n`` draws
     are made, so a full surface returns fewer poses (none: no room left)."""
     size, xyz, margin = region
-    quat = np.asarray(rest_quat, dtype=float)
+    rest = np.asarray(rest_quat, dtype=float)
+    _, _, yaw_now = quat_to_rpy(rest)
+    # the object's upright part, its yaw taken out: a placement is square to the
+    # surface's frame (quarter turns of it), whatever yaw the object rested at, so
+    # that boxes set down side by side leave each other the most room
+    quat = tilt = quat_mul(yaw_quat(-float(yaw_now)), rest)
     lo, hi = _rested_extent(world, held, quat)
     half = (hi - lo) / 2.0
     bottom = float(-lo[2])                    # object origin height above its lowest point
     sx = max(size[0] / 2.0 - margin - float(max(half[0], half[1])), 0.0)
     sy = max(size[1] / 2.0 - margin - float(max(half[0], half[1])), 0.0)
     surface = world.object_pose(surface_obj)
-    _, _, yaw_now = quat_to_rpy(quat)
-    tilt = quat_mul(yaw_quat(-float(yaw_now)), quat)   # the object's upright part
     # the rested box's corners (world-aligned at ``quat``); a draw turns them about z
     corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
                         for z in (lo[2], hi[2])])
@@ -269,7 +273,7 @@ def placement_poses(world: World, surface_obj: str, held: str, rng: np.random.Ge
         local = np.array([xyz[0] + u[0] * sx, xyz[1] + u[1] * sy, xyz[2]])
         wpos, wquat = compose(surface, as_pose(local))
         _, _, syaw = planar((wpos, wquat))
-        q = quat_mul(yaw_quat(float(syaw) + k * math.pi / 2.0 + float(yaw_now)), tilt)
+        q = quat_mul(yaw_quat(float(syaw) + k * math.pi / 2.0), tilt)
         pos = np.array([wpos[0], wpos[1], wpos[2] + bottom + 1e-3])
         if avoid:
             pts = corners @ quat_to_matrix(yaw_quat(float(syaw) + k * math.pi / 2.0)).T + pos

@@ -165,7 +165,7 @@ class Refiner:
                 to = step.args[names.index(skill.navigate.to[1:])]
                 nxt = plan[i + 1] if i + 1 < len(plan) else None
                 return refine_navigation(self.ctx, to, skills[nxt.skill] if nxt else None,
-                                         nxt.args if nxt else None, key)
+                                         nxt.args if nxt else None, key, avoid)
             self.ctx.grasp_only = next(
                 (self.grasp_poses[(step.skill, v)] for _, v in getattr(step, "symbols", ())
                  if (step.skill, v) in self.grasp_poses), None)

@@ -23,7 +23,7 @@ from tasp_cli.motion.navigate import navigate
 from tasp_cli.motion.occupancy import world_occupancy
 from tasp_cli.motion.space import JointSpace
 from tasp_cli.refine.cip import StepContext
-from tasp_cli.refine.result import SegmentOut, StepFailure, StepRefinement
+from tasp_cli.refine.result import Sampled, SegmentOut, StepFailure, StepRefinement
 from tasp_cli.refine.seeding import stream, sub_seed
 from tasp_cli.world.kinematics import sample_base
 
@@ -32,6 +32,8 @@ RESOLUTION = 0.05
 HEADINGS = 16
 #: how far (m) the first navigation grid reaches beyond the start and the goals
 WINDOW_MARGIN = 2.0
+#: at most this many batches of base goals are drawn from a region (``_more_if_crowded``)
+GOAL_BATCHES = 8
 
 
 def footprint_polygon(base: PlanarBase) -> np.ndarray:
@@ -57,11 +59,40 @@ def goal_candidates(ctx: StepContext, to: str, next_skill: Skill | None,
         binding = env.bind(next_skill, next_args)  # type: ignore[arg-type]
         rng = stream(ctx.settings.seed, *key, "base")
         n = max(4 * ctx.settings.samples_per_step, 12)
-        return [sample_base(ctx.world, region, rng, binding) for _ in range(n)], True
+        goals = [sample_base(ctx.world, region, rng, binding) for _ in range(n)]
+        return _more_if_crowded(ctx, goals, region, rng, binding), True
     place = ctx.lp.model.places.get(to)
     if place is None or place.base is None:
         return [], False
     return [np.asarray(place.base, dtype=float)], False
+
+
+def _more_if_crowded(ctx: StepContext, goals: list[np.ndarray], region: Any,
+                     rng: np.random.Generator, binding: Any) -> list[np.ndarray]:
+    """``goals`` and, while fewer than a step's samples of them are free, further draws
+    of the same size, up to GOAL_BATCHES in all.
+
+    Why: where little of a region is free (a long body in front of a table, an annulus
+    around a crowded object) the first draws may leave no goal or one, and each goal
+    the next step then finds out of reach costs a back-jump and a walk; drawing more is
+    a few collision checks. The first batch is the same draws as ever, so a region with
+    room enough is sampled as before."""
+    w = ctx.world
+    base = w.group_joints("base")
+    start = w.get_positions(base)
+    valid = w.checker.validity_fn(base)
+    want, n = ctx.settings.samples_per_step, len(goals)
+    try:
+        free = sum(1 for g in goals if valid(g))
+        for _ in range(GOAL_BATCHES - 1):
+            if free >= want:
+                break
+            more = [sample_base(w, region, rng, binding) for _ in range(n)]
+            free += sum(1 for g in more if valid(g))
+            goals += more
+    finally:
+        w.set_positions(base, start)
+    return goals
 
 
 def any_free_goal(ctx: StepContext, to: str, next_skill: Skill | None,
@@ -80,8 +111,11 @@ def any_free_goal(ctx: StepContext, to: str, next_skill: Skill | None,
 
 
 def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
-                      next_args: Sequence[str] | None, key: tuple[Any, ...]
+                      next_args: Sequence[str] | None, key: tuple[Any, ...],
+                      avoid: frozenset[Sampled] = frozenset()
                       ) -> StepRefinement | StepFailure:
+    """Walk to a goal of the place (``avoid``: base goals an earlier refinement of this
+    step took, which a back-jump here asks to leave)."""
     w = ctx.world
     base = w.group_joints("base")
     start = w.get_positions(base)
@@ -91,6 +125,9 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
                            "envelope: nowhere to go")
     valid = w.checker.validity_fn(base)
     free = [g for g in goals if valid(g)]
+    if from_next and avoid:
+        radius = avoid_base_radius(ctx.manifest.robot.base)
+        free = [g for g in free if not near_base(g, avoid, radius)] or free
     if not free:
         colliders: list[str] = []
         for g in goals[:8]:
@@ -160,7 +197,21 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
                   "world_xyz": [float(end[0]), float(end[1]), 0.0],
                   "world_quat": [0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)]}],
         initiation=dict(zip(base, map(float, start), strict=True)),
-        termination=dict(zip(base, map(float, end), strict=True)), replaced=replaced)
+        termination=dict(zip(base, map(float, end), strict=True)), replaced=replaced,
+        choice=Sampled("base", tuple(round(float(v), 3) for v in end)) if from_next else None)
+
+
+def avoid_base_radius(base: Any) -> float:
+    """Base goals closer than this to an avoided one count as the same choice: half the
+    footprint's shorter side (a re-sampled walk must stand somewhere else)."""
+    pts = footprint_polygon(base)
+    return 0.5 * float(min(np.ptp(pts[:, 0]), np.ptp(pts[:, 1])))
+
+
+def near_base(goal: np.ndarray, avoid: frozenset[Sampled], radius: float) -> bool:
+    return any(a.kind == "base" and math.hypot(a.value[0] - float(goal[0]),
+                                               a.value[1] - float(goal[1])) < radius
+               for a in avoid)
 
 
 def _replaced(ctx: StepContext, to: str, next_skill: Skill | None, end: np.ndarray,

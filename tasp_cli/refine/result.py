@@ -67,10 +67,11 @@ class Choice:
 @dataclass(frozen=True)
 class Sampled:
     """The identity of the sample a step took: a grasp (the tip pose it asks, rounded to
-    a millimetre and a milliradian-ish quaternion), or a placement (the object's
-    position). Back-jumps collect these so a re-sampled step takes another."""
+    a millimetre and a milliradian-ish quaternion), a placement (the object's
+    position), or a navigation's base goal (x, y, yaw). Back-jumps collect these so a
+    re-sampled step takes another."""
 
-    kind: str                        # "grasp" | "placement"
+    kind: str                        # "grasp" | "placement" | "base"
     value: tuple[float, ...]
 
 

@@ -305,10 +305,23 @@ def sample_base(world: World, region: BaseRegion, rng: np.random.Generator,
     by ``resolve``, a mapping or a callable)."""
     frame = region_frame(world, region, resolve)
     u = rng.uniform(size=3)
-    x = region.x[0] + u[0] * (region.x[1] - region.x[0])
-    y = region.y[0] + u[1] * (region.y[1] - region.y[0])
+    x, y = _in_frame(region, float(u[0]), float(u[1]))
     wx, wy = _to_world(frame, x, y)
     return np.array([wx, wy, _yaw(world, region, resolve, frame, wx, wy, float(u[2]))])
+
+
+def _in_frame(region: BaseRegion, u: float, v: float) -> tuple[float, float]:
+    """The point of the region (in its frame) at fractions u, v in [0, 1]: along x and y
+    of a box; for an annulus, u of its area outwards (uniform over the area) and v of
+    the turn from -pi."""
+    if region.radius is not None:
+        lo, hi = region.radius
+        r = math.sqrt(lo * lo + u * (hi * hi - lo * lo))
+        a = -math.pi + 2.0 * math.pi * v
+        return r * math.cos(a), r * math.sin(a)
+    assert region.x is not None and region.y is not None
+    return (region.x[0] + u * (region.x[1] - region.x[0]),
+            region.y[0] + v * (region.y[1] - region.y[0]))
 
 
 def base_grid(world: World, region: BaseRegion, resolve: Resolver = None, *,
@@ -316,11 +329,17 @@ def base_grid(world: World, region: BaseRegion, resolve: Resolver = None, *,
     """Base poses on a regular grid over the region, boundaries included: (N, 3)."""
     frame = region_frame(world, region, resolve)
     out = []
-    for x in np.linspace(*region.x, n[0]):
-        for y in np.linspace(*region.y, n[1]):
-            wx, wy = _to_world(frame, float(x), float(y))
-            for u in np.linspace(0.0, 1.0, n[2]):
-                out.append((wx, wy, _yaw(world, region, resolve, frame, wx, wy, float(u))))
+    if region.radius is None:
+        assert region.x is not None and region.y is not None
+        pts = [(float(x), float(y)) for x in np.linspace(*region.x, n[0])
+               for y in np.linspace(*region.y, n[1])]
+    else:   # the turn is closed: its last angle would repeat the first
+        pts = [_in_frame(region, float(a), float(b)) for a in np.linspace(0.0, 1.0, n[0])
+               for b in np.linspace(0.0, 1.0, n[1], endpoint=False)]
+    for x, y in pts:
+        wx, wy = _to_world(frame, x, y)
+        for u in np.linspace(0.0, 1.0, n[2]):
+            out.append((wx, wy, _yaw(world, region, resolve, frame, wx, wy, float(u))))
     return np.array(out)
 
 

@@ -46,11 +46,13 @@ ROOT = Path(__file__).resolve().parents[1]
 PROBLEMS: dict[str, tuple[Path, float | None]] = {
     "kuka_cook": (ROOT / "problems" / "bench" / "kuka_cook.yaml", 0.9),
     "packed_blocks": (ROOT / "problems" / "bench" / "packed_blocks.yaml", 7.0),
+    # issue 17: at most 0.1 x PDDLStream's median on its packed problem (56 s)
+    "packed_pr2like": (ROOT / "problems" / "bench" / "packed_pr2like.yaml", 5.6),
     "spot_erase_board": (ROOT / "problems" / "spot_erase_board.yaml", 3.0),
     "bimanual_peanut_butter": (ROOT / "problems" / "bimanual_peanut_butter.yaml", 2.0),
 }
 QUICK_PROBLEMS = ("kuka_cook", "packed_blocks")
-FAMILIES = ("rooms", "clutter", "packed", "assignment")
+FAMILIES = ("rooms", "clutter", "packed", "packed_pr2like", "assignment")
 SLOPE_TARGET = 1.2
 RUN_TIMEOUT_S = {"full": 600.0, "quick": 120.0}
 #: extra options for every `tasp plan` run (--plan-args), e.g. ["--replan", "root"]

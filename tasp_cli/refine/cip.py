@@ -142,8 +142,11 @@ def _arm_root(w: World, group: str) -> np.ndarray:
                                      physicsClientId=w.client)[4])
 
 
-#: placement draws per sample kept: the nearest of them to the arm are tried
-_DRAWS = 4
+#: placement draws per sample kept: the nearest of them to the arm are tried. Why 16:
+#: the nearest of many draws lie at the surface's edge nearest the arm, so objects set
+#: down one after another pack along it instead of scattering over the middle (with 4,
+#: five 7 cm blocks left no room for a fifth on a 27 cm plate); a draw costs a box test
+_DRAWS = 16
 
 
 def _standing(w: World, held: str, surface: str) -> list[str]:

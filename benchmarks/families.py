@@ -22,7 +22,7 @@ from pathlib import Path
 from types import ModuleType
 
 GEN = Path(__file__).resolve().parent / "gen"
-FAMILIES = ("rooms", "clutter", "packed", "packed_pr2like", "assignment")
+FAMILIES = ("rooms", "clutter", "packed", "pr2like", "assignment")
 
 
 def load(name: str) -> ModuleType:

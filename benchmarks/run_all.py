@@ -52,7 +52,7 @@ PROBLEMS: dict[str, tuple[Path, float | None]] = {
     "bimanual_peanut_butter": (ROOT / "problems" / "bimanual_peanut_butter.yaml", 2.0),
 }
 QUICK_PROBLEMS = ("kuka_cook", "packed_blocks")
-FAMILIES = ("rooms", "clutter", "packed", "packed_pr2like", "assignment")
+FAMILIES = ("rooms", "clutter", "packed", "pr2like", "assignment")
 SLOPE_TARGET = 1.2
 RUN_TIMEOUT_S = {"full": 600.0, "quick": 120.0}
 #: extra options for every `tasp plan` run (--plan-args), e.g. ["--replan", "root"]

@@ -28,7 +28,7 @@ SMOKE: dict[str, tuple[list[list[str]], set[int]]] = {
     "checker.py": ([["--n", "200"]], {0, 1}),
     "families.py": ([["--list"], *([f, "--size", str(s), "--out", f"{{tmp}}/{f}"]
                                    for f, s in (("rooms", 2), ("clutter", 0), ("packed", 1),
-                                                ("packed_pr2like", 1)))],
+                                                ("pr2like", 1)))],
                     {0}),
     "motion.py": ([["--seeds", "1", "--no-checker"]], {0}),
     "plan.py": ([["--seeds", "1"]], {0}),

@@ -11,7 +11,7 @@ from bench_helpers import ROOT, family
 from tasp_cli.manifest.load import load_problem
 
 
-@pytest.mark.parametrize("name", ["rooms", "clutter", "packed", "packed_pr2like"])
+@pytest.mark.parametrize("name", ["rooms", "clutter", "packed", "pr2like"])
 def test_no_absolute_paths(name: str, tmp_path: Path) -> None:
     mod = family(name)
     folder = tmp_path / "deep" / "er"

@@ -69,7 +69,7 @@ def test_a_crowded_table_is_refused_with_the_reason() -> None:
 
 @pytest.mark.slow
 def test_two_blocks_plan_with_a_walk_before_every_step(tmp_path: Path) -> None:
-    lp = load("packed_pr2like", 2, tmp_path / "inst")
+    lp = load("pr2like", 2, tmp_path / "inst")
     out = plan(lp, seed=0)
     assert out.status == "solved", out.failure
     assert [s.skill for s in out.plan] == ["GoTo", "Pick", "GoTo", "Place"] * 2

@@ -1,4 +1,4 @@
-"""The `packed_pr2like` family (issue 17): PDDLStream's packed problem with M blocks.
+"""The `pr2like` family (issue 17): PDDLStream's packed problem with M blocks.
 
 The generator is `packed.py`'s (`render_pr2like`: the peer's legged table and 1 mm plate,
 blocks laid out at random from a seed, a free base); this module gives it the family
@@ -13,7 +13,7 @@ import importlib.util
 import sys
 from pathlib import Path
 
-NAME = "packed_pr2like"
+NAME = "pr2like"
 SIZES: tuple[int, ...] = (1, 2, 3, 4, 5, 6, 8, 10, 12)
 QUICK_SIZES: tuple[int, ...] = (1,)
 SIZE_OFFSET = 0

@@ -228,6 +228,7 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     own: list[SelfContact] = []
     diagnosis: dict[str, Any] = {}
     definite: list[bool] = []
+    kinds: list[str | None] = []
     snap = w.snapshot()
     for i, goal in enumerate(goals[: ctx.settings.samples_per_step]):
         out = _try(ctx, skill, binding, goal, (*key, i))
@@ -240,11 +241,14 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
         groups += [g for g in out.detail.get("groups", []) if g not in groups]
         own += [c for c in out.self_contacts if c not in own]
         definite.append(bool(out.diagnosis.get("definite")))
+        kinds.append(out.diagnosis.get("kind"))
         if out.diagnosis and not diagnosis:
             diagnosis = dict(out.diagnosis)
-    if len(goals) < ctx.settings.samples_per_step:
+    if len(goals) < ctx.settings.samples_per_step and not all(k == "reach" for k in kinds):
         # the surface had room for fewer placements than asked: what stands on it is in
-        # the way too (a back-jump can move the latest of them)
+        # the way too (a back-jump can move the latest of them). Not when every one
+        # left was out of reach: there is room, only not from where the base stands,
+        # so the step jumps to the base pose it read (another side of the table)
         full = _full_surface(ctx, skill, binding)
         if full is not None:
             colliders += [c for c in full.colliders if c not in colliders]

@@ -77,9 +77,12 @@ skills:
       tol: {xyz: 0.005, rpy: 0.05}
     envelope:
       initiation:
+        # the arm's reach band round the object: the shoulder is 0.28 m ahead of the base
+        # centre and, with the hand pointing down 5 cm above a block's grasp (the
+        # pre-pose), reaches about 0.66 m further; nearer than 0.6 m the body is in the way
         base:
           relative_to: $obj
-          radius: [0.6, 0.97]
+          radius: [0.6, 0.94]
           yaw: {face: $obj, tol: 0.15}
       changes: [{attach: $obj, group: arm}]
     tail: {retreat: {direction: [-1.0, 0.0, 0.0], distance: 0.05}, then: stow}
@@ -102,7 +105,7 @@ skills:
       initiation:
         base:
           relative_to: $dst
-          radius: [0.6, 0.97]
+          radius: [0.6, 0.94]
           yaw: {face: $dst, tol: 0.15}
       changes: [{detach: $obj, onto: $dst}]
     head: {approach: {direction: [1.0, 0.0, 0.0], distance: 0.05}}

@@ -53,7 +53,7 @@ def _validate(path: Path) -> subprocess.CompletedProcess[str]:
 def test_a_region_with_both_forms_is_an_input_error_at_its_line(tmp_path: Path) -> None:
     assert _validate(FREE_BASE).returncode == 0
     text = FREE_BASE.read_text()
-    bad = text.replace("radius: [0.6, 0.97]\n", "radius: [0.6, 0.97]\n          x: [0.0, 1.0]\n"
+    bad = text.replace("radius: [0.6, 0.94]\n", "radius: [0.6, 0.94]\n          x: [0.0, 1.0]\n"
                        "          y: [0.0, 1.0]\n", 1)
     assert bad != text
     target = tmp_path / "manifests" / "bench" / "blocks_free_base.yaml"

@@ -68,7 +68,10 @@ def main(argv: list[str] | None = None) -> int:
     for size in sizes:
         folder = args.out / f"{args.family}-{size}"
         folder.mkdir(parents=True)
-        print(mod.write(size, folder))
+        try:
+            print(mod.write(size, folder))
+        except ValueError as e:       # a size the generator's geometry cannot hold
+            ap.error(f"{args.family} size {size}: {e}")
     return 0
 
 

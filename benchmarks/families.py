@@ -22,7 +22,7 @@ from pathlib import Path
 from types import ModuleType
 
 GEN = Path(__file__).resolve().parent / "gen"
-FAMILIES = ("rooms", "clutter", "packed", "assignment")
+FAMILIES = ("rooms", "clutter", "packed", "pr2like", "assignment")
 
 
 def load(name: str) -> ModuleType:
@@ -60,15 +60,18 @@ def main(argv: list[str] | None = None) -> int:
         ap.error("a family and --out are required (or --list)")
     mod = load(args.family)
     sizes = args.size or list(mod.SIZES)
-    bad = [s for s in sizes if s not in mod.SIZES]
+    bad = [s for s in sizes if s < min(mod.SIZES)]
     if bad:
-        ap.error(f"{args.family} has sizes {list(mod.SIZES)}, not {bad}")
+        ap.error(f"{args.family} sizes start at {min(mod.SIZES)}, not {bad}")
     if args.out.exists() and (not args.out.is_dir() or any(args.out.iterdir())):
         ap.error(f"{args.out} exists and is not an empty folder")
     for size in sizes:
         folder = args.out / f"{args.family}-{size}"
         folder.mkdir(parents=True)
-        print(mod.write(size, folder))
+        try:
+            print(mod.write(size, folder))
+        except ValueError as e:       # a size the generator's geometry cannot hold
+            ap.error(f"{args.family} size {size}: {e}")
     return 0
 
 

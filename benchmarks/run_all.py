@@ -46,11 +46,13 @@ ROOT = Path(__file__).resolve().parents[1]
 PROBLEMS: dict[str, tuple[Path, float | None]] = {
     "kuka_cook": (ROOT / "problems" / "bench" / "kuka_cook.yaml", 0.5),
     "packed_blocks": (ROOT / "problems" / "bench" / "packed_blocks.yaml", 7.0),
+    # issue 17: at most 0.1 x PDDLStream's median on its packed problem (56 s)
+    "packed_pr2like": (ROOT / "problems" / "bench" / "packed_pr2like.yaml", 5.6),
     "spot_erase_board": (ROOT / "problems" / "spot_erase_board.yaml", 1.0),
     "bimanual_peanut_butter": (ROOT / "problems" / "bimanual_peanut_butter.yaml", 1.0),
 }
 QUICK_PROBLEMS = ("kuka_cook", "packed_blocks")
-FAMILIES = ("rooms", "clutter", "packed", "assignment")
+FAMILIES = ("rooms", "clutter", "packed", "pr2like", "assignment")
 SLOPE_TARGET = 1.2
 RUN_TIMEOUT_S = {"full": 600.0, "quick": 120.0}
 #: extra options for every `tasp plan` run (--plan-args), e.g. ["--replan", "root"]
@@ -190,8 +192,11 @@ def run_family(mod: ModuleType, sizes: tuple[int, ...], seeds: range,
                           if m["solved"]])
     wall_slope = loglog_slope([(m["size"] + off, m["wall_median_s"]) for m in members
                                if m["solved"]])
+    cpu_slope = loglog_slope([(m["size"] + off, m["cpu_median_s"]) for m in members
+                              if m["solved"]])
     return {"family": mod.NAME, "sizes": list(sizes), "size_offset": off,
             "all_solved": solved_all, "slope_planning": slope, "slope_wall": wall_slope,
+            "slope_cpu": cpu_slope,
             "slope_target": SLOPE_TARGET,
             "meets_target": solved_all and slope is not None and slope <= SLOPE_TARGET,
             "members": members}
@@ -259,7 +264,8 @@ def print_table(report: dict[str, Any]) -> None:
     for f in report["families"]:
         print(f"family {f['family']:<10} sizes {f['sizes']} (+{f['size_offset']}): slope of "
               f"log(planning time) {_fmt(f['slope_planning'], '.2f')} (whole process "
-              f"{_fmt(f['slope_wall'], '.2f')}), all solved: {f['all_solved']}; target slope "
+              f"{_fmt(f['slope_wall'], '.2f')}, CPU {_fmt(f.get('slope_cpu'), '.2f')}), "
+              f"all solved: {f['all_solved']}; target slope "
               f"<= {f['slope_target']}: {'met' if f['meets_target'] else 'MISSED'}")
     for key, s in report["startup"].items():
         print(f"start-up {key:<14} median {s['median_s']:.3f} s (min {s['min_s']:.3f}); "
@@ -280,6 +286,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--plan-args", default="", metavar="ARGS",
                     help="extra options for every run, e.g. --plan-args='--replan root'")
     ap.add_argument("--max-size", type=int, help="run family sizes up to this one only")
+    ap.add_argument("--sizes", type=_sizes, metavar="N,N,...",
+                    help="the family sizes to run instead of each family's SIZES (any size "
+                    "its generator accepts, e.g. --only rooms --sizes 2,4,8,16,32)")
     args = ap.parse_args(argv)
     PLAN_ARGS[:] = args.plan_args.split()
     names = args.only or ([*QUICK_PROBLEMS, *FAMILIES] if args.quick
@@ -308,8 +317,8 @@ def main(argv: list[str] | None = None) -> int:
         for name in names:
             if name in FAMILIES:
                 mod = load_family(name)
-                sizes = tuple(n for n in (mod.QUICK_SIZES if args.quick else mod.SIZES)
-                              if args.max_size is None or n <= args.max_size)
+                given = args.sizes or (mod.QUICK_SIZES if args.quick else mod.SIZES)
+                sizes = tuple(n for n in given if args.max_size is None or n <= args.max_size)
                 report["families"].append(run_family(mod, sizes, family_seeds, tmp, timeout_s))
     reps = args.startup_reps if args.startup_reps is not None else (3 if args.quick else 7)
     report["startup"] = startup_figures(max(1, reps))
@@ -322,6 +331,17 @@ def main(argv: list[str] | None = None) -> int:
         tmp_out.write_text(json.dumps(report, indent=1) + "\n")
         os.replace(tmp_out, args.out)
     return unsolved_exit(report)
+
+
+def _sizes(text: str) -> tuple[int, ...]:
+    try:
+        out = tuple(int(v) for v in text.split(",") if v.strip())
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a comma-separated list of sizes: {text!r}"
+                                         ) from None
+    if not out:
+        raise argparse.ArgumentTypeError("no sizes given")
+    return out
 
 
 def unsolved_exit(report: dict[str, Any]) -> int:

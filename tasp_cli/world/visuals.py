@@ -101,9 +101,9 @@ def _robot_nodes(world: World, meshes: list[tuple[np.ndarray, np.ndarray]]
 
 def _object_nodes(world: World, meshes: list[tuple[np.ndarray, np.ndarray]]
                   ) -> list[VisualNode]:
-    from tasp_cli.world.geometry import _Meshes
+    from tasp_cli.world.geometry import MeshCache
 
-    loader = _Meshes(world.problem.resolve)
+    loader = MeshCache(world.problem.resolve)
     out = []
     for name, obj in world.scene.by_name.items():
         spec = obj.spec

@@ -55,8 +55,8 @@ def test_every_spot_keyframe_shows_the_robot(spot_bundle: Path, tmp_path: Path) 
 def test_a_frame_like_the_last_is_dropped(spot_bundle: Path, tmp_path: Path) -> None:
     from tasp_cli.bundle.reader import read_bundle
     from tasp_cli.refine.verify import load_inputs
-    from tasp_cli.world.physics import PhysicsWorld
     from tasp_cli.simulate.record import Recorder
+    from tasp_cli.world.physics import PhysicsWorld
 
     b = read_bundle(spot_bundle)
     rec = Recorder(tmp_path / "r", (320, 240))

@@ -152,7 +152,9 @@ def test_satisficing_search_is_shortened(spot: TaskProblem) -> None:
 
 def test_time_limit_is_a_status(spot: TaskProblem) -> None:
     assert spot.solve(time_limit=0.0).status is SolveStatus.TIMEOUT
-    during = spot.solve(time_limit=0.05)  # the driver alone takes longer: killed mid-run
+    # 1 ms: less than any translation or search takes, even with the translator process
+    # warm from an earlier solve (a warm solve of this task takes ~0.04 s): killed mid-run
+    during = spot.solve(time_limit=0.001)
     assert during.status is SolveStatus.TIMEOUT and during.plan == ()
 
 

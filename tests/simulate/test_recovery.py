@@ -4,6 +4,7 @@ robot believes finds the surface along its normal and re-acquires contact."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -78,16 +79,26 @@ def test_a_wipe_whose_tool_is_off_searches_for_the_surface(
 
 @pytest.mark.slow
 def test_a_press_beyond_the_arms_reach_leaves_the_point_instead_of_searching_deeper(
-        spot_bundle: Path) -> None:
-    """Under 3 cm of noise (seed 5) the eraser is held so that the first stroke's start is
-    reachable at the board's face but not the centimetre into it that pressing needs.
-    The wipe must leave that point as missed, not read the missing force as a surface
-    further away, deepen its search to the limit and drive the hand into the wall behind
-    the board (what it did: 'wiping collides with wall_south', coverage 0)."""
-    from tasp_cli.simulate.settings import Perturbation
+        spot_bundle: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The wipe's first point is reachable at the board's face but not into it (as at
+    the edge of the arm's reach): the press must leave that point as missed, not read
+    the missing force as a surface further away, deepen its search to the limit and
+    drive the hand on into the wall behind the board (what it did under 3 cm of noise:
+    'wiping collides with wall_south', coverage 0)."""
+    from tasp_cli.skills import force_control
 
-    report = simulate(SimulateRequest(spot_bundle, seed=5,
-                                      perturbation=Perturbation.from_sigma(0.03)))
+    ik = force_control._Wiper.ik
+    first: list[tuple[float, float]] = []
+
+    def short_reach(self: Any, pt: Any, depth: float, seed: Any) -> Any:
+        if not first:
+            first.append(pt)
+        if pt == first[0] and depth > 0.0:
+            return None
+        return ik(self, pt, depth, seed)
+
+    monkeypatch.setattr(force_control._Wiper, "ik", short_reach)
+    report = simulate(SimulateRequest(spot_bundle))
     erase = report.steps[-1]
     assert report.success, report.summary()
     assert erase.data["depth_bias"] == 0.0     # no search: the surface was where believed
@@ -95,16 +106,23 @@ def test_a_press_beyond_the_arms_reach_leaves_the_point_instead_of_searching_dee
     assert erase.data["coverage"] >= 0.9
 
 
-@pytest.mark.slow
-def test_a_grasp_out_of_reach_from_where_the_base_stopped_steps_the_base(
-        spot_bundle: Path) -> None:
-    """Under 2 cm of noise (seed 17) the eraser's support turned, and every grasp of the
-    set's pre-pose is out of reach or in the support from the pose the navigation
-    reached. The runner steps the base to another pose it could have stopped at, checked
-    in the truth and in the padded belief, and plans the head again from there."""
-    from tasp_cli.simulate.settings import Perturbation
+def test_the_base_poses_a_runner_may_step_to_are_nearest_first_and_along_its_axes() -> None:
+    """After a navigation the runner keeps where else the base could stand for the next
+    step (used when no head reaches from where it stopped): the goal carried by
+    translation only and the other goals first, then 5 and 10 cm steps along the base's
+    own x and y (forward first), never the pose it already stands at."""
+    from tasp_cli.simulate.runner import stand_alternatives
 
-    report = simulate(SimulateRequest(spot_bundle, seed=17,
-                                      perturbation=Perturbation.from_sigma(0.02)))
-    assert report.success, report.summary()
-    assert any("base" in s.replanned for s in report.steps)
+    moved = np.array([1.0, 2.0, math.pi / 2])        # carried with a turned reference
+    planned = np.array([0.9, 2.1, math.pi / 2 - 0.2])
+    out = stand_alternatives([moved, planned])
+    np.testing.assert_allclose(out[0], [1.0, 2.0, math.pi / 2 - 0.2])   # translation only
+    np.testing.assert_allclose(out[1], planned)
+    steps = out[2:]
+    assert len(steps) == 8
+    np.testing.assert_allclose(steps[0], [1.0, 2.05, math.pi / 2], atol=1e-12)  # forward
+    assert all(s[2] == moved[2] for s in steps)
+    assert [round(float(np.hypot(*(s[:2] - moved[:2]))), 3) for s in steps] == \
+        [0.05] * 4 + [0.1] * 4
+    only = stand_alternatives([moved])                 # one goal: only the steps
+    assert len(only) == 8

@@ -105,25 +105,16 @@ def render(size: int, folder: Path | str = ".") -> str:
     if east:
         near = ", ".join([*east, "plate"])
         lines.append(f"  p_east: {{base: [0.92, 0.0, 3.1416], near: [{near}]}}")
-    lines += [
-        "",
-        "robot:",
-        "  base: [-1.0, 0.0, 0.0]",
-        "  place: p_start",
-        "  configuration: stow",
-        "",
-        "allowed_contacts:",
-        "  - [plate, table]",
-        "",
-        "init:",
-        "  - robot_at(p_start)",
-        "  - hand_empty()",
-        "derive: ['on', near]",
-        "",
-        "goal:",
-        *[f"  - on({n}, plate)" for n in names],
-    ]
-    return "\n".join(lines) + "\n"
+    return "\n".join([*lines, *_tail(names)]) + "\n"
+
+
+def _tail(names: list[str]) -> list[str]:
+    """The robot, contacts, initial state and goal both packed layouts share: start at
+    p_start, every block on the plate."""
+    return ["", "robot:", "  base: [-1.0, 0.0, 0.0]", "  place: p_start",
+            "  configuration: stow", "", "allowed_contacts:", "  - [plate, table]", "",
+            "init:", "  - robot_at(p_start)", "  - hand_empty()", "derive: ['on', near]",
+            "", "goal:", *[f"  - on({n}, plate)" for n in names]]
 
 
 def write(size: int, folder: Path) -> Path:
@@ -294,25 +285,7 @@ def render_pr2like(size: int, seed: int = 0, folder: Path | str = ".") -> str:
         ]
     lines += ["", "places:", "  p_start: {base: [-1.0, 0.0, 0.0]}"]
     lines += [f"  at_{n}: {{room: area, near: [{n}]}}" for n in [*names, "plate"]]
-    lines += [
-        "",
-        "robot:",
-        "  base: [-1.0, 0.0, 0.0]",
-        "  place: p_start",
-        "  configuration: stow",
-        "",
-        "allowed_contacts:",
-        "  - [plate, table]",
-        "",
-        "init:",
-        "  - robot_at(p_start)",
-        "  - hand_empty()",
-        "derive: ['on', near]",
-        "",
-        "goal:",
-        *[f"  - on({n}, plate)" for n in names],
-    ]
-    return "\n".join(lines) + "\n"
+    return "\n".join([*lines, *_tail(names)]) + "\n"
 
 
 def write_pr2like(size: int, folder: Path, seed: int = 0) -> Path:

@@ -83,11 +83,8 @@ def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
 
 
 
-#: placement draws per sample kept: the nearest of them to the arm are tried. Why 16:
-#: the nearest of many draws lie at the surface's edge nearest the arm, so objects set
-#: down one after another pack along it instead of scattering over the middle (with 4,
-#: five 7 cm blocks left no room for a fifth on a 27 cm plate); a draw costs a box test
-DRAWS = 16
+#: placement draws per sample kept: the nearest of them to the arm are tried
+DRAWS = 4
 
 
 def standing(w: World, held: str, surface: str) -> list[str]:

@@ -77,5 +77,5 @@ def test_two_blocks_plan_with_a_walk_before_every_step(tmp_path: Path) -> None:
         if step.skill == "GoTo":     # stood in the next step's annulus round its object
             obj = step.args[0].removeprefix("at_")
             ox, oy = lp.model.objects[obj].pose.xyz[:2]
-            bx, by = ref.targets[0]["world_xyz"][:2]
+            bx, by = ref.targets[0].world_xyz[:2]
             assert 0.6 - 1e-6 <= math.hypot(bx - ox, by - oy) <= 0.94 + 1e-6

@@ -47,12 +47,14 @@
       <inertia ixx="1e-05" ixy="0" ixz="0" iyy="1e-05" iyz="0" izz="1e-05"/>
     </inertial>
   </link>
-  <joint name="base_yaw" type="revolute">
+  <!-- continuous: a base turns without end (a revolute +-pi yaw would forbid the
+       unwrapped angles a turn through pi passes) -->
+  <joint name="base_yaw" type="continuous">
     <parent link="base_y_link"/>
     <child link="body"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.14159" upper="3.14159" effort="1000" velocity="1"/>
+    <limit effort="1000" velocity="1"/>
   </joint>
   <!-- Body frame: on the floor (z=0) under the body centre, +x forward, +z up. -->
   <link name="body">

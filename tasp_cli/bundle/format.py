@@ -1,4 +1,4 @@
-"""The bundle's data model (format version 1), shared by writer, reader and docs/bundle.md.
+"""The bundle's data model (format version 2), shared by writer, reader and docs/bundle.md.
 
 Why pydantic here too: a bundle travels (copied to a robot's computer, attached to a
 CI artifact), so reading one is reading untrusted input: the same strict models
@@ -6,7 +6,10 @@ that describe the format also validate it, and a corrupt file is an exit-2 error
 naming the file and the field, never a traceback.
 
 Trajectories mirror ROS ``trajectory_msgs/JointTrajectory`` (joint names, per point
-positions and time from start) so exporters are trivial. Envelope targets are stored
+positions, velocities, accelerations and time from start) so exporters are a copy.
+Version 2 (version 1 had positions and times only, timed without acceleration
+limits) adds the velocities and accelerations of every point; a version-1 bundle is
+refused with a message to plan it again, since its times do not keep the limits. Envelope targets are stored
 both relative to their reference objects (what execution-time adjustment re-resolves
 against observed poses) and resolved in the world frame.
 """
@@ -18,7 +21,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 FORMAT_NAME = "tasp-bundle"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 
 
 class _Model(BaseModel):
@@ -30,8 +33,13 @@ Quat = tuple[float, float, float, float]
 
 
 class TrajectoryPoint(_Model):
+    """One point of a segment: the exact state of its timed profile at that instant
+    (``accelerations``: of the phase that starts at the point)."""
+
     positions: list[float]
-    time_from_start: float = Field(ge=0.0, description="seconds")
+    velocities: list[float] = Field(description="per joint, rad/s or m/s")
+    accelerations: list[float] = Field(description="per joint, rad/s^2 or m/s^2")
+    time_from_start: float = Field(ge=0.0, description="seconds from the segment's start")
 
 
 class Segment(_Model):
@@ -96,7 +104,7 @@ class Plan(_Model):
     (no timings, no paths of this machine), so it is byte-identical for a given seed."""
 
     format: Literal["tasp-plan"] = "tasp-plan"
-    format_version: Literal[1] = 1
+    format_version: Literal[2] = FORMAT_VERSION
     problem: str
     robot: str
     seed: int
@@ -124,7 +132,7 @@ class BundleInfo(_Model):
     SHA-256 of every other file in the bundle."""
 
     format: Literal["tasp-bundle"] = FORMAT_NAME
-    format_version: Literal[1] = FORMAT_VERSION
+    format_version: Literal[2] = FORMAT_VERSION
     tasp_version: str
     problem: str
     status: Literal["solved", "solved_time_limit"]

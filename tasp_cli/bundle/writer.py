@@ -10,6 +10,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import shutil
 import tempfile
 from collections.abc import Mapping
@@ -20,10 +21,19 @@ from tasp_cli.bundle.format import BundleInfo, Plan
 from tasp_cli.bundle.target import check_target, contents, judge
 
 
+#: a list of numbers only, as json.dumps(indent=1) lays it out (one number a line)
+_NUMBERS = re.compile(r"\[\n *(-?[0-9][0-9.eE+-]*(?:,\n *-?[0-9][0-9.eE+-]*)*)\n *\]")
+
+
 def canonical_json(data: Any) -> bytes:
-    """Deterministic JSON: sorted keys, fixed separators, trailing newline."""
-    return (json.dumps(data, sort_keys=True, indent=1, separators=(",", ": "),
-                       ensure_ascii=False, allow_nan=False) + "\n").encode("utf-8")
+    """Deterministic JSON: sorted keys, fixed separators, trailing newline, and lists of
+    numbers (positions, velocities, poses) on one line: trajectories are most of a
+    plan, and a number a line tripled its size. A newline inside a JSON string is
+    written escaped, so the pattern can only meet the layout's own newlines."""
+    text = json.dumps(data, sort_keys=True, indent=1, separators=(",", ": "),
+                      ensure_ascii=False, allow_nan=False)
+    text = _NUMBERS.sub(lambda m: "[" + re.sub(r",\n *", ", ", m.group(1)) + "]", text)
+    return (text + "\n").encode("utf-8")
 
 
 def sha256(data: bytes) -> str:

@@ -190,6 +190,11 @@ def _check_robot(r: Reporter, lm: LoadedManifest) -> UrdfInfo | None:
             for k, link in enumerate(pair):
                 if link not in info.links:
                     r.unknown(("robot", "allowed_contacts", i, k), "URDF link", link, info.links)
+        movable = info.movable_joints()
+        for joint in robot.accelerations:
+            if joint not in movable:
+                r.unknown(("robot", "accelerations", joint), "movable URDF joint", joint,
+                          movable, key=True)
     return info
 
 

@@ -11,7 +11,20 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from tasp_cli.manifest.common import Ident, NonNegative, Num, RelPath, Strict, Vec2, rule
+from tasp_cli.manifest.common import (
+    Ident,
+    NonNegative,
+    Num,
+    Positive,
+    RelPath,
+    Strict,
+    Vec2,
+    rule,
+)
+
+#: rad/s^2 (m/s^2 for prismatic joints): URDFs carry no acceleration limit, and a
+#: gentle one is the safe default for a robot whose limits nobody wrote down
+DEFAULT_ACCELERATION = 1.0
 
 
 class Footprint(Strict):
@@ -94,3 +107,14 @@ class Robot(Strict):
     allowed_contacts: list[tuple[str, str]] = Field(
         default_factory=list, description="URDF link pairs allowed to touch (self-contacts)")
     padding: NonNegative = Field(default=0.0, description="collision padding of the robot, m")
+    acceleration: Positive = Field(
+        default=DEFAULT_ACCELERATION, description="acceleration limit of every movable joint, "
+        "rad/s^2 or m/s^2 (URDFs give velocity limits only); trajectories are timed under it "
+        "and `tasp inspect` checks it")
+    accelerations: dict[str, Positive] = Field(
+        default_factory=dict, description="per-joint acceleration limits (URDF joint -> "
+        "rad/s^2 or m/s^2) that override `acceleration`")
+
+    def acceleration_of(self, joint: str) -> float:
+        """The acceleration limit of one joint."""
+        return float(self.accelerations.get(joint, self.acceleration))

@@ -92,7 +92,8 @@ def bind(world: World, groups: str | Sequence[str], *,
             out.append(world.robot_name)
         return tuple(dict.fromkeys(out))
 
-    problem = MotionProblem(space, valid, world.velocity_limits(list(joints)), explain)
+    problem = MotionProblem(space, valid, world.velocity_limits(list(joints)), explain,
+                            acceleration=world.acceleration_limits(list(joints)))
     return Binding(world, joints, problem)
 
 
@@ -201,7 +202,8 @@ def navigate_base(world: World, goal: ArrayLike, *, seed: int, start: ArrayLike 
                              r.blame, r.stats)
         fk = kernels or footprint_kernels(footprint_of(world), grid.resolution, headings)
         return navigate(grid, fk, b.space, q0, goal, is_valid=b.problem.is_valid,
-                        velocity=b.problem.velocity, seed=seed, explain=b.problem.explain,
+                        velocity=b.problem.velocity, acceleration=b.problem.acceleration,
+                        seed=seed, explain=b.problem.explain,
                         candidates=set(world.movable_or_articulated()), settings=settings)
     finally:
         world.set_positions(joints, before)

@@ -23,6 +23,7 @@ from tasp_cli.motion.result import MotionError, NavResult, PlanStats, PlanStatus
 from tasp_cli.motion.seeding import derive_seed
 from tasp_cli.motion.simplify import drop_redundant, first_invalid, segment_valid, shortcut
 from tasp_cli.motion.space import Array, JointSpace
+from tasp_cli.manifest.robot import DEFAULT_ACCELERATION
 from tasp_cli.motion.timing import time_parameterize
 
 Validity = Callable[[Array], bool]
@@ -89,6 +90,7 @@ def _pose_of(grid: OccupancyGrid, fk: FootprintKernels, s: State) -> Array:
 def navigate(grid: OccupancyGrid, fk: FootprintKernels, space: JointSpace,
              start: ArrayLike | None, goal: ArrayLike | Sequence[ArrayLike] | None, *,
              is_valid: Validity, velocity: ArrayLike, seed: int,
+             acceleration: ArrayLike | None = None,
              explain: Explain | None = None, candidates: Collection[str] | None = None,
              settings: NavSettings | None = None) -> NavResult:
     """Plan the base from ``start`` to ``goal`` (one pose or several) in ``space``
@@ -192,7 +194,8 @@ def navigate(grid: OccupancyGrid, fk: FootprintKernels, space: JointSpace,
                      f"({q[0]:.2f}, {q[1]:.2f}): the grid is too coarse here", stats,
                      why([path[bad], path[bad + 1], q]))
     stats.waypoints, stats.length = len(path), space.path_length(path)
-    traj = time_parameterize(space, path, velocity, scale=cfg.velocity_scale)
+    amax = np.full(space.dim, DEFAULT_ACCELERATION) if acceleration is None else acceleration
+    traj = time_parameterize(space, path, velocity, amax=amax, scale=cfg.velocity_scale)
     return NavResult(PlanStatus.SOLVED, names, path, traj, "", (), stats)
 
 

@@ -21,6 +21,7 @@ from tasp_cli.motion.result import MotionError, MotionResult, PlanStats, PlanSta
 from tasp_cli.motion.seeding import derive_seed
 from tasp_cli.motion.simplify import first_invalid, segment_valid, shortcut
 from tasp_cli.motion.space import Array, JointSpace
+from tasp_cli.manifest.robot import DEFAULT_ACCELERATION
 from tasp_cli.motion.timing import time_parameterize
 
 Validity = Callable[[Array], bool]
@@ -63,7 +64,8 @@ class PlannerSettings:
 @dataclass(frozen=True, eq=False)
 class MotionProblem:
     """What a planner may know about the world: the space, validity, per-joint
-    velocity (and optionally acceleration) limits, and how to name colliders."""
+    velocity and acceleration limits, and how to name colliders (no acceleration: the
+    manifest language's default)."""
 
     space: JointSpace
     is_valid: Validity
@@ -185,7 +187,9 @@ def plan_motion(problem: MotionProblem, start: ArrayLike | None,
                      f"the path still clips obstacles at resolution {fine:.2g} after "
                      f"{stats.repairs} repairs", stats)
     stats.waypoints, stats.length = len(path), space.path_length(path)
-    traj = time_parameterize(space, path, problem.velocity, amax=problem.acceleration,
+    amax = problem.acceleration if problem.acceleration is not None else \
+        np.full(space.dim, DEFAULT_ACCELERATION)
+    traj = time_parameterize(space, path, problem.velocity, amax=amax,
                              scale=cfg.velocity_scale)
     return MotionResult(PlanStatus.SOLVED, space.names, path, traj, "", (), stats)
 

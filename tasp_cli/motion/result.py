@@ -35,7 +35,9 @@ class Trajectory:
 
     joint_names: tuple[str, ...]
     positions: NDArray[np.float64]        # (N, dof)
-    time_from_start: NDArray[np.float64]  # (N,), starts at 0, non-decreasing
+    time_from_start: NDArray[np.float64]  # (N,), starts at 0, strictly increasing
+    velocities: NDArray[np.float64] | None = None     # (N, dof)
+    accelerations: NDArray[np.float64] | None = None  # (N, dof)
 
     @property
     def duration(self) -> float:

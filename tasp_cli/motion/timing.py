@@ -1,10 +1,25 @@
-"""Time parameterization of a waypoint path under per-joint velocity limits.
+"""Time parameterization of a waypoint path under per-joint velocity and acceleration limits.
 
-Why this simple form: URDFs give velocity limits only, and the skills downstream
-(playback, simulation) need times that never ask a joint to exceed them. Each
-segment is a synchronized motion of all joints: its duration is set by the joint
-that needs longest. With acceleration limits too, each segment is a rest-to-rest
-trapezoid shared by all joints, whose shortest duration has a closed form.
+Why rest at every corner: the path is piecewise linear in joint space, and it is the
+straight pieces that were collision-checked (densely, by every checker here). A
+motion that keeps a non-zero speed through a corner either leaves those pieces (a
+blend) or needs an infinite acceleration. So the path is cut at its corners (waypoints
+where the direction changes; collinear waypoints are passed through), and each
+straight stretch is one synchronized rest-to-rest motion of all joints: every joint
+follows the same scalar profile, so the motion stays on the stretch whatever
+interpolation a consumer uses between its points.
+
+Why ruckig: it is a library made for exactly this (time-optimal, phase-synchronized
+state-to-state motion under per-joint velocity, acceleration and jerk limits), a
+compiled extension whose import costs ~5 ms (toppra pulls in scipy and matplotlib,
+~1.5 s a run). URDFs give no jerk limit, so jerk is unbounded: each stretch is the
+time-optimal trapezoid (or triangle) of the limiting joint, with all joints in phase.
+
+Each stretch is written as the points where its phases switch (rest, end of
+acceleration, start of deceleration, rest), with the profile's exact position,
+velocity and acceleration there (the acceleration of the phase that starts at the
+point). Interpolating between points with position and velocity (cubic Hermite, what
+ROS controllers do when given velocities) reproduces the profile exactly.
 """
 
 from __future__ import annotations
@@ -17,51 +32,108 @@ from numpy.typing import ArrayLike
 from tasp_cli.motion.result import MotionError, Trajectory
 from tasp_cli.motion.space import Array, JointSpace
 
+#: directions closer than this (1 - cosine) count as collinear: one stretch, no stop
+COLLINEAR = 1e-9
+#: shorter moves than this (joint-space norm) are no motion (a repeated waypoint)
+STILL = 1e-9
 
-def segment_duration(delta: Array, vmax: Array, amax: Array | None = None) -> float:
-    """Shortest duration of one synchronized segment moving the joints by ``delta``.
 
-    Velocity only: T = max |d_i| / v_i. With accelerations, every joint follows the
-    same normalized trapezoid (accelerate for ta, cruise, decelerate for ta); with
-    u = T - ta, joint i needs |d_i| / u <= v_i and |d_i| / (u ta) <= a_i, so with
-    V = max |d_i|/v_i and A = max |d_i|/a_i the optimum is u = max(V, sqrt(A)),
-    ta = A / u, T = u + ta."""
-    d = np.abs(delta)
-    v_need = float(np.max(d / vmax)) if d.size else 0.0
-    if amax is None:
-        return v_need
+def segment_duration(delta: Array, vmax: Array, amax: Array) -> float:
+    """Shortest duration of one synchronized rest-to-rest stretch moving the joints by
+    ``delta`` (closed form, the same as ruckig's for unbounded jerk): with
+    V = max |d_i|/v_i and A = max |d_i|/a_i, cruise time plus ramp u = max(V, sqrt(A)),
+    ramp ta = A / u, T = u + ta."""
+    d = np.abs(np.asarray(delta, dtype=float))
     a_need = float(np.max(d / amax)) if d.size else 0.0
     if a_need <= 0.0:
         return 0.0
-    u = max(v_need, math.sqrt(a_need))
+    u = max(float(np.max(d / vmax)), math.sqrt(a_need))
     return u + a_need / u
 
 
-def time_parameterize(space: JointSpace, path: Array, vmax: ArrayLike, *,
-                      amax: ArrayLike | None = None, scale: float = 1.0) -> Trajectory:
-    """Times for the waypoints of ``path`` with every joint at most ``scale`` times its
-    velocity limit (and acceleration limit, if given). Time starts at 0 and never
-    decreases; segments of zero length take zero time."""
+def stretches(space: JointSpace, path: Array) -> list[tuple[Array, Array]]:
+    """The path as straight (start, end) pieces: repeated waypoints dropped, collinear
+    runs merged. Ends are unwrapped: start + the short-way difference."""
+    out: list[tuple[Array, Array]] = []
+    cur = np.asarray(path[0], dtype=float)
+    for q in path[1:]:
+        d = space.difference(cur if not out else out[-1][1], q)
+        if float(np.linalg.norm(d)) <= STILL:
+            continue
+        if out:
+            s0, s1 = out[-1]
+            prev = s1 - s0
+            cos = float(prev @ d) / (float(np.linalg.norm(prev)) * float(np.linalg.norm(d)))
+            if cos >= 1.0 - COLLINEAR:
+                out[-1] = (s0, s1 + d)
+                continue
+            out.append((s1, s1 + d))
+        else:
+            out.append((cur, cur + d))
+    return out
+
+
+def _rest_to_rest(q0: Array, q1: Array, v: Array, a: Array
+                  ) -> tuple[list[float], list[tuple[Array, Array, Array]], Array]:
+    """One stretch with ruckig: the phase-switch times and (p, v, a) at each, the
+    final rest included, the start excluded (the previous stretch's end), and the
+    acceleration at the start."""
+    from ruckig import InputParameter, Result, Ruckig, Synchronization
+    from ruckig import Trajectory as RTrajectory
+
+    n = len(q0)
+    inp = InputParameter(n)
+    inp.current_position, inp.target_position = q0.tolist(), q1.tolist()
+    inp.max_velocity, inp.max_acceleration = v.tolist(), a.tolist()
+    inp.max_jerk = [math.inf] * n
+    inp.synchronization = Synchronization.Phase
+    traj = RTrajectory(n)
+    res = Ruckig(n).calculate(inp, traj)
+    if res not in (Result.Working, Result.Finished):
+        raise MotionError(f"ruckig could not time the stretch {q0.tolist()} -> "
+                          f"{q1.tolist()}: {res}")
+    lead = int(np.argmax(np.abs(q1 - q0) / np.minimum(v, np.sqrt(a))))
+    bounds = np.cumsum(traj.profiles[0][lead].t)
+    times = sorted({float(t) for t in bounds if 1e-9 < t < traj.duration - 1e-9})
+    times.append(float(traj.duration))
+    states = []
+    for t in times:
+        p, vel, acc = traj.at_time(t)
+        states.append((np.asarray(p), np.asarray(vel), np.asarray(acc)))
+    # the end is the stretch's end exactly (rest, no acceleration)
+    states[-1] = (q1.copy(), np.zeros(n), np.zeros(n))
+    # the first phase is the constant acceleration that reaches the first state's speed
+    return times, states, states[0][1] / times[0] if len(times) > 1 else np.zeros(n)
+
+
+def time_parameterize(space: JointSpace, path: ArrayLike, vmax: ArrayLike, *,
+                      amax: ArrayLike, scale: float = 1.0) -> Trajectory:
+    """Time ``path`` with every joint within ``scale`` times its velocity and
+    acceleration limits, resting at every corner. Time starts at 0 and strictly
+    increases; positions are unwrapped (a base yaw may leave [-pi, pi)) so that
+    consumers interpolating between points turn the short way."""
     path = np.asarray(path, dtype=float)
     v = np.asarray(vmax, dtype=float).reshape(-1)
-    if path.ndim != 2 or path.shape[1] != space.dim:
+    a = np.asarray(amax, dtype=float).reshape(-1)
+    if path.ndim != 2 or path.shape[1] != space.dim or len(path) == 0:
         raise MotionError(f"a path of shape {path.shape} for a {space.dim}-joint space")
     if v.shape != (space.dim,) or not np.all(v > 0):
         raise MotionError(f"need {space.dim} positive velocity limits, got {v.tolist()}")
+    if a.shape != (space.dim,) or not np.all(a > 0):
+        raise MotionError(f"need {space.dim} positive acceleration limits, got {a.tolist()}")
     if not 0 < scale <= 1:
         raise MotionError(f"the velocity scale must be in (0, 1], got {scale}")
-    a = None
-    if amax is not None:
-        a = np.asarray(amax, dtype=float).reshape(-1) * scale
-        if a.shape != (space.dim,) or not np.all(a > 0):
-            raise MotionError(f"need {space.dim} positive acceleration limits")
-    deltas = space.difference(path[:-1], path[1:]) if len(path) > 1 else np.empty((0,))
-    times = [0.0]
-    for delta in deltas:
-        times.append(times[-1] + segment_duration(delta, v * scale, a))
-    # Positions are unwrapped (a base yaw may leave [-pi, pi)) so that interpolating
-    # between consecutive points, as trajectory consumers do, turns the short way.
-    positions = path.copy()
-    if len(path) > 1 and space.wrap.any():
-        positions[1:] = path[0] + np.cumsum(deltas, axis=0)
-    return Trajectory(space.names, positions, np.asarray(times, dtype=float))
+    v, a = np.minimum(v * scale, 1e6), np.minimum(a * scale, 1e6)
+    zero = np.zeros(space.dim)
+    pos, vel, acc, times = [path[0].copy()], [zero], [zero], [0.0]
+    for q0, q1 in stretches(space, path):
+        t0 = times[-1]
+        ts, states, a_start = _rest_to_rest(q0, q1, v, a)
+        acc[-1] = a_start            # the point at rest starts this stretch's ramp
+        for t, (p, dv, da) in zip(ts, states, strict=True):
+            times.append(t0 + t)
+            pos.append(p)
+            vel.append(dv)
+            acc.append(da)
+    return Trajectory(space.names, np.asarray(pos), np.asarray(times),
+                      np.asarray(vel), np.asarray(acc))

@@ -19,7 +19,7 @@ from tasp_cli.motion.planner import MotionProblem, PlannerSettings, plan_motion
 from tasp_cli.motion.result import MotionResult
 from tasp_cli.motion.space import JointSpace
 from tasp_cli.motion.timing import time_parameterize
-from tasp_cli.refine.result import SegmentOut
+from tasp_cli.refine.result import SegmentOut, out_segment
 from tasp_cli.world.scene import World
 
 
@@ -76,14 +76,15 @@ def segment(world: World, joints: Sequence[str], path: np.ndarray, kind: str) ->
     lo, hi = world.joint_limits(list(joints))
     space = JointSpace(tuple(joints), lo, hi)
     traj = time_parameterize(space, np.asarray(path, dtype=float),
-                             world.velocity_limits(list(joints)))
-    return SegmentOut(kind, tuple(joints), traj.positions, traj.time_from_start)
+                             world.velocity_limits(list(joints)),
+                             amax=world.acceleration_limits(list(joints)))
+    return out_segment(kind, traj)
 
 
 def from_motion(result: MotionResult, kind: str) -> SegmentOut:
     traj = result.trajectory
     assert traj is not None
-    return SegmentOut(kind, tuple(traj.joint_names), traj.positions, traj.time_from_start)
+    return out_segment(kind, traj)
 
 
 def cartesian(world: World, group: str, q0: np.ndarray, pose0: Any, pose1: Any, kind: str,

@@ -23,7 +23,7 @@ from tasp_cli.motion.navigate import navigate
 from tasp_cli.motion.occupancy import world_occupancy
 from tasp_cli.motion.space import JointSpace
 from tasp_cli.refine.cip import StepContext
-from tasp_cli.refine.result import SegmentOut, StepFailure, StepRefinement
+from tasp_cli.refine.result import SegmentOut, StepFailure, out_segment, StepRefinement
 from tasp_cli.refine.seeding import stream, sub_seed
 from tasp_cli.world.kinematics import sample_base
 
@@ -132,6 +132,7 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
         grid = world_occupancy(w, resolution=RESOLUTION, window=win)
         res = navigate(grid, fk, space, start, goals_now,
                        is_valid=lambda q: bool(valid(q)), velocity=w.velocity_limits(base),
+                       acceleration=w.acceleration_limits(base),
                        seed=sub_seed(ctx.settings.seed, *key, "nav"), explain=explain,
                        candidates=w.movable_or_articulated())
         w.set_positions(base, start)
@@ -148,7 +149,7 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
     traj = res.trajectory
     assert traj is not None
     replaced = _replaced(ctx, to, next_skill, res.path[-1], valid) if from_next else None
-    seg = SegmentOut("navigate", tuple(traj.joint_names), traj.positions, traj.time_from_start)
+    seg = out_segment("navigate", traj)
     end = res.path[-1]
     w.set_positions(base, end)
     yaw = math.atan2(math.sin(end[2]), math.cos(end[2]))

@@ -1,15 +1,24 @@
 """Turn a refined plan into a bundle: plan.json, PDDL, learned facts, copies of inputs.
 
 Why rounding: plan.json must be byte-identical for the same inputs and seed, and it is
-read by people and exporters; positions are rounded to 1e-6 (a micrometre, a
-microradian), far below any robot's repeatability, so the file is compact and stable.
+read by people and exporters; positions, velocities, accelerations and times are
+rounded to 1e-6 (a micrometre, a microradian, a microsecond), far below any robot's
+repeatability, so the file is compact and stable.
+
+Why shift continuous joints: a planar base's yaw is continuous and each motion is
+unwrapped from where it starts, so two segments may meet at angles 2 pi apart; every
+segment is shifted by whole turns to start where the one before it (in the whole
+plan) ended, so consumers see one continuous angle.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import os
 from pathlib import Path
+
+import numpy as np
 
 from tasp_cli import __version__
 from tasp_cli.bundle.format import (
@@ -27,9 +36,11 @@ from tasp_cli.bundle.writer import canonical_json, sha256, write_bundle
 from tasp_cli.manifest.load import LoadedProblem
 from tasp_cli.manifest.references import input_files
 from tasp_cli.refine.atam import Outcome
+from tasp_cli.refine.result import SegmentOut
 from tasp_cli.refine.settings import RefineSettings
 
 DIGITS = 6
+TWO_PI = 2.0 * math.pi
 
 
 def _r(x: float) -> float:
@@ -37,16 +48,38 @@ def _r(x: float) -> float:
     return 0.0 if v == 0 else v
 
 
+def _segment(s: SegmentOut, last: dict[str, float], continuous: set[str]) -> Segment:
+    """A refined segment as bundle data, continuous joints continuing from ``last``."""
+    q = np.array(s.positions, dtype=float)
+    for k, name in enumerate(s.joint_names):
+        if name in continuous and name in last and len(q):
+            q[:, k] += TWO_PI * round((last[name] - q[0, k]) / TWO_PI)
+    n = len(s.joint_names)
+    vel = s.velocities if s.velocities is not None else np.zeros((len(q), n))
+    acc = s.accelerations if s.accelerations is not None else np.zeros((len(q), n))
+    if len(q):
+        last.update(zip(s.joint_names, q[-1].tolist(), strict=True))
+    return Segment(kind=s.kind, joint_names=list(s.joint_names), points=[
+        TrajectoryPoint(positions=[_r(x) for x in row], velocities=[_r(x) for x in dv],
+                        accelerations=[_r(x) for x in da], time_from_start=_r(t))
+        for row, dv, da, t in zip(q, vel, acc, s.times, strict=True)])
+
+
+def continuous_joints(lp: LoadedProblem) -> set[str]:
+    """The robot's joints its URDF declares continuous."""
+    from tasp_cli.manifest.urdf import read_urdf
+
+    info = read_urdf(lp.manifest.resolve(lp.manifest.model.robot.urdf))
+    return {n for n, j in info.joints.items() if j.type == "continuous"}
+
+
 def build_plan(lp: LoadedProblem, outcome: Outcome, seed: int) -> Plan:
     skills = lp.manifest.model.skills
     steps = []
+    continuous, last = continuous_joints(lp), {}
     for i, (ps, ref) in enumerate(zip(outcome.plan, outcome.refinements, strict=True)):
         impl = skills[ps.skill].implementation
-        segs = [Segment(kind=s.kind, joint_names=list(s.joint_names),
-                        points=[TrajectoryPoint(positions=[_r(v) for v in row],
-                                                time_from_start=_r(t))
-                                for row, t in zip(s.positions, s.times, strict=True)])
-                for s in ref.segments]
+        segs = [_segment(s, last, continuous) for s in ref.segments]
         events = [SceneEvent(after=e.after, kind=e.kind, object=e.object, group=e.group,
                              state=e.state,
                              pose_xyz=tuple(_r(v) for v in e.pose[0]) if e.pose else None,

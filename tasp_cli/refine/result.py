@@ -18,12 +18,20 @@ class SegmentOut:
     joint_names: tuple[str, ...]
     positions: np.ndarray           # (N, dof)
     times: np.ndarray               # (N,)
+    velocities: np.ndarray | None = None      # (N, dof); None: at rest (a single point)
+    accelerations: np.ndarray | None = None   # (N, dof)
 
     @property
     def length(self) -> float:
         if len(self.positions) < 2:
             return 0.0
         return float(np.sum(np.linalg.norm(np.diff(self.positions, axis=0), axis=1)))
+
+
+def out_segment(kind: str, traj: Any) -> SegmentOut:
+    """A timed motion-layer Trajectory as a bundle segment."""
+    return SegmentOut(kind, tuple(traj.joint_names), traj.positions, traj.time_from_start,
+                      traj.velocities, traj.accelerations)
 
 
 @dataclass(frozen=True)

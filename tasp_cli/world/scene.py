@@ -181,6 +181,12 @@ class World:
         self._indices(joints)
         return np.array([self._rb.velocity[j] for j in joints])
 
+    def acceleration_limits(self, joints: Sequence[str]) -> Array:
+        """The manifest's acceleration limits (URDFs have none)."""
+        self._indices(joints)
+        spec = self.problem.manifest.model.robot
+        return np.array([spec.acceleration_of(j) for j in joints])
+
     def get_positions(self, joints: Sequence[str]) -> Array:
         states = p.getJointStates(self.robot, self._indices(joints), physicsClientId=self.client)
         return np.array([s[0] for s in states])

@@ -23,8 +23,10 @@ from tasp_cli.errors import InputError
 
 def _plan(seed: int = 7) -> Plan:
     seg = Segment(kind="head", joint_names=["j1", "j2"],
-                  points=[TrajectoryPoint(positions=[0.0, 0.0], time_from_start=0.0),
-                          TrajectoryPoint(positions=[0.5, -0.25], time_from_start=1.25)])
+                  points=[TrajectoryPoint(positions=[0.0, 0.0], velocities=[0.0, 0.0],
+                                          accelerations=[0.0, 0.0], time_from_start=0.0),
+                          TrajectoryPoint(positions=[0.5, -0.25], velocities=[0.0, 0.0],
+                                          accelerations=[0.0, 0.0], time_from_start=1.25)])
     step = Step(index=0, skill="Pick", args=["e1", "c1"],
                 implementation=Implementation.model_validate({"class": "motion_planned",
                                                               "sim": "pkg.mod:fn"}),

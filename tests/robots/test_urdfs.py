@@ -30,7 +30,7 @@ SPOT_ARM = ("arm_sh0", "arm_sh1", "arm_el0", "arm_el1", "arm_wr0", "arm_wr1")
 SPOT_JOINTS = {  # name: (type, lower, upper)
     "base_x": (PRISMATIC, -20.0, 20.0),
     "base_y": (PRISMATIC, -20.0, 20.0),
-    "base_yaw": (REVOLUTE, -3.14159, 3.14159),
+    "base_yaw": (REVOLUTE, 0.0, -1.0),   # continuous: PyBullet's "no limit" (lower > upper)
     "arm_sh0": (REVOLUTE, -2.61799, 3.14159),
     "arm_sh1": (REVOLUTE, -3.14159, 0.5236),
     "arm_el0": (REVOLUTE, 0.0, 3.14159),

@@ -314,7 +314,8 @@ def inspect(
     """Summarise a plan bundle and re-check it.
 
     Verifies every file's hash, re-validates plan.pddl against the bundle's PDDL with
-    unified-planning's PlanValidator and re-checks every trajectory for collisions in a
+    unified-planning's PlanValidator, checks every trajectory point against the joint,
+    velocity and acceleration limits and re-checks every trajectory for collisions in a
     fresh world built from the bundle's copy of the inputs. Exit 2 on any mismatch.
 
     Example: tasp inspect out/spot --format json
@@ -347,6 +348,39 @@ def inspect(
         console.print("  checks: " + ", ".join(f"{k} {v}" for k, v in s["checks"].items()),
                       markup=False)
     raise_if_bad(bundle, report)
+
+
+class ExportTo(StrEnum):
+    ros2 = "ros2"
+    foxglove = "foxglove"
+
+
+@app.command("export")
+def export_(
+    bundle: Annotated[Path, typer.Argument(help="A bundle directory written by tasp plan.")],
+    to: Annotated[ExportTo, typer.Option("--to", help="ros2: a ROS 2 bag (MCAP) and a YAML "
+                                         "per step; foxglove: an MCAP for Foxglove.")],
+    out: Annotated[Path, typer.Option("-o", "--out", help="Output folder (absent or empty).")],
+    fmt: Annotated[Format, typer.Option("--format", help="text (stderr) or json (stdout).")]
+    = Format.text,
+) -> None:
+    """Export a plan bundle as ROS 2 messages (JointTrajectory, Path) or for Foxglove.
+
+    Needs the ros extra (pip install 'tasp[ros]'); without it, exit 2 naming the
+    command to run. The mapping of segments to controllers and of attach/detach to
+    gripper commands is in docs/execution.md.
+
+    Example: tasp export out/spot --to ros2 -o out/spot-ros2
+    """
+    from tasp_cli.export import export
+
+    reply = _reply("export", fmt)
+    res = export(bundle, to.value, out)
+    reply.data = res.to_json()
+    reply.message = (f"exported {bundle} to {to.value} in {out}: {res.messages} messages on "
+                     f"{len(res.topics)} topics, {res.steps} steps, {res.duration_s:.1f} s")
+    if fmt is Format.text:
+        _stderr().print(reply.message, markup=False)
 
 
 @app.command("simulate")

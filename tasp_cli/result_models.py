@@ -108,6 +108,16 @@ class InspectData(_Open):
     problems: list[str]
 
 
+class ExportData(_Open):
+    to: Literal["ros2", "foxglove"]
+    out: str
+    files: list[str] = Field(description="written under out, relative to it")
+    messages: int
+    topics: list[str]
+    steps: int
+    duration_s: float = Field(description="the plan's length on its clock, seconds")
+
+
 class SimStep(PlanStep):
     status: str
     reason: str
@@ -184,6 +194,7 @@ COMMANDS: dict[str, Any] = {
     "init": InitData,
     "batch": BatchData,
     "learn-envelope": LearnData,
+    "export": ExportData,
     "": dict[str, Any],
 }
 

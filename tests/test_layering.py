@@ -17,7 +17,8 @@ BASE = {"errors", "atomic", "console", "hardstop", "__init__"}
 #: package -> the tasp_cli packages it may import (docs/architecture.md, "Dependency rules").
 ALLOWED: dict[str, set[str]] = {
     "cli": {"refine", "simulate", "symbolic", "manifest", "result", "data", "batch", "cli_batch",
-            "learn"},
+            "learn", "export"},
+    "export": {"bundle", "manifest", "world"},
     "result": set(),
     "result_models": set(),
     "data": {"manifest", "result_models", "batch"},

@@ -4,7 +4,9 @@ Three checks, each independent of how the plan was made:
 1. hashes: every file listed in bundle.json, inputs included, is as written;
 2. the task plan: plan.pddl re-validated against the bundle's own domain.pddl and
    problem.pddl by unified-planning's PlanValidator (not by tasp's simulator);
-3. the geometry: every trajectory re-checked for collisions in a fresh world built from
+3. the limits: every trajectory point within the URDF's joint and velocity limits and
+   the manifest's acceleration limits, times strictly increasing (``limits.py``);
+4. the geometry: every trajectory re-checked for collisions in a fresh world built from
    the bundle's copy of the inputs, replaying the scene events between segments. A
    step may touch only what it names (its objects and what the robot holds).
 """
@@ -157,14 +159,19 @@ def inspect(path: str | Path, *, geometry: bool = True) -> Report:
     """Read (hashes verified: a mismatch raises InputError), summarise and re-check."""
     b = read_bundle(path)
     lp = load_inputs(b)   # every input reference inside the bundle, before any check
+    from tasp_cli.refine.limits import check_limits
+
     report = Report(summarize(b))
     report.problems += check_task_plan(b)
-    if geometry:
-        report.problems += check_trajectories(b, lp=lp)
-    report.summary["checks"] = {"hashes": "ok", "task_plan": "ok" if not any(
-        "plan.pddl" in p for p in report.problems) else "failed",
-        "trajectories": "skipped" if not geometry else (
-            "ok" if not any("segment" in p for p in report.problems) else "failed")}
+    task_ok = not report.problems
+    limits = check_limits(b, lp)
+    report.problems += limits
+    collisions = check_trajectories(b, lp=lp) if geometry else []
+    report.problems += collisions
+    report.summary["checks"] = {
+        "hashes": "ok", "task_plan": "ok" if task_ok else "failed",
+        "limits": "ok" if not limits else "failed",
+        "trajectories": "skipped" if not geometry else ("ok" if not collisions else "failed")}
     return report
 
 

@@ -62,7 +62,7 @@ def test_time_parameterization_respects_velocity_limits() -> None:
     vel = np.abs(np.diff(q, axis=0)) / np.diff(t)[:, None]
     assert np.all(vel <= np.array([0.5, 0.25]) + 1e-9)
     assert np.isclose(vel.max(axis=1) / np.array([0.5, 0.25])[vel.argmax(axis=1)], 1.0).any()
-    # with accelerations: the synchronized trapezoid's time covers both limits
+    # the synchronized trapezoid's time covers both limits
     d, v, a = np.array([1.0, 0.2]), np.array([1.0, 1.0]), np.array([0.5, 0.5])
     total = segment_duration(d, v, a)
     u = max(1.0, math.sqrt(2.0))
@@ -71,16 +71,19 @@ def test_time_parameterization_respects_velocity_limits() -> None:
     assert np.all(d / (total - ta) <= v + 1e-12)
     assert np.all(d / ((total - ta) * ta) <= a + 1e-12)
     traj = time_parameterize(SPACE, np.array([[0, 0], [0, 0], [1, 0.2]]), v, amax=a)
-    assert traj.time_from_start.tolist() == pytest.approx([0.0, 0.0, total])
+    assert traj.duration == pytest.approx(total)
+    assert np.all(np.diff(traj.time_from_start) > 0)   # the repeated waypoint is dropped
 
 
 def test_wrapping_yaw_turns_the_short_way_and_unwraps_in_trajectories() -> None:
     se2 = JointSpace(("x", "y", "yaw"), np.array([-1, -1, 0]), np.array([1, 1, 0]), "se2")
     mid = se2.interpolate([0, 0, 3.0], [0, 0, -3.0], 0.5)
     assert abs(abs(mid[2]) - math.pi) < 1e-9
-    traj = time_parameterize(se2, np.array([[0, 0, 3.0], [0, 0, -3.0]]), np.ones(3))
-    assert traj.positions[1][2] == pytest.approx(2 * math.pi - 3.0)
-    assert traj.duration == pytest.approx(2 * math.pi - 6.0)
+    traj = time_parameterize(se2, np.array([[0, 0, 3.0], [0, 0, -3.0]]), np.ones(3),
+                             amax=np.full(3, 1e3))
+    assert traj.positions[-1][2] == pytest.approx(2 * math.pi - 3.0)
+    assert traj.duration == pytest.approx(segment_duration(np.array([0, 0, 2 * math.pi - 6.0]),
+                                                           np.ones(3), np.full(3, 1e3)))
     both = concat([se2, JointSpace(("j",), [-1.0], [1.0])])
     assert both.kind == "se2+vector" and both.names == ("x", "y", "yaw", "j")
 

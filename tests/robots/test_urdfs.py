@@ -177,7 +177,10 @@ def test_urdf_is_primitive_only_and_fully_specified(urdf: Path) -> None:
             continue
         lim = j.find("limit")
         assert lim is not None, j.get("name")
-        assert {"lower", "upper", "effort", "velocity"} <= set(lim.attrib), j.get("name")
+        # a continuous joint has no position limits (URDF ignores them)
+        need = {"effort", "velocity"} | (set() if j.get("type") == "continuous"
+                                         else {"lower", "upper"})
+        assert need <= set(lim.attrib), j.get("name")
     for link in root.findall("link"):
         inertial = link.find("inertial")
         assert inertial is not None, link.get("name")

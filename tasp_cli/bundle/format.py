@@ -9,9 +9,10 @@ Trajectories mirror ROS ``trajectory_msgs/JointTrajectory`` (joint names, per po
 positions, velocities, accelerations and time from start) so exporters are a copy.
 Version 2 (version 1 had positions and times only, timed without acceleration
 limits) adds the velocities and accelerations of every point; a version-1 bundle is
-refused with a message to plan it again, since its times do not keep the limits. Envelope targets are stored
-both relative to their reference objects (what execution-time adjustment re-resolves
-against observed poses) and resolved in the world frame.
+refused with a message to plan it again, since its times do not keep the limits.
+Envelope targets are stored both relative to their reference objects (what
+execution-time adjustment re-resolves against observed poses) and resolved in the
+world frame.
 """
 
 from __future__ import annotations

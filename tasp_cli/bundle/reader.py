@@ -117,7 +117,7 @@ def read_bundle(path: str | Path, *, verify: bool = True) -> Bundle:
     if isinstance(meta, dict) and meta.get("format_version") not in (None, FORMAT_VERSION):
         raise _err(root, "bundle.json", "bundle-version",
                    f"bundle format version {meta.get('format_version')!r} is not supported "
-                   f"(this tasp reads version {FORMAT_VERSION})")
+                   f"(this tasp reads version {FORMAT_VERSION}): plan it again with this tasp")
     info: BundleInfo = _validate(root, "bundle.json", BundleInfo, meta)
     if "plan.json" not in info.files:
         raise _err(root, "bundle.json", "bundle-corrupt", "bundle.json does not list plan.json")

@@ -20,7 +20,6 @@ from typing import Any
 from tasp_cli.bundle.format import BundleInfo, Plan
 from tasp_cli.bundle.target import check_target, contents, judge
 
-
 #: a list of numbers only, as json.dumps(indent=1) lays it out (one number a line)
 _NUMBERS = re.compile(r"\[\n *(-?[0-9][0-9.eE+-]*(?:,\n *-?[0-9][0-9.eE+-]*)*)\n *\]")
 

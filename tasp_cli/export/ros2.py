@@ -27,7 +27,7 @@ PATH_TOPIC, STEP_TOPIC, FRAME = "/tasp/path", "/tasp/step", "map"
 
 
 def nanoseconds(seconds: float) -> int:
-    return int(round(seconds * 1e9))
+    return round(seconds * 1e9)
 
 
 def duration(seconds: float) -> dict[str, int]:
@@ -98,7 +98,6 @@ def to_ros(typestore: Any, typename: str, value: Any) -> Any:
 
 def _field(typestore: Any, kind: Any, sub: Any, v: Any) -> Any:
     import numpy as np
-
     from rosbags.typesys.base import Nodetype
 
     if kind == Nodetype.NAME:

@@ -17,13 +17,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from tasp_cli.manifest.robot import DEFAULT_ACCELERATION
 from tasp_cli.motion.grid import FootprintKernels, OccupancyGrid
 from tasp_cli.motion.lattice import State, astar, boundary, components, cspace_obstacles
 from tasp_cli.motion.result import MotionError, NavResult, PlanStats, PlanStatus
 from tasp_cli.motion.seeding import derive_seed
 from tasp_cli.motion.simplify import drop_redundant, first_invalid, segment_valid, shortcut
 from tasp_cli.motion.space import Array, JointSpace
-from tasp_cli.manifest.robot import DEFAULT_ACCELERATION
 from tasp_cli.motion.timing import time_parameterize
 
 Validity = Callable[[Array], bool]

@@ -16,12 +16,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from tasp_cli.manifest.robot import DEFAULT_ACCELERATION
 from tasp_cli.motion import ompl_backend
 from tasp_cli.motion.result import MotionError, MotionResult, PlanStats, PlanStatus
 from tasp_cli.motion.seeding import derive_seed
 from tasp_cli.motion.simplify import first_invalid, segment_valid, shortcut
 from tasp_cli.motion.space import Array, JointSpace
-from tasp_cli.manifest.robot import DEFAULT_ACCELERATION
 from tasp_cli.motion.timing import time_parameterize
 
 Validity = Callable[[Array], bool]

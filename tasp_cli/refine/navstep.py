@@ -23,7 +23,7 @@ from tasp_cli.motion.navigate import navigate
 from tasp_cli.motion.occupancy import world_occupancy
 from tasp_cli.motion.space import JointSpace
 from tasp_cli.refine.cip import StepContext
-from tasp_cli.refine.result import SegmentOut, StepFailure, out_segment, StepRefinement
+from tasp_cli.refine.result import StepFailure, StepRefinement, out_segment
 from tasp_cli.refine.seeding import stream, sub_seed
 from tasp_cli.world.kinematics import sample_base
 

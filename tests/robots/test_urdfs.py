@@ -25,6 +25,7 @@ KUKA_SOURCE = Path(pybullet_data.getDataPath()) / "kuka_iiwa" / "model.urdf"
 
 REVOLUTE, PRISMATIC, FIXED = p.JOINT_REVOLUTE, p.JOINT_PRISMATIC, p.JOINT_FIXED
 CONTACT = 1e-3  # two links closer than 1 mm count as touching
+CONTINUOUS = {"base_yaw"}
 
 SPOT_ARM = ("arm_sh0", "arm_sh1", "arm_el0", "arm_el1", "arm_wr0", "arm_wr1")
 SPOT_JOINTS = {  # name: (type, lower, upper)
@@ -198,7 +199,8 @@ def test_movable_joints_have_usable_limits(which: str, request: pytest.FixtureRe
     assert robot.movable
     for j in robot.movable:
         name, lower, upper, effort, velocity = (robot.info[j][k] for k in (1, 8, 9, 10, 11))
-        assert lower < upper, name
+        # a continuous joint (a base's yaw) has none: PyBullet reports lower > upper
+        assert lower < upper or name.decode() in CONTINUOUS, name
         assert velocity > 0, name
         assert effort > 0, name
 

@@ -26,3 +26,16 @@ def spot_lp() -> LoadedProblem:
 @pytest.fixture(scope="session")
 def bimanual_lp() -> LoadedProblem:
     return load_problem(BIMANUAL)
+
+
+KUKA = ROOT / "problems" / "bench" / "kuka_cook.yaml"
+
+
+@pytest.fixture(scope="session")
+def kuka_bundle(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """problems/bench/kuka_cook.yaml planned once (seed 0, ~1 s); copy it to change it."""
+    from tasp_cli.refine.run import PlanRequest, run
+    from tasp_cli.refine.settings import RefineSettings
+
+    out = tmp_path_factory.mktemp("kuka_bundle") / "kuka"
+    return run(PlanRequest(problem=KUKA, out=out, settings=RefineSettings(seed=0))).bundle

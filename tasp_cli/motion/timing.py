@@ -9,11 +9,16 @@ straight stretch is one synchronized rest-to-rest motion of all joints: every jo
 follows the same scalar profile, so the motion stays on the stretch whatever
 interpolation a consumer uses between its points.
 
-Why ruckig: it is a library made for exactly this (time-optimal, phase-synchronized
-state-to-state motion under per-joint velocity, acceleration and jerk limits), a
-compiled extension whose import costs ~5 ms (toppra pulls in scipy and matplotlib,
-~1.5 s a run). URDFs give no jerk limit, so jerk is unbounded: each stretch is the
-time-optimal trapezoid (or triangle) of the limiting joint, with all joints in phase.
+Why ruckig, and along the path parameter: ruckig is a library made for time-optimal
+state-to-state motion under velocity, acceleration and jerk limits, a compiled
+extension whose import costs ~5 ms (toppra pulls in scipy and matplotlib, ~1.5 s a
+run). Its multi-joint phase synchronization falls back to time synchronization,
+which leaves the straight line, when the joints' own profiles cannot share phases (a
+triangle for one joint, a trapezoid for another), so each stretch is timed as one
+degree of freedom, its path parameter s in [0, 1] (q = q0 + s d), under the
+tightest joint's limits scaled by |d_i|. URDFs give no jerk limit, so jerk is
+unbounded: each stretch is the time-optimal trapezoid (or triangle) along the line,
+which ``segment_duration`` also gives in closed form (the tests' oracle).
 
 Each stretch is written as the points where its phases switch (rest, end of
 acceleration, start of deceleration, rest), with the profile's exact position,
@@ -75,35 +80,35 @@ def stretches(space: JointSpace, path: Array) -> list[tuple[Array, Array]]:
 
 def _rest_to_rest(q0: Array, q1: Array, v: Array, a: Array
                   ) -> tuple[list[float], list[tuple[Array, Array, Array]], Array]:
-    """One stretch with ruckig: the phase-switch times and (p, v, a) at each, the
-    final rest included, the start excluded (the previous stretch's end), and the
-    acceleration at the start."""
-    from ruckig import InputParameter, Result, Ruckig, Synchronization
+    """One stretch, timed by ruckig along its path parameter s in [0, 1] (q = q0 + s d):
+    the phase-switch times and (p, v, a) at each, the final rest included, the start
+    excluded (the previous stretch's end), and the acceleration at the start."""
+    from ruckig import InputParameter, Result, Ruckig
     from ruckig import Trajectory as RTrajectory
 
-    n = len(q0)
-    inp = InputParameter(n)
-    inp.current_position, inp.target_position = q0.tolist(), q1.tolist()
-    inp.max_velocity, inp.max_acceleration = v.tolist(), a.tolist()
-    inp.max_jerk = [math.inf] * n
-    inp.synchronization = Synchronization.Phase
-    traj = RTrajectory(n)
-    res = Ruckig(n).calculate(inp, traj)
+    d = q1 - q0
+    moving = np.abs(d) > 0
+    inp = InputParameter(1)
+    inp.current_position, inp.target_position = [0.0], [1.0]
+    inp.max_velocity = [float(np.min(v[moving] / np.abs(d[moving])))]
+    inp.max_acceleration = [float(np.min(a[moving] / np.abs(d[moving])))]
+    inp.max_jerk = [math.inf]
+    traj = RTrajectory(1)
+    res = Ruckig(1).calculate(inp, traj)
     if res not in (Result.Working, Result.Finished):
         raise MotionError(f"ruckig could not time the stretch {q0.tolist()} -> "
                           f"{q1.tolist()}: {res}")
-    lead = int(np.argmax(np.abs(q1 - q0) / np.minimum(v, np.sqrt(a))))
-    bounds = np.cumsum(traj.profiles[0][lead].t)
+    bounds = np.cumsum(traj.profiles[0][0].t)
     times = sorted({float(t) for t in bounds if 1e-9 < t < traj.duration - 1e-9})
     times.append(float(traj.duration))
     states = []
     for t in times:
-        p, vel, acc = traj.at_time(t)
-        states.append((np.asarray(p), np.asarray(vel), np.asarray(acc)))
-    # the end is the stretch's end exactly (rest, no acceleration)
-    states[-1] = (q1.copy(), np.zeros(n), np.zeros(n))
+        (sp,), (sv,), (sa,) = traj.at_time(t)
+        states.append((q0 + sp * d, sv * d, sa * d))
+    states[-1] = (q1.copy(), np.zeros_like(d), np.zeros_like(d))   # the end, exactly
     # the first phase is the constant acceleration that reaches the first state's speed
-    return times, states, states[0][1] / times[0] if len(times) > 1 else np.zeros(n)
+    a_start = states[0][1] / times[0] if len(times) > 1 else np.zeros_like(d)
+    return times, states, a_start
 
 
 def time_parameterize(space: JointSpace, path: ArrayLike, vmax: ArrayLike, *,

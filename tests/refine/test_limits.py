@@ -9,6 +9,7 @@ import json
 import math
 import shutil
 from collections.abc import Callable
+from itertools import pairwise
 from pathlib import Path
 from typing import Any
 
@@ -56,7 +57,7 @@ def test_a_planned_bundle_keeps_every_limit(kuka_bundle: Path,
         for seg in st["segments"]:
             n = len(seg["joint_names"])
             t = [p["time_from_start"] for p in seg["points"]]
-            assert t[0] == 0.0 and all(b > a for a, b in zip(t, t[1:], strict=False))
+            assert t[0] == 0.0 and all(b > a for a, b in pairwise(t))
             assert all(len(p["velocities"]) == n == len(p["accelerations"])
                        for p in seg["points"])
 

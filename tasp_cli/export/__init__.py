@@ -41,7 +41,16 @@ class ExportResult:
 
 
 def missing(to: str) -> list[str]:
-    return [m for m in NEEDS[to] if importlib.util.find_spec(m) is None]
+    """The modules ``to`` needs that cannot be imported."""
+    out = []
+    for m in NEEDS[to]:
+        try:
+            found = importlib.util.find_spec(m) is not None
+        except ValueError:       # in sys.modules as None: imports of it are blocked
+            found = False
+        if not found:
+            out.append(m)
+    return out
 
 
 def export(bundle: str | Path, to: str, out: str | Path) -> ExportResult:

@@ -157,6 +157,11 @@ def _check_robot(r: Reporter, lm: LoadedManifest) -> UrdfInfo | None:
                 r.error(("robot", "base", "joints", i), "bad-joint",
                         f"planar base joint {i + 1} ('{name}') must be {' or '.join(want)}, "
                         f"is {joints[name].type}")
+            elif i == 2 and info and name in joints and joints[name].type == "revolute":
+                r.warn(("robot", "base", "joints", i), "base-yaw-revolute",
+                       f"the base's yaw joint '{name}' is revolute in the URDF: a base turns "
+                       "without end, and a motion turning through +-pi leaves its limits "
+                       "(tasp inspect fails it); declare it continuous")
     for gname, group in robot.groups.items():
         gp = ("robot", "groups", gname)
         for i, name in enumerate(group.joints):

@@ -59,7 +59,8 @@ def test_a_trajectory_tampered_into_a_wall_fails_that_step(
         seg = plan["steps"][0]["segments"][0]              # GoTo(p_d1_a): navigate
         assert seg["kind"] == "navigate"
         first, last = seg["points"][0], seg["points"][-1]
-        wall = {"positions": [0.0, 1.75, 0.0], "time_from_start": 1.0}   # wall_mid_north
+        wall = {"positions": [0.0, 1.75, 0.0], "velocities": [0.0] * 3,   # wall_mid_north
+                "accelerations": [0.0] * 3, "time_from_start": 1.0}
         last["time_from_start"] = 2.0
         seg["points"] = [first, wall, last]
 

@@ -37,6 +37,7 @@ SMOKE: dict[str, tuple[list[list[str]], set[int]]] = {
     "time_limit.py": ([["--smoke", "--out", "{tmp}/time_limit.json"]], {0}),
     "learn_envelope.py": ([["--smoke", "--work", "{tmp}/learn", "--out", "{tmp}/learn.json"]],
                           {0}),
+    "export.py": ([["--problems", "kuka", "--repeat", "1", "--out", "{tmp}/export.json"]], {0}),
 }
 #: run by .ci/run itself, as `run_all.py --quick` (its smoke mode), and this file
 ELSEWHERE = {"run_all.py", "smoke.py"}

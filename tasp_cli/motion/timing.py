@@ -30,6 +30,8 @@ ROS controllers do when given velocities) reproduces the profile exactly.
 from __future__ import annotations
 
 import math
+import threading
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -78,24 +80,36 @@ def stretches(space: JointSpace, path: Array) -> list[tuple[Array, Array]]:
     return out
 
 
+_LOCAL = threading.local()
+
+
+def _ruckig() -> tuple[Any, Any, Any, tuple[Any, ...]]:
+    """One 1-DoF ruckig solver, its input (rest at 0 to rest at 1, unbounded jerk) and
+    output per thread, made once: building them per stretch cost more than solving."""
+    made = getattr(_LOCAL, "solver", None)
+    if made is None:
+        from ruckig import InputParameter, Result, Ruckig, Trajectory
+
+        inp = InputParameter(1)
+        inp.current_position, inp.target_position = [0.0], [1.0]
+        inp.max_jerk = [math.inf]
+        made = _LOCAL.solver = (Ruckig(1), inp, Trajectory(1),
+                                (Result.Working, Result.Finished))
+    return made
+
+
 def _rest_to_rest(q0: Array, q1: Array, v: Array, a: Array
                   ) -> tuple[list[float], list[tuple[Array, Array, Array]], Array]:
     """One stretch, timed by ruckig along its path parameter s in [0, 1] (q = q0 + s d):
     the phase-switch times and (p, v, a) at each, the final rest included, the start
     excluded (the previous stretch's end), and the acceleration at the start."""
-    from ruckig import InputParameter, Result, Ruckig
-    from ruckig import Trajectory as RTrajectory
-
     d = q1 - q0
     moving = np.abs(d) > 0
-    inp = InputParameter(1)
-    inp.current_position, inp.target_position = [0.0], [1.0]
+    rk, inp, traj, ok = _ruckig()
     inp.max_velocity = [float(np.min(v[moving] / np.abs(d[moving])))]
     inp.max_acceleration = [float(np.min(a[moving] / np.abs(d[moving])))]
-    inp.max_jerk = [math.inf]
-    traj = RTrajectory(1)
-    res = Ruckig(1).calculate(inp, traj)
-    if res not in (Result.Working, Result.Finished):
+    res = rk.calculate(inp, traj)
+    if res not in ok:
         raise MotionError(f"ruckig could not time the stretch {q0.tolist()} -> "
                           f"{q1.tolist()}: {res}")
     bounds = np.cumsum(traj.profiles[0][0].t)

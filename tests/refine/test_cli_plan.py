@@ -25,7 +25,8 @@ def test_plan_prints_only_the_bundle_path(tmp_path: Path, capsys: pytest.Capture
     assert "plan: 5 steps" in captured.err
     assert _run(["inspect", str(out), "--format", "json"]) == 0
     report = json.loads(capsys.readouterr().out)["data"]
-    assert report["checks"] == {"hashes": "ok", "task_plan": "ok", "trajectories": "ok"}
+    assert report["checks"] == {"hashes": "ok", "task_plan": "ok", "limits": "ok",
+                                "trajectories": "ok"}
     assert [s["skill"] for s in report["steps"]] == ["Grasp", "Open", "Grasp", "Scoop",
                                                      "Spread"]
 

@@ -21,7 +21,8 @@ BASE = {"errors", "atomic", "console", "hardstop", "__init__"}
 ALLOWED: dict[str, set[str]] = {
     "entry": {"cli"},
     "cli": {"refine", "simulate", "manifest", "result", "data", "batch", "cli_batch",
-            "learn", "view"},
+            "learn", "view", "export"},
+    "export": {"bundle", "manifest", "world"},
     "result": set(),
     "result_models": set(),
     "data": {"manifest", "result_models", "batch"},

@@ -25,12 +25,13 @@ KUKA_SOURCE = Path(pybullet_data.getDataPath()) / "kuka_iiwa" / "model.urdf"
 
 REVOLUTE, PRISMATIC, FIXED = p.JOINT_REVOLUTE, p.JOINT_PRISMATIC, p.JOINT_FIXED
 CONTACT = 1e-3  # two links closer than 1 mm count as touching
+CONTINUOUS = {"base_yaw"}
 
 SPOT_ARM = ("arm_sh0", "arm_sh1", "arm_el0", "arm_el1", "arm_wr0", "arm_wr1")
 SPOT_JOINTS = {  # name: (type, lower, upper)
     "base_x": (PRISMATIC, -20.0, 20.0),
     "base_y": (PRISMATIC, -20.0, 20.0),
-    "base_yaw": (REVOLUTE, -3.14159, 3.14159),
+    "base_yaw": (REVOLUTE, 0.0, -1.0),   # continuous: PyBullet's "no limit" (lower > upper)
     "arm_sh0": (REVOLUTE, -2.61799, 3.14159),
     "arm_sh1": (REVOLUTE, -3.14159, 0.5236),
     "arm_el0": (REVOLUTE, 0.0, 3.14159),
@@ -177,7 +178,10 @@ def test_urdf_is_primitive_only_and_fully_specified(urdf: Path) -> None:
             continue
         lim = j.find("limit")
         assert lim is not None, j.get("name")
-        assert {"lower", "upper", "effort", "velocity"} <= set(lim.attrib), j.get("name")
+        # a continuous joint has no position limits (URDF ignores them)
+        need = {"effort", "velocity"} | (set() if j.get("type") == "continuous"
+                                         else {"lower", "upper"})
+        assert need <= set(lim.attrib), j.get("name")
     for link in root.findall("link"):
         inertial = link.find("inertial")
         assert inertial is not None, link.get("name")
@@ -195,7 +199,8 @@ def test_movable_joints_have_usable_limits(which: str, request: pytest.FixtureRe
     assert robot.movable
     for j in robot.movable:
         name, lower, upper, effort, velocity = (robot.info[j][k] for k in (1, 8, 9, 10, 11))
-        assert lower < upper, name
+        # a continuous joint (a base's yaw) has none: PyBullet reports lower > upper
+        assert lower < upper or name.decode() in CONTINUOUS, name
         assert velocity > 0, name
         assert effort > 0, name
 

@@ -109,7 +109,8 @@ def bind_space(world: World, space: JointSpace,
     joints = space.names
     valid = world.checker.validity_fn(list(joints))
     problem = MotionProblem(space, valid, world.velocity_limits(list(joints)),
-                            lambda q: explain(world, joints, q))
+                            lambda q: explain(world, joints, q),
+                            acceleration=world.acceleration_limits(list(joints)))
     return Binding(world, joints, problem)
 
 
@@ -224,7 +225,8 @@ def navigate_base(world: World, goal: ArrayLike, *, seed: int, start: ArrayLike 
                              r.blame, r.stats)
         fk = kernels or footprint_kernels(footprint_of(world), grid.resolution, headings)
         return navigate(grid, fk, b.space, q0, goal, is_valid=b.problem.is_valid,
-                        velocity=b.problem.velocity, seed=seed, explain=b.problem.explain,
+                        velocity=b.problem.velocity, acceleration=b.problem.acceleration,
+                        seed=seed, explain=b.problem.explain,
                         candidates=set(world.movable_or_articulated()), settings=settings)
     finally:
         world.set_positions(joints, before)

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from tasp_cli.manifest.robot import DEFAULT_ACCELERATION
 from tasp_cli.motion.grid import FootprintKernels, OccupancyGrid
 from tasp_cli.motion.lattice import State, astar, boundary, components, cspace_obstacles
 from tasp_cli.motion.result import MotionError, NavResult, PlanStats, PlanStatus
@@ -89,6 +90,7 @@ def _pose_of(grid: OccupancyGrid, fk: FootprintKernels, s: State) -> Array:
 def navigate(grid: OccupancyGrid, fk: FootprintKernels, space: JointSpace,
              start: ArrayLike | None, goal: ArrayLike | Sequence[ArrayLike] | None, *,
              is_valid: Validity, velocity: ArrayLike, seed: int,
+             acceleration: ArrayLike | None = None,
              explain: Explain | None = None, candidates: Collection[str] | None = None,
              settings: NavSettings | None = None) -> NavResult:
     """Plan the base from ``start`` to ``goal`` (one pose or several) in ``space``
@@ -179,7 +181,8 @@ def navigate(grid: OccupancyGrid, fk: FootprintKernels, space: JointSpace,
                      f"({q[0]:.2f}, {q[1]:.2f}): the grid is too coarse here", stats,
                      why([path[bad], path[bad + 1], q]))
     stats.waypoints, stats.length = len(path), space.path_length(path)
-    traj = time_parameterize(space, path, velocity, scale=cfg.velocity_scale)
+    amax = np.full(space.dim, DEFAULT_ACCELERATION) if acceleration is None else acceleration
+    traj = time_parameterize(space, path, velocity, amax=amax, scale=cfg.velocity_scale)
     return NavResult(PlanStatus.SOLVED, names, path, traj, "", (), stats)
 
 

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from tasp_cli.manifest.robot import DEFAULT_ACCELERATION
 from tasp_cli.motion import ompl_backend
 from tasp_cli.motion.result import MotionError, MotionResult, PlanStats, PlanStatus
 from tasp_cli.motion.seeding import derive_seed
@@ -63,7 +64,8 @@ class PlannerSettings:
 @dataclass(frozen=True, eq=False)
 class MotionProblem:
     """What a planner may know about the world: the space, validity, per-joint
-    velocity (and optionally acceleration) limits, and how to name colliders."""
+    velocity and acceleration limits, and how to name colliders (no acceleration: the
+    manifest language's default)."""
 
     space: JointSpace
     is_valid: Validity
@@ -137,9 +139,12 @@ def plan_motion(problem: MotionProblem, start: ArrayLike | None,
                      f"the path still clips obstacles at resolution {fine:.2g} after "
                      f"{stats.repairs} repairs", stats)
     stats.waypoints, stats.length = len(path), space.path_length(path)
-    traj = time_parameterize(space, path, problem.velocity, amax=problem.acceleration,
+    amax = problem.acceleration if problem.acceleration is not None else \
+        np.full(space.dim, DEFAULT_ACCELERATION)
+    traj = time_parameterize(space, path, problem.velocity, amax=amax,
                              scale=cfg.velocity_scale)
     return MotionResult(PlanStatus.SOLVED, space.names, path, traj, "", (), stats)
+
 
 def _query(space: JointSpace, start: ArrayLike | None,
            goal: ArrayLike | Sequence[ArrayLike] | None, cfg: PlannerSettings
@@ -214,7 +219,6 @@ def _search(problem: MotionProblem, q0: Array, valid_goals: list[Array], check: 
     stats.plan_checks = check.n
     stats.raw_waypoints, stats.raw_length = len(path), space.path_length(path)
     return path
-
 
 
 def _validate_and_repair(problem: MotionProblem, check: Validity, path: Array,

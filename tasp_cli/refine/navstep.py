@@ -25,7 +25,7 @@ from tasp_cli.motion.occupancy import world_occupancy
 from tasp_cli.motion.seeding import stream, sub_seed
 from tasp_cli.motion.space import JointSpace
 from tasp_cli.refine.cip import StepContext
-from tasp_cli.refine.result import Sampled, SegmentOut, StepFailure, StepRefinement, TargetOut
+from tasp_cli.refine.result import Sampled, StepFailure, StepRefinement, TargetOut, out_segment
 from tasp_cli.world.kinematics import sample_base
 
 #: navigation lattice: cell size (m) and headings
@@ -147,6 +147,7 @@ def _walk(ctx: StepContext, start: Any, goals: Any, key: tuple[Any, ...]) -> Any
         grid = world_occupancy(w, resolution=RESOLUTION, window=win)
         res = navigate(grid, fk, bound.space, start, goals,
                        is_valid=bound.problem.is_valid, velocity=bound.problem.velocity,
+                       acceleration=bound.problem.acceleration,
                        seed=sub_seed(ctx.settings.seed, *key, "nav"),
                        explain=bound.problem.explain,
                        candidates=w.movable_or_articulated())
@@ -189,7 +190,7 @@ def refine_navigation(ctx: StepContext, to: str, next_skill: Skill | None,
     traj = res.trajectory
     assert traj is not None
     replaced = _replaced(ctx, to, next_skill, res.path[-1], valid) if from_next else None
-    seg = SegmentOut("navigate", tuple(traj.joint_names), traj.positions, traj.time_from_start)
+    seg = out_segment("navigate", traj)
     end = res.path[-1]
     w.set_positions(base, end)
     yaw = math.atan2(math.sin(end[2]), math.cos(end[2]))

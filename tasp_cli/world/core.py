@@ -133,6 +133,11 @@ class RobotCore:
         self.joint_indices(joints)
         return np.array([self.rb.velocity[j] for j in joints])
 
+    def acceleration_limits(self, joints: Sequence[str]) -> Array:
+        """The manifest's acceleration limits (URDFs carry none)."""
+        self.joint_indices(joints)
+        return np.array([self.rb.spec.acceleration_of(j) for j in joints])
+
     def joint_is_prismatic(self, joint: str) -> bool:
         info = p.getJointInfo(self.robot, self.rb.joint_index[joint], physicsClientId=self.client)
         return bool(info[2] == p.JOINT_PRISMATIC)

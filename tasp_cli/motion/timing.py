@@ -104,7 +104,9 @@ def _rest_to_rest(q0: Array, q1: Array, v: Array, a: Array
     the phase-switch times and (p, v, a) at each, the final rest included, the start
     excluded (the previous stretch's end), and the acceleration at the start."""
     d = q1 - q0
-    moving = np.abs(d) > 0
+    # joints whose share of the stretch is round-off would divide a limit by nearly
+    # nothing (an overflow); they move with the others all the same
+    moving = np.abs(d) > 1e-12 * float(np.max(np.abs(d)))
     rk, inp, traj, ok = _ruckig()
     inp.max_velocity = [float(np.min(v[moving] / np.abs(d[moving])))]
     inp.max_acceleration = [float(np.min(a[moving] / np.abs(d[moving])))]

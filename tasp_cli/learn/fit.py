@@ -255,12 +255,18 @@ def via_points(paths: list[list[np.ndarray]], end: np.ndarray, tol: float, n: in
                ) -> list[np.ndarray]:
     """The mean path at n evenly spaced fractions of its length, if it strays from the
     straight line to ``end`` by more than ``tol`` (a straight path needs none: the
-    planner's nominal motion is a straight line)."""
+    planner's nominal motion is a straight line), and only where the demonstrations
+    agree: runs that spread by more than ``tol`` about their mean (a wipe's rows and
+    relocations, laid out anew each run) have a mean that is no path any of them took,
+    so they give none (their sweep volume keeps the room they need)."""
     fractions = np.arange(1, n + 1) / (n + 1)
     rows = [r for p in paths if (r := resample(p, fractions)) is not None]
     if not rows:
         return []
     mean = np.mean(rows, axis=0)
+    spread = np.linalg.norm(np.asarray(rows) - mean[None], axis=2).mean(axis=0)
+    if float(np.max(spread)) > tol:
+        return []
     line = fractions[:, None] * np.asarray(end)[None, :]
     if float(np.max(np.linalg.norm(mean - line, axis=1))) <= tol:
         return []

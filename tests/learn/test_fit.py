@@ -82,15 +82,18 @@ def test_one_demonstration_gets_the_smallest_tolerance_not_zero() -> None:
     assert got.fit.tip.ball.tol_xyz == 0.002 and math.isclose(got.fit.tip.ball.tol_rpy, 0.02)
 
 
-def _arc(d, rng, end_noise: float):
+def _arc(d, rng, end_noise: float, side: float = 1.0):
     """The demonstration with its tip swung along a quarter circle (radius 0.5 m, in
-    its start frame) instead of the straight stroke, ending off by end_noise."""
+    its start frame; with ``side`` -1 it also dips up to 20 cm below the arc's plane on
+    the way) instead of the straight stroke, ending off by end_noise."""
     from tasp_cli.demos.format import Demonstration
     from tasp_cli.world.transforms import as_pose, compose, pose_from
 
     start = as_pose(d.start.tips[0].xyz, d.start.tips[0].quat)
     angles = np.linspace(0.0, math.pi / 2, 12)
-    pts = [(0.5 * math.sin(a), 0.5 * (1 - math.cos(a)), 0.0) for a in angles]
+    dip = 0.2 if side < 0 else 0.0
+    pts = [(0.5 * math.sin(a), 0.5 * (1 - math.cos(a)), -dip * math.sin(2 * a))
+           for a in angles]
     sweep = [{"t": 0.1 * k, "tips": [{"group": "arm", "xyz": compose(start, pose_from(p))[0]
                                      .tolist(), "quat": list(d.start.tips[0].quat)}]}
              for k, p in enumerate(pts)]
@@ -113,6 +116,19 @@ def test_a_bending_path_gets_via_points_and_boxes_along_it() -> None:
     assert np.linalg.norm(got.fit.via[1] - half) < 0.01
     assert got.fit.sweep is not None and len(got.fit.sweep.boxes) >= 2
     assert got.fit.sweep.box_volume < got.fit.sweep.obb_volume
+
+
+def test_runs_that_take_different_paths_get_no_via_points() -> None:
+    """Half the runs swing along the arc, half also dip 20 cm on the way (as a wipe's
+    rows and lifts are laid out anew each run): their mean path is no path any run took,
+    so no via point is written; the sweep keeps the room both need."""
+    rng = np.random.default_rng(5)
+    data = [_arc(d, rng, 0.002, side=1.0 if k % 2 else -1.0)
+            for k, d in enumerate(demos(60, 0, seed=5))]
+    got = learn(data, "Push", PARAMS, ["arm"], LearnSettings())
+    assert got.fit.termination is not None
+    assert got.fit.via == []
+    assert got.fit.sweep is not None
 
 
 def test_an_end_the_start_does_not_set_gets_no_termination() -> None:

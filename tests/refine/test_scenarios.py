@@ -126,7 +126,7 @@ def test_second_grasp_head_avoids_the_holding_arm(bimanual: PlanReport) -> None:
     from tasp_cli.bundle.reader import read_bundle
     from tasp_cli.manifest.load import load_problem
     from tasp_cli.motion import envelope as env
-    from tasp_cli.refine.verify import _apply, _check_segment
+    from tasp_cli.refine.verify import _check_segment
     from tasp_cli.world.kinematics import ik
     from tasp_cli.world.scene import World
 
@@ -141,7 +141,7 @@ def test_second_grasp_head_avoids_the_holding_arm(bimanual: PlanReport) -> None:
                 w.set_positions(list(seg.joint_names), seg.points[-1].positions)
                 for ev in st.events:
                     if ev.after == k:
-                        _apply(w, ev)
+                        w.apply_event(ev)
         head = grasp2.segments[0]
         joints = list(head.joint_names)
         start = np.asarray(head.points[0].positions)

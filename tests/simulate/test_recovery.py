@@ -87,16 +87,20 @@ def test_a_press_beyond_the_arms_reach_leaves_the_point_instead_of_searching_dee
     'wiping collides with wall_south', coverage 0)."""
     from tasp_cli.skills import force_control
 
-    ik = force_control._Wiper.ik
-    first: list[tuple[float, float]] = []
+    ik, press = force_control._Wiper.ik, force_control._Wiper.press
+    first: list[tuple[float, float]] = []     # where the wipe first presses
 
-    def short_reach(self: Any, pt: Any, depth: float, seed: Any) -> Any:
+    def first_press(self: Any, pt: Any, seed: Any) -> Any:
         if not first:
             first.append(pt)
-        if pt == first[0] and depth > 0.0:
+        return press(self, pt, seed)
+
+    def short_reach(self: Any, pt: Any, depth: float, seed: Any) -> Any:
+        if first and pt == first[0] and depth > 0.0:
             return None
         return ik(self, pt, depth, seed)
 
+    monkeypatch.setattr(force_control._Wiper, "press", first_press)
     monkeypatch.setattr(force_control._Wiper, "ik", short_reach)
     report = simulate(SimulateRequest(spot_bundle))
     erase = report.steps[-1]

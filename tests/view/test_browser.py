@@ -117,7 +117,8 @@ def test_a_failed_report_highlights_the_failed_step(capsys: pytest.CaptureFixtur
     def into_the_wall(plan: dict[str, Any]) -> None:   # step 1, GoTo(p_d1_a), via a wall
         seg = plan["steps"][0]["segments"][0]
         first, last = seg["points"][0], seg["points"][-1]
-        wall = {"positions": [0.0, 1.75, 0.0], "time_from_start": 1.0}   # wall_mid_north
+        wall = {"positions": [0.0, 1.75, 0.0], "velocities": [0.0] * 3,   # wall_mid_north
+                "accelerations": [0.0] * 3, "time_from_start": 1.0}
         last["time_from_start"] = 2.0
         seg["points"] = [first, wall, last]
 

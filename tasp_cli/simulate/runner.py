@@ -246,8 +246,7 @@ class Runner:
         while base and self._stands:
             stand = self._stands.pop(0)
             here = self.belief.get_positions(base)
-            self.belief.set_positions(base, stand)
-            clear = self.belief.checker.is_valid(base, stand)
+            clear = self.belief.checker.is_valid(base, stand)   # poses the base there
             self.belief.set_positions(base, here)
             if not clear:       # inside what the belief pads: later motions would start there
                 continue

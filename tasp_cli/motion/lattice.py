@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import heapq
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -104,22 +104,9 @@ def astar(free: Mask, start: State, goals: Sequence[State], *, resolution: float
     (which costs ~100 ns an access), a move table of index offsets."""
     hn, nx, ny = free.shape
     layer = nx * ny
-    ok = free.reshape(-1).tolist()
     goal_set = {(h * nx + i) * ny + j for h, i, j in goals}
-    targets = [(h, i * resolution, j * resolution) for h, i, j in goals]
-    moves = [(di, dj, di * ny + dj, math.hypot(di, dj) * resolution)
-             for di in (-1, 0, 1) for dj in (-1, 0, 1) if (di, dj) != (0, 0)]
-    hypot = math.hypot
-
-    def heuristic(h: int, x: float, y: float) -> float:
-        best = math.inf
-        for th, tx, ty in targets:
-            dh = (th - h) % hn
-            c = hypot(tx - x, ty - y) + min(dh, hn - dh) * turn_cost
-            if c < best:
-                best = c
-        return best * weight
-
+    heuristic = _heuristic(goals, hn, resolution, turn_cost, weight)
+    successors = _successors(free, turn_cost, resolution)
     s = (start[0] * nx + start[1]) * ny + start[2]
     g: dict[int, float] = {s: 0.0}
     parent: dict[int, int] = {s: -1}
@@ -133,13 +120,48 @@ def astar(free: Mask, start: State, goals: Sequence[State], *, resolution: float
             continue
         closed.add(idx)
         if idx in goal_set:
-            out: list[State] = []
-            while idx != -1:
-                h, rest = divmod(idx, layer)
-                out.append((h, *divmod(rest, ny)))
-                idx = parent[idx]
-            return out[::-1], expansions
+            return _unwind(parent, idx, layer, ny), expansions
         expansions += 1
+        for n_idx, c, h2, a, b in successors(idx):
+            ng = gc + c
+            if n_idx not in closed and ng < g.get(n_idx, math.inf) - 1e-12:
+                g[n_idx] = ng
+                parent[n_idx] = idx
+                push(heap, (ng + heuristic(h2, a * resolution, b * resolution), ng, n_idx))
+    return None, expansions
+
+
+def _heuristic(goals: Sequence[State], hn: int, resolution: float, turn_cost: float,
+               weight: float) -> Callable[[int, float, float], float]:
+    """The straight-line distance plus the fewest heading steps to the nearest goal,
+    times ``weight``: admissible at weight 1, since no move is cheaper than that."""
+    targets = [(h, i * resolution, j * resolution) for h, i, j in goals]
+    hypot = math.hypot
+
+    def heuristic(h: int, x: float, y: float) -> float:
+        best = math.inf
+        for th, tx, ty in targets:
+            dh = (th - h) % hn
+            c = hypot(tx - x, ty - y) + min(dh, hn - dh) * turn_cost
+            if c < best:
+                best = c
+        return best * weight
+
+    return heuristic
+
+
+def _successors(free: Mask, turn_cost: float, resolution: float
+                ) -> Callable[[int], list[tuple[int, float, int, int, int]]]:
+    """The free neighbours of a flat state index as (index, cost, heading, i, j): the 8
+    moves in x, y (a diagonal only when both orthogonal neighbours are free, so that no
+    corner is cut) and a turn in place to either next heading."""
+    hn, nx, ny = free.shape
+    layer = nx * ny
+    ok = free.reshape(-1).tolist()
+    moves = [(di, dj, di * ny + dj, math.hypot(di, dj) * resolution)
+             for di in (-1, 0, 1) for dj in (-1, 0, 1) if (di, dj) != (0, 0)]
+
+    def successors(idx: int) -> list[tuple[int, float, int, int, int]]:
         h, rest = divmod(idx, layer)
         i, j = divmod(rest, ny)
         succ: list[tuple[int, float, int, int, int]] = []
@@ -156,10 +178,16 @@ def astar(free: Mask, start: State, goals: Sequence[State], *, resolution: float
             n_idx = idx + (h2 - h) * layer
             if ok[n_idx]:
                 succ.append((n_idx, turn_cost, h2, i, j))
-        for n_idx, c, h2, a, b in succ:
-            ng = gc + c
-            if n_idx not in closed and ng < g.get(n_idx, math.inf) - 1e-12:
-                g[n_idx] = ng
-                parent[n_idx] = idx
-                push(heap, (ng + heuristic(h2, a * resolution, b * resolution), ng, n_idx))
-    return None, expansions
+        return succ
+
+    return successors
+
+
+def _unwind(parent: dict[int, int], idx: int, layer: int, ny: int) -> list[State]:
+    """The states from the start to ``idx`` along ``parent``."""
+    out: list[State] = []
+    while idx != -1:
+        h, rest = divmod(idx, layer)
+        out.append((h, *divmod(rest, ny)))
+        idx = parent[idx]
+    return out[::-1]

@@ -97,36 +97,18 @@ def navigate(grid: OccupancyGrid, fk: FootprintKernels, space: JointSpace,
     (an "se2" JointSpace of the base joints). ``candidates`` limits blame to objects
     some skill can change; None allows all."""
     cfg = settings or NavSettings()
-    if space.kind != "se2":
-        raise MotionError("navigation plans in an 'se2' space (x, y, yaw)")
-    if start is None or goal is None:
-        raise MotionError("navigation needs a start pose and a goal pose")
-    q0 = space.normalize(space.check_dim(start, "the start"))
-    garr = np.asarray(goal, dtype=float)
-    goals = [space.normalize(space.check_dim(g, f"goal {k}"))
-             for k, g in enumerate([garr] if garr.ndim == 1 else garr)]
-    if not goals:
-        raise MotionError("no goal pose given")
+    q0, goals = _endpoints(space, start, goal)
     names = space.names
     stats = PlanStats(planner="lattice-astar", seed=seed)
     fine = cfg.step / cfg.validate_factor
-
-    def why(qs: list[Array]) -> tuple[str, ...]:
-        seen: dict[str, None] = {}
-        for q in qs:
-            for n in (explain(q) if explain else ()):
-                seen.setdefault(n, None)
-        return tuple(seen)
-
+    why = _explainer(explain)
     if not is_valid(q0):
-        b = why([q0])
-        return _fail(PlanStatus.INVALID_START, names, "the start is in collision"
-                     + (f" with {', '.join(b)}" if b else ""), stats, b)
+        return _in_collision(PlanStatus.INVALID_START, "the start is in collision",
+                             why([q0]), names, stats)
     ok_goals = [g for g in goals if is_valid(g)]
     if not ok_goals:
-        b = why(goals)
-        return _fail(PlanStatus.INVALID_GOAL, names, "every goal pose is in collision"
-                     + (f" with {', '.join(b)}" if b else ""), stats, b)
+        return _in_collision(PlanStatus.INVALID_GOAL, "every goal pose is in collision",
+                             why(goals), names, stats)
 
     t0 = time.perf_counter()
     blocked = cspace_obstacles(grid.occupied, fk)
@@ -138,37 +120,14 @@ def navigate(grid: OccupancyGrid, fk: FootprintKernels, space: JointSpace,
                      "resolution?)", stats, why([q0]))
     snapped = [(g, _snap(grid, fk, free, g, space, is_valid, cfg.snap_radius, fine,
                          to_pose=True)) for g in ok_goals]
-    snapped = [(g, s) for g, s in snapped if s is not None]
-    if not snapped:
+    ends = [(g, s) for g, s in snapped if s is not None]
+    if not ends:
         return _fail(PlanStatus.INVALID_GOAL, names, "no free grid state within "
                      f"{cfg.snap_radius} m of any goal pose", stats)
-    # Optimistic first: a budgeted A* to every snapped goal usually succeeds at once;
-    # only when it does not is the connectivity of the lattice computed, which gives
-    # the definite "no path" and the objects that close it (and costs scipy's import).
-    states, stats.iterations = astar(free, s0, [s for _, s in snapped],
-                                     resolution=grid.resolution, turn_cost=cfg.turn_cost,
-                                     max_expansions=min(cfg.optimistic_expansions,
-                                                        cfg.max_expansions),
-                                     weight=cfg.heuristic_weight)
-    reachable = snapped
-    if states is None:
-        labels = components(free)
-        region = labels == labels[s0]
-        reachable = [(g, s) for g, s in snapped if region[s]]
-        if not reachable:
-            stats.plan_time = time.perf_counter() - t0
-            return _no_path(grid, fk, blocked, region, s0, [s for _, s in snapped],
-                            candidates, names, stats)
-        states, more = astar(free, s0, [s for _, s in reachable],
-                             resolution=grid.resolution, turn_cost=cfg.turn_cost,
-                             max_expansions=cfg.max_expansions,
-                             weight=cfg.heuristic_weight)
-        stats.iterations += more
-    if states is None:
-        stats.plan_time = time.perf_counter() - t0
-        return _fail(PlanStatus.BUDGET_EXHAUSTED, names, "A* ran out of its "
-                     f"{cfg.max_expansions} expansions", stats)
-    end = next(g for g, s in reachable if s == states[-1])
+    found = _search(grid, fk, free, blocked, s0, ends, cfg, stats, candidates, names, t0)
+    if isinstance(found, NavResult):
+        return found
+    states, end = found
     raw = np.array([q0] + [_pose_of(grid, fk, s) for s in states] + [end])
     raw = drop_redundant(space, raw)
     stats.plan_time = time.perf_counter() - t0
@@ -184,6 +143,78 @@ def navigate(grid: OccupancyGrid, fk: FootprintKernels, space: JointSpace,
     amax = np.full(space.dim, DEFAULT_ACCELERATION) if acceleration is None else acceleration
     traj = time_parameterize(space, path, velocity, amax=amax, scale=cfg.velocity_scale)
     return NavResult(PlanStatus.SOLVED, names, path, traj, "", (), stats)
+
+
+def _endpoints(space: JointSpace, start: ArrayLike | None,
+               goal: ArrayLike | Sequence[ArrayLike] | None) -> tuple[Array, list[Array]]:
+    """The start and the goal poses normalized in ``space``; MotionError when the
+    space is not planar or a pose is missing, so that a caller's mistake is told
+    before any planning."""
+    if space.kind != "se2":
+        raise MotionError("navigation plans in an 'se2' space (x, y, yaw)")
+    if start is None or goal is None:
+        raise MotionError("navigation needs a start pose and a goal pose")
+    q0 = space.normalize(space.check_dim(start, "the start"))
+    garr = np.asarray(goal, dtype=float)
+    goals = [space.normalize(space.check_dim(g, f"goal {k}"))
+             for k, g in enumerate([garr] if garr.ndim == 1 else garr)]
+    if not goals:
+        raise MotionError("no goal pose given")
+    return q0, goals
+
+
+def _explainer(explain: Explain | None) -> Callable[[list[Array]], tuple[str, ...]]:
+    """The names ``explain`` gives for any of some poses, each once in first-seen
+    order (the blame of a failure must not depend on a set's order)."""
+    def why(qs: list[Array]) -> tuple[str, ...]:
+        seen: dict[str, None] = {}
+        for q in qs:
+            for n in (explain(q) if explain else ()):
+                seen.setdefault(n, None)
+        return tuple(seen)
+    return why
+
+
+def _in_collision(status: PlanStatus, message: str, blame: tuple[str, ...],
+                  names: tuple[str, ...], stats: PlanStats) -> NavResult:
+    return _fail(status, names, message + (f" with {', '.join(blame)}" if blame else ""),
+                 stats, blame)
+
+
+def _search(grid: OccupancyGrid, fk: FootprintKernels, free: np.ndarray,
+            blocked: np.ndarray, s0: State, ends: list[tuple[Array, State]],
+            cfg: NavSettings, stats: PlanStats, candidates: Collection[str] | None,
+            names: tuple[str, ...], t0: float) -> NavResult | tuple[list[State], Array]:
+    """The lattice states from ``s0`` to one of the snapped goals and that goal's exact
+    pose, or the failure.
+
+    Optimistic first: a budgeted A* to every snapped goal usually succeeds at once;
+    only when it does not is the connectivity of the lattice computed, which gives the
+    definite "no path" and the objects that close it (and costs scipy's import)."""
+    def search(targets: list[tuple[Array, State]], budget: int
+               ) -> tuple[list[State] | None, int]:
+        return astar(free, s0, [s for _, s in targets], resolution=grid.resolution,
+                     turn_cost=cfg.turn_cost, max_expansions=budget,
+                     weight=cfg.heuristic_weight)
+
+    states, stats.iterations = search(ends, min(cfg.optimistic_expansions,
+                                                cfg.max_expansions))
+    reachable = ends
+    if states is None:
+        labels = components(free)
+        region = labels == labels[s0]
+        reachable = [(g, s) for g, s in ends if region[s]]
+        if not reachable:
+            stats.plan_time = time.perf_counter() - t0
+            return _no_path(grid, fk, blocked, region, s0, [s for _, s in ends],
+                            candidates, names, stats)
+        states, more = search(reachable, cfg.max_expansions)
+        stats.iterations += more
+    if states is None:
+        stats.plan_time = time.perf_counter() - t0
+        return _fail(PlanStatus.BUDGET_EXHAUSTED, names, "A* ran out of its "
+                     f"{cfg.max_expansions} expansions", stats)
+    return states, next(g for g, s in reachable if s == states[-1])
 
 
 def on_grid(grid: OccupancyGrid, fk: FootprintKernels, free: np.ndarray) -> Validity:

@@ -12,6 +12,7 @@ import math
 from typing import Any
 
 from tasp_cli.errors import Diagnostic
+from tasp_cli.manifest.check_robot import check_robot
 from tasp_cli.manifest.common import is_param, param_name, param_ref
 from tasp_cli.manifest.files import what_is
 from tasp_cli.manifest.literals import Lit
@@ -28,7 +29,7 @@ from tasp_cli.manifest.model import (
     TipTarget,
 )
 from tasp_cli.manifest.names import RESERVED, is_subtype
-from tasp_cli.manifest.report import Reporter, check_limits, file_problem, literal_offset
+from tasp_cli.manifest.report import Reporter, file_problem, literal_offset
 from tasp_cli.manifest.urdf import UrdfError, UrdfInfo, read_urdf
 
 __all__ = ["Reporter", "check_manifest", "known_types", "literal_offset", "robot_urdf"]
@@ -46,7 +47,7 @@ def check_manifest(lm: LoadedManifest) -> list[Diagnostic]:
                 path = ("predicates", pname, i) if isinstance(spec, list) else (
                     "predicates", pname, "args", i)
                 r.unknown(path, "type", t, types)
-    _check_robot(r, lm)
+    check_robot(r, lm, known_types(m))
     for sname, skill in m.skills.items():
         _check_skill(r, m, types, ("skills", sname), skill)
     return r.items
@@ -116,91 +117,6 @@ def _check_namespace(r: Reporter, m: Manifest) -> None:
                     "objects share one lowercase PDDL namespace", key=True)
         else:
             owners[low] = (kind, path)
-
-
-def _check_robot(r: Reporter, lm: LoadedManifest) -> UrdfInfo | None:
-    robot = lm.model.robot
-    urdf_path = lm.resolve(robot.urdf)
-    info: UrdfInfo | None = None
-    bad = file_problem("URDF file", robot.urdf, lm.base_dir)
-    if bad is not None:
-        r.error(("robot", "urdf"), *bad)
-    else:
-        try:
-            info = read_urdf(urdf_path)
-        except UrdfError as exc:
-            r.error(("robot", "urdf"), "bad-urdf", f"{robot.urdf}: {exc}")
-    types = known_types(lm.model)
-    joints: dict[str, Any] = info.joints if info else {}
-    owner: dict[str, tuple[str, tuple[Any, ...]]] = {}
-
-    def joint(path: tuple[Any, ...], name: str, user: str) -> None:
-        if name in owner:
-            first, fpath = owner[name]
-            r.error(path, "duplicate-joint", f"joint '{name}' is already used by {first} "
-                    f"(line {r.line_of(fpath)}): a joint belongs to one group")
-            return
-        owner[name] = (user, path)
-        if info is None:
-            return
-        if name not in joints:
-            r.unknown(path, "URDF joint", name, info.movable_joints())
-        elif not joints[name].movable:
-            r.error(path, "fixed-joint", f"joint '{name}' is {joints[name].type} in the URDF, "
-                    "not movable")
-
-    if isinstance(robot.base, PlanarBase):
-        for i, name in enumerate(robot.base.joints):
-            joint(("robot", "base", "joints", i), name, "the planar base")
-            want = ("prismatic",) if i < 2 else ("revolute", "continuous")
-            if info and name in joints and joints[name].movable and joints[name].type not in want:
-                r.error(("robot", "base", "joints", i), "bad-joint",
-                        f"planar base joint {i + 1} ('{name}') must be {' or '.join(want)}, "
-                        f"is {joints[name].type}")
-            elif i == 2 and info and name in joints and joints[name].type == "revolute":
-                r.warn(("robot", "base", "joints", i), "base-yaw-revolute",
-                       f"the base's yaw joint '{name}' is revolute in the URDF: a base turns "
-                       "without end, and a motion turning through +-pi leaves its limits "
-                       "(tasp inspect fails it); declare it continuous")
-    for gname, group in robot.groups.items():
-        gp = ("robot", "groups", gname)
-        for i, name in enumerate(group.joints):
-            joint((*gp, "joints", i), name, f"group '{gname}'")
-        if group.tip and info and group.tip not in info.links:
-            r.unknown((*gp, "tip"), "URDF link", group.tip, info.links)
-        if group.gripper:
-            for i, name in enumerate(group.gripper.joints):
-                joint((*gp, "gripper", "joints", i), name, f"the gripper of group '{gname}'")
-            for key in ("open", "closed"):
-                check_limits(r, (*gp, "gripper", key), group.gripper.joints,
-                             getattr(group.gripper, key), info,
-                             context=f" (gripper '{key}' of group '{gname}')")
-        if group.type and group.type not in types:
-            r.unknown((*gp, "type"), "type", group.type, types)
-    for cname, groups in robot.configurations.items():
-        for gname, values in groups.items():
-            cp = ("robot", "configurations", cname, gname)
-            group = robot.groups.get(gname)
-            if group is None:
-                r.unknown(cp, "joint group", gname, robot.groups, key=True)
-                continue
-            if len(values) != len(group.joints):
-                r.error(cp, "bad-length", f"configuration '{cname}' gives "
-                        f"{plural(len(values), 'value')} for group '{gname}', which has "
-                        f"{plural(len(group.joints), 'joint')}")
-                continue
-            check_limits(r, cp, group.joints, values, info)
-    if info:
-        for i, pair in enumerate(robot.allowed_contacts):
-            for k, link in enumerate(pair):
-                if link not in info.links:
-                    r.unknown(("robot", "allowed_contacts", i, k), "URDF link", link, info.links)
-        movable = info.movable_joints()
-        for joint in robot.accelerations:
-            if joint not in movable:
-                r.unknown(("robot", "accelerations", joint), "movable URDF joint", joint,
-                          movable, key=True)
-    return info
 
 
 def _check_lits(r: Reporter, m: Manifest, types: dict[str, str | None], path: tuple[Any, ...],

@@ -98,12 +98,37 @@ _OWN_CODES = {"literal_syntax": "literal-syntax", "literal_type": "literal-type"
               "model_rule": "invalid"}
 
 
+#: Type errors, keyed on pydantic's type, and what was expected instead.
+_WANTED = {"float_parsing": "a number", "float_type": "a number",
+           "int_parsing": "an integer", "int_type": "an integer",
+           "int_from_float": "an integer",
+           "bool_parsing": "true or false", "bool_type": "true or false",
+           "string_type": "a string",
+           "model_type": "a mapping", "dict_type": "a mapping",
+           "model_attributes_type": "a mapping",
+           "list_type": "a list", "tuple_type": "a list"}
+
+Message = tuple[str, str, str | None]
+
+
 def message_for(err: dict[str, Any], w: Any, doc: Document,
                 field_names: Callable[[Any], list[str]]) -> tuple[str, str, str | None]:
     """(code, message, key to point at or None) for one pydantic error."""
     kind = err["type"]
     ctx = err.get("ctx") or {}
     value = err.get("input")
+    if kind in _WANTED:
+        return "bad-type", f"expected {_WANTED[kind]}, got {describe(value)}", None
+    return (_key_message(kind, w, doc, field_names)
+            or _name_message(kind, ctx, value)
+            or _choice_message(kind, ctx, value)
+            or _value_message(err, kind, ctx, value))
+
+
+def _key_message(kind: str, w: Any, doc: Document,
+                 field_names: Callable[[Any], list[str]]) -> Message | None:
+    """An unknown key (with the keys that would do) or a missing one (a missing item
+    of a fixed-length list is a length error)."""
     last = w.path[-1] if w.path else None
     if kind == "extra_forbidden":
         known = field_names(w.parent_model) if w.parent_model else []
@@ -114,6 +139,12 @@ def message_for(err: dict[str, Any], w: Any, doc: Document,
             n = len(have) if isinstance(have, list) else 0
             return "bad-length", f"expected {w.arity} values, got {n}", None
         return "missing-key", f"missing required key '{last}'", None
+    return None
+
+
+def _name_message(kind: str, ctx: dict[str, Any], value: Any) -> Message | None:
+    """A name that breaks its pattern, said as the rule names follow (an old ``?name``
+    parameter gets its own code and fix)."""
     if kind == "string_pattern_mismatch":
         if ctx.get("pattern") == REF_PATTERN and isinstance(value, str) \
                 and value.startswith("?"):
@@ -123,6 +154,12 @@ def message_for(err: dict[str, Any], w: Any, doc: Document,
     if kind == "string_too_long":
         return "bad-name", (f"{describe(value)} is longer than "
                             f"{plural(int(ctx.get('max_length', 0)), 'character')}"), None
+    return None
+
+
+def _choice_message(kind: str, ctx: dict[str, Any], value: Any) -> Message | None:
+    """A value outside a closed set (a literal, a union's tag, a shape's or change's
+    kind): the options, and the closest of them."""
     if kind == "literal_error":
         options = [o.strip().strip("'") for o in
                    str(ctx.get("expected", "")).replace(" or ", ",").split(",")]
@@ -143,19 +180,15 @@ def message_for(err: dict[str, Any], w: Any, doc: Document,
     if kind == "union_kind":
         return "bad-type", (f"expected {' or '.join(ctx['wanted'])}, got "
                             f"{describe(value)}"), None
+    return None
+
+
+def _value_message(err: dict[str, Any], kind: str, ctx: dict[str, Any],
+                   value: Any) -> Message:
+    """Lengths, bounds, our own validators' messages, and the rest in pydantic's words
+    (the codes stay a closed set: docs/manifest.md)."""
     if kind == "finite_number":
         return "bad-value", f"expected a finite number, got {describe(value)}", None
-    if kind in ("float_parsing", "float_type", "int_parsing", "int_type", "int_from_float"):
-        want = "an integer" if kind.startswith("int") else "a number"
-        return "bad-type", f"expected {want}, got {describe(value)}", None
-    if kind in ("bool_parsing", "bool_type"):
-        return "bad-type", f"expected true or false, got {describe(value)}", None
-    if kind == "string_type":
-        return "bad-type", f"expected a string, got {describe(value)}", None
-    if kind in ("model_type", "dict_type", "model_attributes_type"):
-        return "bad-type", f"expected a mapping, got {describe(value)}", None
-    if kind in ("list_type", "tuple_type"):
-        return "bad-type", f"expected a list, got {describe(value)}", None
     if kind in ("too_short", "too_long"):
         return "bad-length", _length_message(kind, ctx), None
     bound = next((b for b in _BOUNDS if b in ctx), None)
@@ -174,7 +207,7 @@ def message_for(err: dict[str, Any], w: Any, doc: Document,
         return "bad-value", f"expected a non-empty string, got {describe(value)}", None
     if kind == "value_error":
         return "invalid", str(err["msg"]).removeprefix("Value error, "), None
-    return "invalid", str(err["msg"]), None  # a closed set of codes: docs/manifest.md
+    return "invalid", str(err["msg"]), None
 
 
 def _length_message(kind: str, ctx: dict[str, Any]) -> str:

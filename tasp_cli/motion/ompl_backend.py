@@ -119,16 +119,7 @@ def solve(space: JointSpace, start: Array, goals: Sequence[Array], is_valid: Val
 
     The caller has checked that start and goals are valid; they are re-checked here
     only for dimension (OMPL would corrupt memory), not for collisions."""
-    check_planner(planner)
-    if max_iterations < 1:
-        raise MotionError(f"max_iterations must be >= 1, got {max_iterations}")
-    if not step > 0:
-        raise MotionError(f"the checking step must be positive, got {step}")
-    start = space.check_dim(start, "the start")
-    if not goals:
-        raise MotionError("no goal state: OMPL cannot solve without a goal")
-    goals = [space.check_dim(g, f"goal {i}") for i, g in enumerate(goals)]
-
+    start, goals = _checked_query(space, start, goals, planner, max_iterations, step)
     reseed(seed)                       # before this query's first OMPL object
     ob, og, _ = ompl()
     wrapped = _Space(ob, space)
@@ -143,27 +134,8 @@ def solve(space: JointSpace, start: Array, goals: Sequence[Array], is_valid: Val
     si.setStateValidityChecker(validity)
     si.setStateValidityCheckingResolution(min(1.0, step / si.getMaximumExtent()))
     si.setup()
-
-    pdef = ob.ProblemDefinition(si)
-    s = si.allocState()
-    wrapped.write(s, start)
-    pdef.addStartState(s)
-    goal = ob.GoalStates(si)
-    for g in goals:
-        gs = si.allocState()
-        wrapped.write(gs, g)
-        goal.addState(gs)
-    pdef.setGoal(goal)
-
-    algo = getattr(og, planner)(si)
-    if planner_range is not None and hasattr(algo, "setRange"):
-        algo.setRange(float(planner_range))
-    algo.setProblemDefinition(pdef)
-    try:
-        algo.setup()
-    except RuntimeError as exc:       # e.g. KPIECE without a projection for this space
-        raise MotionError(f"planner {planner} cannot be used on this space: {exc}") from exc
-
+    pdef = _problem(ob, si, wrapped, start, goals)
+    algo = _planner(og, planner, si, pdef, planner_range)
     calls = [0]
 
     def out_of_budget() -> bool:
@@ -182,7 +154,51 @@ def solve(space: JointSpace, start: Array, goals: Sequence[Array], is_valid: Val
                        iterations=min(calls[0], max_iterations), checks=checks[0])
 
 
+def _checked_query(space: JointSpace, start: Array, goals: Sequence[Array], planner: str,
+                   max_iterations: int, step: float) -> tuple[Array, list[Array]]:
+    """The start and goals checked for dimension, and the settings for range: OMPL
+    would corrupt memory or spin on what it is not told is wrong."""
+    check_planner(planner)
+    if max_iterations < 1:
+        raise MotionError(f"max_iterations must be >= 1, got {max_iterations}")
+    if not step > 0:
+        raise MotionError(f"the checking step must be positive, got {step}")
+    start = space.check_dim(start, "the start")
+    if not goals:
+        raise MotionError("no goal state: OMPL cannot solve without a goal")
+    return start, [space.check_dim(g, f"goal {i}") for i, g in enumerate(goals)]
+
+
+def _problem(ob: Any, si: Any, wrapped: _Space, start: Array, goals: list[Array]) -> Any:
+    """The OMPL problem definition: the start state and a GoalStates goal of all goals."""
+    pdef = ob.ProblemDefinition(si)
+    s = si.allocState()
+    wrapped.write(s, start)
+    pdef.addStartState(s)
+    goal = ob.GoalStates(si)
+    for g in goals:
+        gs = si.allocState()
+        wrapped.write(gs, g)
+        goal.addState(gs)
+    pdef.setGoal(goal)
+    return pdef
+
+
+def _planner(og: Any, planner: str, si: Any, pdef: Any, planner_range: float | None) -> Any:
+    """The named OMPL planner set up on ``pdef``; MotionError when it cannot plan in
+    this space."""
+    algo = getattr(og, planner)(si)
+    if planner_range is not None and hasattr(algo, "setRange"):
+        algo.setRange(float(planner_range))
+    algo.setProblemDefinition(pdef)
+    try:
+        algo.setup()
+    except RuntimeError as exc:       # e.g. KPIECE without a projection for this space
+        raise MotionError(f"planner {planner} cannot be used on this space: {exc}") from exc
+    return algo
+
+
 def default_step(space: JointSpace, fraction: float = 0.001) -> float:
-    """The planning resolution NOTES-deps measured to give clean 7-DoF paths: a
+    """The planning resolution measured to give clean 7-DoF paths: a
     thousandth of the space's extent (about 0.014 rad for the iiwa arm)."""
     return max(1e-6, fraction * space.extent) if math.isfinite(space.extent) else 1e-3

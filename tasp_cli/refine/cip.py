@@ -78,7 +78,6 @@ def _supports(w: World, obj: str) -> list[str]:
     return [n for n in w.touching(obj) if n not in held]
 
 
-
 def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
                         key: tuple[Any, ...], avoid: frozenset[Sampled] = frozenset()
                         ) -> StepRefinement | StepFailure:
@@ -104,15 +103,8 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
         if full is not None:
             return full
         return no_arm_motion(ctx, skill, binding)
-    colliders: list[str] = []
-    reasons: list[str] = []
-    groups: list[str] = []
-    own: list[SelfContact] = []
-    diagnosis: dict[str, Any] = {}
-    definite: list[bool] = []
-    other_arm: list[bool] = []
+    misses = _Misses()
     arm_blocked: set[tuple[Any, ...]] = set()
-    kinds: list[str | None] = []
     snap = w.snapshot()
     for i, goal in enumerate(goals[: ctx.settings.samples_per_step]):
         if _ik_query(goal) in arm_blocked:
@@ -124,32 +116,57 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
             out.choice = sampled(skill, goal)
             return out
         w.restore(snap)
-        other_arm.append(any(g != goal.group for g in out.groups))
-        if other_arm[-1] and out.ik_initiation:
+        misses.add(out, goal)
+        if misses.other_arm[-1] and out.ik_initiation:
             arm_blocked.add(_ik_query(goal))
-        reasons.append(out.reason)
-        colliders += [c for c in out.colliders if c not in colliders]
-        groups += [g for g in out.groups if g not in groups]
-        own += [c for c in out.self_contacts if c not in own]
-        definite.append(bool(out.diagnosis.get("definite")))
-        kinds.append(out.diagnosis.get("kind"))
-        if out.diagnosis and not diagnosis:
-            diagnosis = dict(out.diagnosis)
-    if len(goals) < ctx.settings.samples_per_step and not all(k == "reach" for k in kinds):
-        # the surface had room for fewer placements than asked: what stands on it is in
-        # the way too (a back-jump can move the latest of them). Not when every one
-        # left was out of reach: there is room, only not from where the base stands,
-        # so the step jumps to the base pose it read (another side of the table)
-        full = _full_surface(ctx, skill, binding)
-        if full is not None:
-            colliders += [c for c in full.colliders if c not in colliders]
-    query = tuple(aabb_of(g) for g in goals[:4])
-    if diagnosis.get("kind") == "reach":
-        # out of reach for certain only if every sample was (no other sample may work)
-        diagnosis["definite"] = bool(definite) and all(definite)
-    return StepFailure(reason=_summary(reasons), colliders=tuple(colliders), query=query,
-                       groups=tuple(groups), self_contacts=tuple(own),
-                       diagnosis=diagnosis, other_arm=bool(other_arm) and all(other_arm))
+    return misses.failure(ctx, skill, binding, goals)
+
+
+@dataclasses.dataclass
+class _Misses:
+    """What a step's failed samples said, merged into the step's one failure: every
+    collider, group and own contact once in first-seen order, the first diagnosis."""
+
+    colliders: list[str] = dataclasses.field(default_factory=list)
+    reasons: list[str] = dataclasses.field(default_factory=list)
+    groups: list[str] = dataclasses.field(default_factory=list)
+    own: list[SelfContact] = dataclasses.field(default_factory=list)
+    diagnosis: dict[str, Any] = dataclasses.field(default_factory=dict)
+    definite: list[bool] = dataclasses.field(default_factory=list)
+    other_arm: list[bool] = dataclasses.field(default_factory=list)
+    kinds: list[str | None] = dataclasses.field(default_factory=list)
+
+    def add(self, out: StepFailure, goal: env.TipGoal) -> None:
+        self.other_arm.append(any(g != goal.group for g in out.groups))
+        self.reasons.append(out.reason)
+        self.colliders += [c for c in out.colliders if c not in self.colliders]
+        self.groups += [g for g in out.groups if g not in self.groups]
+        self.own += [c for c in out.self_contacts if c not in self.own]
+        self.definite.append(bool(out.diagnosis.get("definite")))
+        self.kinds.append(out.diagnosis.get("kind"))
+        if out.diagnosis and not self.diagnosis:
+            self.diagnosis = dict(out.diagnosis)
+
+    def failure(self, ctx: StepContext, skill: Skill, binding: dict[str, str],
+                goals: Sequence[env.TipGoal]) -> StepFailure:
+        colliders, diagnosis = self.colliders, self.diagnosis
+        if len(goals) < ctx.settings.samples_per_step and \
+                not all(k == "reach" for k in self.kinds):
+            # the surface had room for fewer placements than asked: what stands on it is
+            # in the way too (a back-jump can move the latest of them). Not when every one
+            # left was out of reach: there is room, only not from where the base stands,
+            # so the step jumps to the base pose it read (another side of the table)
+            full = _full_surface(ctx, skill, binding)
+            if full is not None:
+                colliders += [c for c in full.colliders if c not in colliders]
+        query = tuple(aabb_of(g) for g in goals[:4])
+        if diagnosis.get("kind") == "reach":
+            # out of reach for certain only if every sample was (no other may work)
+            diagnosis["definite"] = bool(self.definite) and all(self.definite)
+        return StepFailure(reason=_summary(self.reasons), colliders=tuple(colliders),
+                           query=query, groups=tuple(self.groups),
+                           self_contacts=tuple(self.own), diagnosis=diagnosis,
+                           other_arm=bool(self.other_arm) and all(self.other_arm))
 
 
 def _ik_query(goal: env.TipGoal) -> tuple[Any, ...]:

@@ -20,22 +20,22 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 from tasp_cli.errors import UserError
 from tasp_cli.manifest.check import known_types
 from tasp_cli.manifest.check_problem import task_objects
-from tasp_cli.manifest.common import param_ref
 from tasp_cli.manifest.literals import Lit
 from tasp_cli.manifest.load import LoadedProblem
-from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Skill
+from tasp_cli.manifest.model import AttachChange, Change, DetachChange, ModelChange, Skill
 from tasp_cli.manifest.names import is_subtype
 from tasp_cli.symbolic import abstraction
 from tasp_cli.symbolic.initial import initial_facts, state_predicates
-from tasp_cli.symbolic.ir import ROOT, Action, Atom, Param, Task
+from tasp_cli.symbolic.ir import ROOT, Action, Atom, Task
 from tasp_cli.symbolic.kinematic import KinematicSymbols
 from tasp_cli.symbolic.kinematic import lca as _lca
 from tasp_cli.symbolic.kinematic import ref_type as _ref_type
-from tasp_cli.symbolic.naming import Namer, PoseSymbols
+from tasp_cli.symbolic.naming import ActionParams, Namer, PoseSymbols
 
 
 @dataclass(frozen=True)
@@ -112,10 +112,7 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
     namer = Namer([*types, *predicates, *(s.lower() for s in m.skills), *objects,
                     *p.rooms, ROOT])
     init = initial_facts(lp, specs, objects)
-    underived = {name: frozenset(abstraction.derive_facts(p, {name: spec}, [name], objects,
-                                                          known_types(m)))
-                 for name, spec in specs.items()
-                 if spec and spec.kind == "derived" and name not in p.derive}
+    underived = _underived(lp, specs, objects)
 
     models, state_preds = state_predicates(lp, types, objects, predicates, namer, init)
 
@@ -154,6 +151,18 @@ def compile_problem(lp: LoadedProblem, *, placements: bool | None = None,
     return Compiled(task, vocab)
 
 
+def _underived(lp: LoadedProblem, specs: Mapping[str, Any],
+               objects: dict[str, str]) -> dict[str, frozenset[Atom]]:
+    """What each derived predicate the problem does not ask to derive would hold in the
+    initial geometry: kept aside so that a failure can say a missing ``derive:`` was
+    the cause."""
+    m, p = lp.manifest.model, lp.model
+    return {name: frozenset(abstraction.derive_facts(p, {name: spec}, [name], objects,
+                                                     known_types(m)))
+            for name, spec in specs.items()
+            if spec and spec.kind == "derived" and name not in p.derive}
+
+
 class _Builder(KinematicSymbols):
     """Per-skill translation; holds the shared tables the skills add to."""
 
@@ -186,59 +195,62 @@ class _Builder(KinematicSymbols):
     # ------------------------------------------------------------ skills
 
     def skill_actions(self, sname: str, skill: Skill) -> list[Action]:
-        params = [Param(n, t) for n, t in skill.params.items()]
-        declared = len(params)
+        ps = ActionParams(skill.params)
         pre, eff = list(skill.pre), list(skill.effects)
-        taken_params = set(skill.params)
-
-        def hidden(base: str, t: str) -> str:
-            name, i = base, 2
-            while name in taken_params:
-                name, i = f"{base}{i}", i + 1
-            taken_params.add(name)
-            params.append(Param(name, t))
-            return param_ref(name)
-
         for ch in (skill.envelope.changes if skill.envelope else []):
-            if isinstance(ch, ModelChange):
-                a, b = self.state_preds[ch.from_], self.state_preds[ch.to]
-                pre.append(Lit(predicate=a, args=(ch.model,)))
-                if a != b:
-                    eff += [Lit(predicate=a, args=(ch.model,), negated=True),
-                            Lit(predicate=b, args=(ch.model,))]
-            if isinstance(ch, (AttachChange, DetachChange)):
-                eff += self._kinematic_effects(skill, ch)
-            if isinstance(ch, AttachChange) and sname in self.families:
-                g = hidden("grasp", self.family_type)
-                pre.append(Lit(predicate=self.family_pre[sname], args=(g,)))
-                eff.append(Lit(predicate=self.held_with or "", args=(ch.attach, g)))
-            elif isinstance(ch, DetachChange) and self.held_with:
-                eff += [Lit(predicate=self.held_with, args=(ch.detach, sym), negated=True)
-                        for sym in sorted({v for f in self.families.values()
-                                           for v in f.values()})]
-            if isinstance(ch, AttachChange) and self.unmoved:
-                eff.append(Lit(predicate=self.unmoved, args=(ch.attach,), negated=True))
-            elif isinstance(ch, AttachChange) and self.pose:
-                at, free = self.pose.at_pose, self.pose.slot_free
-                v = hidden("pose", self.pose.type)
-                pre.append(Lit(predicate=at, args=(ch.attach, v)))
-                eff += [Lit(predicate=at, args=(ch.attach, v), negated=True),
-                        Lit(predicate=free, args=(v,))]
-            elif isinstance(ch, DetachChange) and ch.onto and self.pose:
-                at, free, on = self.pose.at_pose, self.pose.slot_free, self.pose.slot_on
-                v = hidden("slot", self.pose.type)
-                pre += [Lit(predicate=on, args=(v, ch.onto)), Lit(predicate=free, args=(v,))]
-                eff += [Lit(predicate=at, args=(ch.detach, v)),
-                        Lit(predicate=free, args=(v,), negated=True)]
-        base = sname.lower()
+            self._change_literals(sname, skill, ch, ps, pre, eff)
         if skill.navigate is None:
-            return [Action(base, sname, tuple(params), declared, tuple(pre), tuple(eff),
-                           skill.cost)]
+            return [Action(sname.lower(), sname, tuple(ps.params), ps.declared, tuple(pre),
+                           tuple(eff), skill.cost)]
+        return self._navigate_actions(sname, skill, ps, pre, eff)
+
+    def _change_literals(self, sname: str, skill: Skill, ch: Change, ps: ActionParams,
+                         pre: list[Lit], eff: list[Lit]) -> None:
+        """What one envelope change adds to the skill's preconditions and effects: the
+        model state it leaves and enters, the kinematic facts, the grasp family, and
+        the initial pose or placement slot it takes or fills."""
+        if isinstance(ch, ModelChange):
+            a, b = self.state_preds[ch.from_], self.state_preds[ch.to]
+            pre.append(Lit(predicate=a, args=(ch.model,)))
+            if a != b:
+                eff += [Lit(predicate=a, args=(ch.model,), negated=True),
+                        Lit(predicate=b, args=(ch.model,))]
+        if isinstance(ch, (AttachChange, DetachChange)):
+            eff += self._kinematic_effects(skill, ch)
+        if isinstance(ch, AttachChange) and sname in self.families:
+            g = ps.hidden("grasp", self.family_type)
+            pre.append(Lit(predicate=self.family_pre[sname], args=(g,)))
+            eff.append(Lit(predicate=self.held_with or "", args=(ch.attach, g)))
+        elif isinstance(ch, DetachChange) and self.held_with:
+            eff += [Lit(predicate=self.held_with, args=(ch.detach, sym), negated=True)
+                    for sym in sorted({v for f in self.families.values()
+                                       for v in f.values()})]
+        if isinstance(ch, AttachChange) and self.unmoved:
+            eff.append(Lit(predicate=self.unmoved, args=(ch.attach,), negated=True))
+        elif isinstance(ch, AttachChange) and self.pose:
+            at, free = self.pose.at_pose, self.pose.slot_free
+            v = ps.hidden("pose", self.pose.type)
+            pre.append(Lit(predicate=at, args=(ch.attach, v)))
+            eff += [Lit(predicate=at, args=(ch.attach, v), negated=True),
+                    Lit(predicate=free, args=(v,))]
+        elif isinstance(ch, DetachChange) and ch.onto and self.pose:
+            at, free, on = self.pose.at_pose, self.pose.slot_free, self.pose.slot_on
+            v = ps.hidden("slot", self.pose.type)
+            pre += [Lit(predicate=on, args=(v, ch.onto)), Lit(predicate=free, args=(v,))]
+            eff += [Lit(predicate=at, args=(ch.detach, v)),
+                    Lit(predicate=free, args=(v,), negated=True)]
+
+    def _navigate_actions(self, sname: str, skill: Skill, ps: ActionParams,
+                          pre: list[Lit], eff: list[Lit]) -> list[Action]:
+        """The navigation skill's actions: from a hidden ``?from`` to its place, one copy
+        per static link (a door gate adds the door's state to the precondition)."""
         nav = skill.navigate
+        assert nav is not None
+        base = sname.lower()
         if len(self.predicates.get(nav.at, ())) != 1:
             raise UserError(f"skill '{sname}': navigate.at '{nav.at}' must be a predicate "
                             "with one argument (the place)")
-        origin = hidden("from", _ref_type(skill, nav.to, self.objects))
+        origin = ps.hidden("from", _ref_type(skill, nav.to, self.objects))
         pre.append(Lit(predicate=nav.at, args=(origin,)))
         eff += [Lit(predicate=nav.at, args=(origin,), negated=True),
                 Lit(predicate=nav.at, args=(nav.to,))]
@@ -250,7 +262,7 @@ class _Builder(KinematicSymbols):
                 door, state = gate
                 extra.append(Lit(predicate=self.state_preds[state], args=(door,)))
                 name = self.namer.fresh(f"{base}_via_{door}_{state}")
-            out.append(Action(name, sname, tuple(params), declared, tuple(pre + extra),
+            out.append(Action(name, sname, tuple(ps.params), ps.declared, tuple(pre + extra),
                               tuple(eff), skill.cost))
         return out
 

@@ -2,9 +2,9 @@
 
 Why here and in plain Python: the task level needs a handful of facts that follow from
 where things are (which room a place is in, what rests on or in what), and computing them
-from the YAML poses keeps ``symbolic`` free of PyBullet (docs/architecture.md). Poses follow
-the manifest conventions: metres, URDF ``rpy`` (fixed axes X, Y, Z, so R = Rz Ry Rx), frames
-named by object, per static model where the object is articulated.
+from the YAML poses keeps ``symbolic`` free of PyBullet (docs/architecture.md). Poses come
+from the manifest's one resolver (``manifest/poses.py``, the planning world places objects
+by the same rules) in its plain-Python arithmetic.
 
 The rules, each a deliberate simplification documented in docs/task-level.md:
 - ``on`` / ``in``: A is on B if A's pose is ``relative_to: B`` (directly or through one of
@@ -16,14 +16,17 @@ The rules, each a deliberate simplification documented in docs/task-level.md:
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
 
+from tasp_cli.manifest import poses
 from tasp_cli.manifest.common import BoxShape, CylinderShape, Shape, SphereShape
 from tasp_cli.manifest.model import PredicateSpec
 from tasp_cli.manifest.names import is_subtype
-from tasp_cli.manifest.problem import Frame, Problem, WorldObject
+from tasp_cli.manifest.poses import Pose, shapes_of, transform
+from tasp_cli.manifest.problem import Problem, WorldObject
+
+__all__ = ["ON_TOLERANCE", "derive_facts", "place_rooms", "rests_on", "room_of", "world_aabb",
+           "world_poses"]
 
 Atom = tuple[str, ...]
 Vec = tuple[float, float, float]
@@ -32,103 +35,9 @@ Vec = tuple[float, float, float]
 ON_TOLERANCE = 0.02
 
 
-@dataclass(frozen=True)
-class Pose:
-    """A rigid transform: rotation rows and translation, in plain floats.
-
-    Why not numpy: the task level is compiled (and its first search started, see
-    refine/prefetch.py) before the geometric stack is imported; these few dozen 3x3
-    products do not need numpy, and leaving it out keeps its import off that path.
-    """
-
-    rot: tuple[Vec, Vec, Vec]
-    pos: Vec
-
-    def __matmul__(self, other: Pose) -> Pose:
-        a, b = self.rot, other.rot
-        rot = tuple(tuple(sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3))
-                    for i in range(3))
-        return Pose(rot, self.apply(other.pos))  # type: ignore[arg-type]
-
-    def apply(self, v: Iterable[float]) -> Vec:
-        x, y, z = (float(c) for c in v)
-        r, t = self.rot, self.pos
-        return (r[0][0] * x + r[0][1] * y + r[0][2] * z + t[0],
-                r[1][0] * x + r[1][1] * y + r[1][2] * z + t[1],
-                r[2][0] * x + r[2][1] * y + r[2][2] * z + t[2])
-
-    def inverse(self) -> Pose:
-        r = self.rot
-        rt = ((r[0][0], r[1][0], r[2][0]), (r[0][1], r[1][1], r[2][1]),
-              (r[0][2], r[1][2], r[2][2]))
-        t = self.pos
-        return Pose(rt, tuple(-sum(rt[i][k] * t[k] for k in range(3))  # type: ignore[arg-type]
-                              for i in range(3)))
-
-    def column(self, j: int) -> Vec:
-        """The world direction of the frame's axis j (0 = x)."""
-        return (self.rot[0][j], self.rot[1][j], self.rot[2][j])
-
-
-IDENTITY = Pose(((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)), (0.0, 0.0, 0.0))
-
-
-def rotation(rpy: Iterable[float]) -> tuple[Vec, Vec, Vec]:
-    """R = Rz(yaw) Ry(pitch) Rx(roll), as URDF's fixed-axis rpy."""
-    r, p, y = (float(v) for v in rpy)
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), \
-        math.cos(y), math.sin(y)
-    return ((cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
-            (sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
-            (-sp, cp * sr, cp * cr))
-
-
-def transform(xyz: Iterable[float], rpy: Iterable[float]) -> Pose:
-    x, y, z = (float(v) for v in xyz)
-    return Pose(rotation(rpy), (x, y, z))
-
-
-def frames_of(obj: WorldObject) -> dict[str, Frame]:
-    """The object's named frames; the current static model's frames override its own."""
-    out = dict(obj.frames)
-    if obj.models and obj.state in obj.models:
-        out.update(obj.models[obj.state].frames)
-    return out
-
-
-def shapes_of(obj: WorldObject) -> list[Shape]:
-    if obj.shape is not None:
-        return [obj.shape]
-    if obj.shapes is not None:
-        return list(obj.shapes)
-    if obj.models and obj.state in obj.models:
-        return list(obj.models[obj.state].shapes)
-    return []
-
-
 def world_poses(problem: Problem) -> dict[str, Pose]:
-    """Every object's pose in the world (cycles are rejected by validate)."""
-    out: dict[str, Pose] = {}
-
-    def pose(name: str, depth: int = 0) -> Pose:
-        if name in out:
-            return out[name]
-        obj = problem.objects[name]
-        p = obj.pose
-        local = transform(p.xyz, p.orientation_rpy())
-        parent = IDENTITY
-        if p.relative_to != "world" and p.relative_to in problem.objects and depth < 64:
-            parent = pose(p.relative_to, depth + 1)
-            if p.frame:
-                frame = frames_of(problem.objects[p.relative_to]).get(p.frame)
-                if frame is not None:
-                    parent = parent @ transform(frame.xyz, frame.rpy)
-        out[name] = parent @ local
-        return out[name]
-
-    for name in problem.objects:
-        pose(name)
-    return out
+    """Every object's pose in the world (the manifest's one resolver, in plain Python)."""
+    return poses.world_poses(problem.objects)
 
 
 def _half_extents(shape: Shape) -> Vec | None:

@@ -21,11 +21,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tasp_cli.manifest.poses import Resolver, frames_of, shapes_of
 from tasp_cli.manifest.problem import Frame, WorldObject
 from tasp_cli.world._pb import p
 from tasp_cli.world.filters import ROLE_HELD, ROLE_NONE, ROLE_WORLD, set_role
 from tasp_cli.world.geometry import BodyBuilder, BodyGeometry, world_aabb
-from tasp_cli.world.transforms import Array, PoseT, as_pose, compose, pose_from
+from tasp_cli.world.transforms import ARRAYS, Array, PoseT, compose, pose_from
 
 PARK_Z = -1000.0
 
@@ -69,10 +70,7 @@ class WorldObj:
         return self.spec.movable or self.articulated
 
     def frames(self) -> dict[str, Frame]:
-        out = dict(self.spec.frames)
-        if self.spec.models is not None:
-            out.update(self.spec.models[self.model].frames)
-        return out
+        return frames_of(self.spec, self.model)
 
     def link_label(self, link: int) -> str:
         shape = f"shape{link + 1}"
@@ -88,6 +86,7 @@ class Objects:
         self.by_name: dict[str, WorldObj] = {}
         self.by_body: dict[int, WorldObj] = {}
         self._specs = specs
+        self._poses = Resolver(specs, ARRAYS)
         self._park = 0
         for name in specs:
             self._create(name, builder, robot_padding)
@@ -98,21 +97,20 @@ class Objects:
             return self.by_name[name]
         spec = self._specs[name]
         rel = spec.pose.relative_to
-        local = pose_from(spec.pose.xyz, spec.pose.rpy, spec.pose.quat)
         anchor = None
-        pose = local
         if rel != "world":
-            parent = self._create(rel, builder, robot_padding)
+            self._create(rel, builder, robot_padding)   # parents first: body ids in order
+            local = self._poses.local(name)
             anchor = Anchor(rel, spec.pose.frame, (tuple(local[0]), tuple(local[1])))
-            pose = self._anchored_pose(parent, anchor)
+        pose = self._poses.pose(name)
         # Robot padding grows fixed geometry (Minkowski-equivalent for robot clearance);
         # movable objects join the robot when held, so they carry only their own.
         pad = spec.padding + (0.0 if spec.movable else robot_padding)
         if spec.models is not None:
-            shape_sets = {m: model.shapes for m, model in spec.models.items()}
+            shape_sets = {m: shapes_of(spec, m) for m in spec.models}
             model = str(spec.state)
         else:
-            shape_sets = {"": [spec.shape] if spec.shape is not None else list(spec.shapes or [])}
+            shape_sets = {"": shapes_of(spec)}
             model = ""
         bodies = {m: builder.build(shapes, pad, pose[0], pose[1])
                   for m, shapes in shape_sets.items()}
@@ -157,10 +155,12 @@ class Objects:
         return compose((obj.pos, obj.quat), self.frame_local(obj, frame))
 
     def _anchored_pose(self, parent: WorldObj, anchor: Anchor) -> PoseT:
-        local = as_pose(*anchor.local)
-        if anchor.frame is None:
-            return compose((parent.pos, parent.quat), local)
-        return compose(self.frame_pose(parent, anchor.frame), local)
+        """Where ``anchor`` puts its object with the parent where it is now (the
+        resolver's rule, on the parent's current pose and static model)."""
+        base = (parent.pos, parent.quat)
+        if anchor.frame is not None:
+            base = self.frame_pose(parent, anchor.frame)
+        return ARRAYS.anchored(base, anchor.local)
 
     def place(self, obj: WorldObj, pos: Array, quat: Array) -> None:
         """Move the object's current body (no dependents; see :meth:`repose_dependents`)."""

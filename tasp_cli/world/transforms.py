@@ -17,7 +17,9 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from tasp_cli.manifest.common import Pose as PoseSpec
 from tasp_cli.manifest.common import quat_to_rpy as _quat_to_rpy
+from tasp_cli.manifest.problem import Frame
 
 Array = NDArray[np.float64]
 PoseT = tuple[Array, Array]
@@ -156,3 +158,22 @@ def slerp(q0: ArrayLike, q1: ArrayLike, t: float) -> Array:
         return q / np.linalg.norm(q)
     th = math.acos(d)
     return (math.sin((1 - t) * th) * a + math.sin(t * th) * b) / math.sin(th)
+
+
+class ArrayAlgebra:
+    """The manifest's pose resolver (``manifest/poses.py``) in this module's terms, for
+    the planning world. An anchored object's own pose is read back as its anchor keeps
+    it (renormalized), the way a re-pose after its parent moves reads it, so that the
+    first placement and every later one agree to the bit."""
+
+    def local(self, pose: PoseSpec) -> PoseT:
+        return pose_from(pose.xyz, pose.rpy, pose.quat)
+
+    def frame(self, base: PoseT, frame: Frame) -> PoseT:
+        return compose(base, pose_from(frame.xyz, frame.rpy))
+
+    def anchored(self, base: PoseT, local: tuple[ArrayLike, ArrayLike]) -> PoseT:
+        return compose(base, as_pose(*local))
+
+
+ARRAYS = ArrayAlgebra()

@@ -21,7 +21,7 @@ from tasp_cli.simulate.executor import EXACT, PAD_DAMPING, PAD_STIFFNESS, SimExe
 from tasp_cli.simulate.mirror import unpadded
 from tasp_cli.world.physics import PhysicsWorld
 from tasp_cli.world.scene import World
-from tasp_cli.world.transforms import PoseT, compose, pose_from
+from tasp_cli.world.transforms import PoseT, compose, invert, pose_from
 
 ROOT = Path(__file__).resolve().parents[2]
 SPOT = ROOT / "problems" / "spot_erase_board.yaml"
@@ -86,12 +86,14 @@ class Bench:
                 changes: list[dict[str, Any]] | None = None,
                 segment: tuple[list[str], np.ndarray] | None = None,
                 termination: PoseT | None = None) -> SimContext:
-        """What the skill sees now: the step's objects (``args``) may be touched."""
+        """What the skill sees now: the step's objects (``args`` bound to objects, not
+        places) may be touched."""
         args = args or {}
         obs = self.executor.observe()
         return SimContext(self.run, skill=skill, args=args, params=params or {},
                           group=group, tool=tool, changes=changes or [], segment=segment,
-                          rng=self.rng, obs=obs, named=frozenset(args.values()),
+                          rng=self.rng, obs=obs,
+                          named=frozenset(v for v in args.values() if v in self.lp.model.objects),
                           files=self._file, termination=termination)
 
     def skill_params(self, skill: str) -> dict[str, Any]:
@@ -101,3 +103,10 @@ class Bench:
 
 def spot() -> Bench:
     return Bench(load_problem(SPOT))
+
+
+def hold(bench: Bench, obj: str, grasp: PoseT, group: str = "arm") -> None:
+    """``obj`` in the hand at ``grasp`` (the object's frame to the tip), held."""
+    tip = bench.sim.link_pose(bench.sim.tip_link(group))
+    bench.sim.set_object_pose(obj, compose(tip, invert(grasp)))
+    bench.context("hold").attach(obj, group)

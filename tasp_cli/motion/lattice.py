@@ -4,10 +4,11 @@ Why a lattice and not a disc: Spot's padded footprint is 1.2 x 0.6 m and the doo
 is 0.9 m wide, so a disc that contains the robot cannot pass; the robot can, facing
 the doorway. Each heading gets its own configuration-space obstacle (the occupancy
 correlated with the footprint at that heading), computed with FFTs in one pass.
-Connectivity first (scipy's labelling, with the heading axis wrapped): if start and
-goal lie in different components the answer is a definite "no path", found in
-milliseconds, and the components' boundaries say which objects closed the way. Only
-then does A* run, and it is guaranteed to succeed.
+Connectivity (scipy's labelling, with the heading axis wrapped): if start and goal lie
+in different components the answer is a definite "no path", found in milliseconds, and
+the components' boundaries say which objects closed the way. ``navigate`` asks for it
+only when a budgeted A* did not reach the goal at once; within one component A* is
+bounded by its expansions only.
 
 Moves: the 8 neighbours in x, y at the same heading (a diagonal only when both of its
 orthogonal neighbours are free, so no corner is cut) and a turn in place to the next

@@ -53,6 +53,7 @@ def test_plans_simulates_writes_one_table_and_resumes(
     assert tables(run) == rows, "a resumed run keeps the rows it did not re-run"
 
 
+@pytest.mark.slow   # three item processes, one killed at its timeout
 def test_a_killed_or_starved_item_does_not_stop_the_others(tmp_path: Path, capsys:
                                                            pytest.CaptureFixture[str]
                                                            ) -> None:

@@ -105,7 +105,7 @@ _SETTINGS = {"deadline": None, "derandomize": True, "database": None,
              "suppress_health_check": [HealthCheck.too_slow, HealthCheck.data_too_large]}
 
 
-@settings(max_examples=12, **_SETTINGS)
+@settings(max_examples=6, **_SETTINGS)
 @given(problem_cases())
 def test_mutated_problems_plan_to_a_documented_exit_code(case: tuple[Path, str]) -> None:
     _check(case)

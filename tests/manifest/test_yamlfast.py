@@ -163,8 +163,18 @@ def _block(depth: int) -> st.SearchStrategy[list[str]]:
                      st.lists(child, min_size=1, max_size=3).map(sequence))
 
 
-@settings(max_examples=300, derandomize=True, deadline=None,
-          suppress_health_check=[HealthCheck.too_slow])
+_GENERATED = {"derandomize": True, "deadline": None,
+              "suppress_health_check": [HealthCheck.too_slow]}
+
+
+@settings(max_examples=50, **_GENERATED)
 @given(_block(3), st.sampled_from(["", " # c", "  "]))
 def test_generated_documents_agree(lines: list[str], tail: str) -> None:
+    check_text("\n".join(ln + tail for ln in lines) + "\n")
+
+
+@pytest.mark.slow   # the default suite's 50 documents, and 250 more
+@settings(max_examples=300, **_GENERATED)
+@given(_block(3), st.sampled_from(["", " # c", "  "]))
+def test_many_generated_documents_agree(lines: list[str], tail: str) -> None:
     check_text("\n".join(ln + tail for ln in lines) + "\n")

@@ -76,6 +76,7 @@ def test_unknown_planner_lists_the_installed_ones(capsys: pytest.CaptureFixture[
     assert "unknown planner 'fast-downwrd'" in err and "lama-first" in err
 
 
+@pytest.mark.slow   # a fresh process and the optimal planner; the text is tested in-process above
 def test_stdout_carries_only_the_plan() -> None:
     run = subprocess.run([sys.executable, "-m", "tasp_cli.cli", "plan", "--task-only",
                           "--planner", "fast-downward-opt", str(BIMANUAL)],

@@ -78,6 +78,7 @@ def _compile(seed: str, out: Path, problem: Path) -> str:
     return (out / "domain.pddl").read_text() + (out / "problem.pddl").read_text()
 
 
-@pytest.mark.parametrize("problem", [SPOT, BIMANUAL], ids=["spot", "bimanual"])
+@pytest.mark.parametrize("problem", [SPOT, pytest.param(BIMANUAL, marks=pytest.mark.slow)],
+                         ids=["spot", "bimanual"])
 def test_pddl_is_byte_identical_under_any_hash_seed(problem: Path, tmp_path: Path) -> None:
     assert _compile("1", tmp_path / "a", problem) == _compile("4242", tmp_path / "b", problem)

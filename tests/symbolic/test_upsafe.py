@@ -56,6 +56,7 @@ def test_inspect_in_a_hostile_checkout_runs_and_reads_nothing_of_it(tmp_path: Pa
     assert not (repo / "EVIL_IMPORTED").exists(), "an up.ini engine section was imported"
 
 
+@pytest.mark.slow   # the control of the test above: a fresh process importing unified-planning
 def test_the_checkout_is_hostile_without_the_guard(tmp_path: Path) -> None:
     """The same checkout does run code when unified-planning is imported plainly (so
     the test above tests something)."""

@@ -9,12 +9,12 @@ stays fast; objects with meshes skip the extent checks (their size is unknown he
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable
 from typing import Any
 
 from tasp_cli.manifest.common import BoxShape, CylinderShape, MeshShape, SphereShape
 from tasp_cli.manifest.load import LoadedProblem
+from tasp_cli.manifest.poses import Pose, rotation
 from tasp_cli.manifest.problem import Room, WorldObject
 from tasp_cli.manifest.report import Reporter
 
@@ -33,15 +33,8 @@ def check_geometry(r: Reporter, lp: LoadedProblem) -> None:
 
 def _rotate(v: tuple[float, float, float], rpy: tuple[float, float, float]
             ) -> tuple[float, float, float]:
-    """R = Rz(yaw) Ry(pitch) Rx(roll): URDF's fixed axes X, Y, Z."""
-    x, y, z = v
-    cr, sr = math.cos(rpy[0]), math.sin(rpy[0])
-    y, z = cr * y - sr * z, sr * y + cr * z
-    cp, sp = math.cos(rpy[1]), math.sin(rpy[1])
-    x, z = cp * x + sp * z, -sp * x + cp * z
-    cy, sy = math.cos(rpy[2]), math.sin(rpy[2])
-    x, y = cy * x - sy * y, sy * x + cy * y
-    return (x, y, z)
+    """``v`` turned by URDF ``rpy`` (the pose resolver's rotation, manifest/poses.py)."""
+    return Pose(rotation(rpy), (0.0, 0.0, 0.0)).apply(v)
 
 
 def _shape_box(shape: Any) -> Box3 | None:

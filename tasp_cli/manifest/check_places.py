@@ -23,6 +23,7 @@ from typing import Any
 from tasp_cli.errors import Diagnostic
 from tasp_cli.manifest.check_world import _object_box, _rotate
 from tasp_cli.manifest.load import LoadedProblem
+from tasp_cli.manifest.poses import rotation
 
 #: slack (m) for targets off an object's box (a pre-pose, a tool) before warning
 REACH_MARGIN = 0.15
@@ -143,10 +144,9 @@ def _rot(axis: tuple[float, float, float], angle: float) -> Mat:
 
 
 def _origin(xyz: tuple[float, float, float], rpy: tuple[float, float, float]) -> Mat:
-    m = _mul(_mul(_rot((0, 0, 1), rpy[2]), _rot((0, 1, 0), rpy[1])), _rot((1, 0, 0), rpy[0]))
-    for i in range(3):
-        m[i][3] = xyz[i]
-    return m
+    """A URDF joint origin as a 4x4 matrix (the pose resolver's rpy rotation)."""
+    r = rotation(rpy)
+    return [[*r[0], xyz[0]], [*r[1], xyz[1]], [*r[2], xyz[2]], [0.0, 0.0, 0.0, 1.0]]
 
 
 def _motion(joint: Any, q: float) -> Mat:

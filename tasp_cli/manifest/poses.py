@@ -12,9 +12,10 @@ The rules: a pose ``relative_to: world`` (or to no known object) is its own loca
 otherwise it is the parent's pose, then the parent's named ``frame`` (of the parent's
 current static model, falling back to its own frames; an unknown frame adds nothing,
 validate reports it), then the local pose. Cycles are rejected by validate; the
-resolver stops following a chain after ``MAX_DEPTH`` parents all the same.
+resolver still stops following a chain after ``MAX_DEPTH`` parents.
 
-:class:`Pose` is the plain-Python algebra's transform (metres, URDF ``rpy``: fixed axes
+The other pure-Python checks (``check_world.py``, ``check_places.py``) turn ``rpy`` with
+the same :func:`rotation`. :class:`Pose` is the plain-Python algebra's transform (metres, URDF ``rpy``: fixed axes
 X, Y, Z, so R = Rz Ry Rx).
 """
 

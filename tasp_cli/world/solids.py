@@ -16,17 +16,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tasp_cli.world._pb import p
+from tasp_cli.world.transforms import unit_quat_matrix
 
 _GEOM_SPHERE, _GEOM_BOX, _GEOM_CYLINDER, _GEOM_MESH, _GEOM_PLANE, _GEOM_CAPSULE = 2, 3, 4, 5, 6, 7
 _RING = 16
 Points = NDArray[np.float64]
-
-
-def _rot(q: Any) -> NDArray[np.float64]:
-    x, y, z, w = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
 
 
 def _prism(radius: float, half: float) -> Points:
@@ -75,7 +69,7 @@ def body_solids(body: int, cid: int) -> Iterator[Points]:
         if not shapes:
             continue
         pos, quat = _com_frame(p, cid, body, link)
-        rl, tl = _rot(quat), np.asarray(pos, dtype=float)
+        rl, tl = unit_quat_matrix(quat), np.asarray(pos, dtype=float)
         for data in shapes:
             if data[2] == _GEOM_PLANE:
                 continue
@@ -86,7 +80,7 @@ def body_solids(body: int, cid: int) -> Iterator[Points]:
                 yield np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
                                 for z in (lo[2], hi[2])])
                 break
-            rs, ts = _rot(data[6]), np.asarray(data[5], dtype=float)
+            rs, ts = unit_quat_matrix(data[6]), np.asarray(data[5], dtype=float)
             yield (pts @ rs.T + ts) @ rl.T + tl
 
 

@@ -84,7 +84,13 @@ def quat_conj(q: ArrayLike) -> Array:
 
 
 def quat_to_matrix(q: ArrayLike) -> Array:
-    x, y, z, w = normalize(q)
+    return unit_quat_matrix(normalize(q))
+
+
+def unit_quat_matrix(q: ArrayLike) -> Array:
+    """The rotation matrix of a quaternion taken as unit already (PyBullet's, to float
+    precision): not normalized again, so that its rounding is the caller's."""
+    x, y, z, w = q
     return np.array([
         [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
         [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],

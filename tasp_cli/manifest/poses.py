@@ -14,9 +14,9 @@ current static model, falling back to its own frames; an unknown frame adds noth
 validate reports it), then the local pose. Cycles are rejected by validate; the
 resolver still stops following a chain after ``MAX_DEPTH`` parents.
 
-The other pure-Python checks (``check_world.py``, ``check_places.py``) turn ``rpy`` with
-the same :func:`rotation`. :class:`Pose` is the plain-Python algebra's transform (metres, URDF ``rpy``: fixed axes
-X, Y, Z, so R = Rz Ry Rx).
+:class:`Pose` is the plain-Python algebra's transform (metres, URDF ``rpy``: fixed axes
+X, Y, Z, so R = Rz Ry Rx); the other pure-Python checks (``check_world.py``,
+``check_places.py``) turn ``rpy`` with the same :func:`rotation`.
 """
 
 from __future__ import annotations

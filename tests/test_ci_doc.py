@@ -49,6 +49,7 @@ def test_script_passes_and_keeps_artifacts(tmp_path: Path) -> None:
         assert json.loads((art / f"{name}.json").read_text())["status"] == "ok"
 
 
+@pytest.mark.slow   # the whole script through the planner; its stop on bad input stays default
 def test_script_gates_on_no_task_plan(tmp_path: Path) -> None:
     project = tmp_path / "p"
     init_project(project)

@@ -138,6 +138,7 @@ print(repr(_solve_series_fresh(lp, 5)))
 """
 
 
+@pytest.mark.slow   # fresh processes with other hash seeds; across worlds is tested above
 def test_ik_is_deterministic_across_processes(bimanual_lp: LoadedProblem) -> None:
     here = repr(_solve_series_fresh(bimanual_lp, 5))
     for hashseed in ("0", "4242"):

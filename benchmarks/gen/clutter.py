@@ -126,35 +126,44 @@ def _v(*vs: float) -> str:
     return "[" + ", ".join(_f(v) for v in vs) + "]"
 
 
-def _block(name: str, x: float, y: float, color: str) -> list[str]:
+def _block(name: str, x: float, y: float, color: str, depth: float = SIZE[0]) -> list[str]:
     return [f"  {name}:", "    type: movable", "    movable: true", "    mass: 0.1",
-            f"    shape: {{box: {_v(*SIZE)}, color: {color}}}",
+            f"    shape: {{box: {_v(depth, *SIZE[1:])}, color: {color}}}",
             f"    pose: {{xyz: {_v(x, y, H + SIZE[2] / 2)}}}"]
 
 
 #: the shelf's front edge may come this close to the robot: its front legs (x 0.37-0.47,
 #: up to 0.4 m high) stand there, over the 0.3 m shelf only the body overhangs
 SHELF_FRONT_MIN = 0.48
-#: the farthest the target may stand (its front grasp at the arm's reach, 0.2 m approach)
-XT_MAX = 1.12
+#: the nearest a block may stand: a top grasp closer than this meets the robot's body
+NEAREST = 0.60
+#: blocks thinner than this (along the row) are not made: the family's largest K is 13
+MIN_DEPTH = 0.02
+GAP = PITCH - SIZE[0]
+
+
+def pitch(k: int) -> float:
+    """The row's spacing: 5 cm (4 cm blocks, 1 cm gaps) while K blocks fit between the
+    target and ``NEAREST``; beyond, the blocks get thinner along the row (the gaps stay
+    1 cm), so every block stays in the arm's reach from where the robot stands."""
+    if k <= 0 or XT - PITCH * k >= NEAREST - 1e-9:
+        return PITCH
+    p = round((XT - NEAREST) / k, 4)
+    if p - GAP < MIN_DEPTH - 1e-9:
+        raise ValueError(f"the clutter family holds at most {int((XT - NEAREST) / (MIN_DEPTH + GAP))}"
+                         f" blocks: {k} in a row between x = {NEAREST} m and the target would "
+                         f"be thinner than {MIN_DEPTH * 100:.0f} cm")
+    return p
 
 
 def shelf_layout(k: int) -> tuple[float, float, float]:
     """(target x, shelf front x, shelf back x) for K blocks.
 
     Up to K = 6 the shelf is 0.5 m deep (x 0.62-1.12); from K = 7 it grows towards the
-    robot, as far as its front legs allow (the row then starts 3 cm from its edge), and
-    from K = 10 the target, its cubby and the shelf's back move away too, the target up
-    to the arm's reach. Beyond K = 12 the row no longer fits between the legs and
-    the reach (the generator says so)."""
-    shift = max(0.0, round(PITCH * k + SHELF_FRONT_MIN + 0.03 - XT, 4))
-    xt = XT + shift
-    if xt > XT_MAX + 1e-9:
-        raise ValueError(f"the clutter family holds at most 12 blocks: {k} in a row would "
-                         f"put the target at x = {xt:.2f} m, beyond the arm's reach "
-                         f"({XT_MAX} m) with the shelf's edge at the robot's legs")
-    front = 0.62 if k <= 6 else max(SHELF_FRONT_MIN, round(xt - PITCH * k - 0.03, 4))
-    return xt, min(front, 0.62), 1.12 + shift
+    robot, the row then starting 3 cm from its edge (as far as its front legs allow)."""
+    front = 0.62 if k <= 6 else max(SHELF_FRONT_MIN,
+                                    round(XT - pitch(k) * k - SIZE[0] / 2 - 0.01, 4))
+    return XT, min(front, 0.62), 1.12
 
 
 def text(k: int) -> str:
@@ -196,7 +205,8 @@ def text(k: int) -> str:
     ]
     out += _block("t", xt, 0.0, "[0.9, 0.2, 0.2, 1]")
     for j in range(1, k + 1):
-        out += _block(f"c{j}", xt - PITCH * j, 0.0, "[0.2, 0.3, 0.8, 1]")
+        out += _block(f"c{j}", xt - pitch(k) * j, 0.0, "[0.2, 0.3, 0.8, 1]",
+                      pitch(k) - GAP)
     out += [
         "",
         "robot:",

@@ -16,6 +16,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from tasp_cli.refine.result import StepFailure
 from tasp_cli.world.scene import World
 
@@ -41,20 +43,46 @@ def candidates(world: World, failure: StepFailure, exclude: Sequence[str]) -> li
     return first + sorted(near)
 
 
+def wider(world: World, failure: StepFailure, exclude: Sequence[str],
+          first: Sequence[str]) -> list[str]:
+    """The movables not in ``first`` that the step could still meet, nearest the failed
+    queries first: what the arm passes over on its way is not always in the boxes round
+    its targets, nor among the contacts a failed query reports."""
+    boxes = [(np.asarray(lo, float), np.asarray(hi, float)) for lo, hi in failure.query]
+    centre = (np.mean([b[0] for b in boxes], axis=0) + np.mean([b[1] for b in boxes],
+                                                                axis=0)) / 2 \
+        if boxes else np.zeros(3)
+
+    def distance(name: str) -> float:
+        lo, hi = world.aabb(name, None)
+        return float(np.linalg.norm((np.asarray(lo) + np.asarray(hi)) / 2 - centre))
+
+    rest = [c for c in world.movable_or_articulated()
+            if c not in exclude and c not in first and c not in world.attached()
+            and world.model_of(c) is None and world.is_movable(c)]
+    return sorted(rest, key=lambda c: (distance(c), c))
+
+
 def find_obstructions(world: World, failure: StepFailure, exclude: Sequence[str],
-                      retest: Callable[[], bool], *, max_candidates: int = 8
-                      ) -> tuple[list[Obstruction], list[str]]:
+                      retest: Callable[[], bool], *, max_candidates: int = 8,
+                      max_movables: int = 32) -> tuple[list[Obstruction], list[str]]:
     """(obstructions, fixed colliders). ``retest`` refines the step again in the world
-    as it is and says whether it succeeded; the world is restored after each trial."""
+    as it is and says whether it succeeded; the world is restored after each trial.
+    ``max_candidates`` bounds the articulated candidates (a retest per other model),
+    ``max_movables`` the movables (one retest for all of them, one per obstructer)."""
     fixed = sorted(c for c in failure.colliders
                    if c not in world.movable_or_articulated() and c in world.object_names())
     found: list[Obstruction] = []
     movables: list[str] = []
-    for name in candidates(world, failure, exclude)[:max_candidates]:
+    articulated = 0
+    for name in candidates(world, failure, exclude):
         model = world.model_of(name)
         if model is None:
-            if world.is_movable(name):
+            if world.is_movable(name) and len(movables) < max_movables:
                 movables.append(name)
+            continue
+        articulated += 1
+        if articulated > max_candidates:
             continue
         snap = world.snapshot()
         try:
@@ -69,12 +97,14 @@ def find_obstructions(world: World, failure: StepFailure, exclude: Sequence[str]
                     break
         finally:
             world.restore(snap)
-    found += _movable_obstructers(world, movables, failure, retest)
+    more = wider(world, failure, exclude, movables)[:max(0, max_movables - len(movables))]
+    found += _movable_obstructers(world, movables, failure, retest, more)
     return found, fixed
 
 
 def _movable_obstructers(world: World, names: Sequence[str], failure: StepFailure,
-                         retest: Callable[[], bool]) -> list[Obstruction]:
+                         retest: Callable[[], bool], more: Sequence[str] = ()
+                         ) -> list[Obstruction]:
     """Movable candidates that block the step each on its own.
 
     Several movables often block one step together (cans in a row in front of the one
@@ -83,11 +113,14 @@ def _movable_obstructers(world: World, names: Sequence[str], failure: StepFailur
     out): one whose presence alone makes the step fail is an obstructer on its own, and
     "while o is where it is, the step is blocked" holds whatever the others do. Movables
     that block only jointly (each leaves a gap the other closes) yield no fact: a
-    conjunction of conditions is not a fact this version encodes."""
-    if not names:
+    conjunction of conditions is not a fact this version encodes.
+
+    When taking ``names`` out does not free the step, ``more`` (the movables it could
+    still meet) are taken out with them, and the test goes on over the union."""
+    if not names and not more:
         return []
     snap = world.snapshot()
-    poses = {n: world.object_pose(n) for n in names}
+    poses = {n: world.object_pose(n) for n in [*names, *more]}
 
     def out_except(keep: str | None) -> None:
         for n in names:
@@ -95,9 +128,16 @@ def _movable_obstructers(world: World, names: Sequence[str], failure: StepFailur
                 world.set_object_pose(n, _FAR, poses[n][1])
 
     try:
-        out_except(None)
-        ok = retest()
-        world.restore(snap)
+        ok = False
+        if names:
+            out_except(None)
+            ok = retest()
+            world.restore(snap)
+        if not ok and more:
+            names = [*names, *more]
+            out_except(None)
+            ok = retest()
+            world.restore(snap)
         if not ok:
             return []
         found = []

@@ -3,8 +3,10 @@
 ``Refiner.refine_plan`` (refine/atam.py) refines one task plan and says what failed;
 this module turns the failure into facts (refine/learn.py), chooses where to replan
 from (the refinement graph) and keeps the loop probabilistically complete: facts are
-evidence under a sample budget, so before giving up it retries once without them,
-with a larger budget.
+evidence under a sample budget, so before giving up it retries once without the failure
+facts (obstruction facts were shown, and stay), with a larger budget. A task plan that
+teaches a new obstruction fact does not count against the task-plan budget: the budget
+bounds fruitless plans, not the size of the problem.
 
 The refinement graph: its nodes are refined prefixes of task plans. After a failure
 at step k that taught something, the plan from the root is searched first; when it
@@ -89,7 +91,11 @@ class Loop:
                     break
                 continue
             assert failure is not None
-            if self._learn(plan, i, failure) == 0:
+            shown_before = self._shown()
+            learned = self._learn(plan, i, failure)
+            if self._shown() > shown_before and self._shown() <= self.settings.max_facts:
+                self.budget += 1   # a plan that showed a new obstruction paid for itself
+            if learned == 0:
                 self.frontier = None
                 self.round_ += 1           # nothing learned: fresh samples next time
                 # the next task plan is this one again: never with the same budget
@@ -204,14 +210,24 @@ class Loop:
             self.frontier = (tuple(plan), skill_step)
         return new
 
+    def _shown(self) -> int:
+        """The obstruction facts learned so far: each was shown by a changed world."""
+        from tasp_cli.symbolic.obstruction import ObstructionFact
+
+        return sum(isinstance(f, ObstructionFact) for f in self.tp.facts)
+
     def _revisit(self, why: str) -> bool:
-        """Once, before giving up: drop the facts learned under a sample budget (evidence,
-        not proof) and retry with twice the samples per step and fresh samples. Definite
-        failure facts (proved impossible, refine/diagnose.py) are kept: no budget helps."""
+        """Once, before giving up: drop the failure facts learned under a sample budget
+        (evidence, not proof) and retry with twice the samples per step and fresh samples.
+        Obstruction facts (shown: changing the obstructer freed the step) and definite
+        failure facts (proved impossible, refine/diagnose.py) are kept: no budget
+        changes them."""
         from tasp_cli.refine.cip import StepContext
+        from tasp_cli.symbolic.obstruction import ObstructionFact
         from tasp_cli.symbolic.task import TaskProblem
 
-        kept = [f for f in self.tp.facts if getattr(f, "definite", False)]
+        kept = [f for f in self.tp.facts
+                if isinstance(f, ObstructionFact) or getattr(f, "definite", False)]
         if self.revisited or len(kept) == len(self.tp.facts):
             return False
         s = self.ref.settings

@@ -13,8 +13,12 @@ from dataclasses import dataclass
 @dataclass(frozen=True)
 class RefineSettings:
     seed: int = 0
-    #: task plans tried before giving up (exit 4)
+    #: task plans tried before giving up (exit 4); a plan that teaches a new obstruction
+    #: fact does not count (it narrowed the task level by a shown fact), up to
+    #: ``max_facts`` of them, so the budget does not cap the size of a solvable problem
     max_task_plans: int = 12
+    #: obstruction facts whose plans are not counted against ``max_task_plans``
+    max_facts: int = 256
     #: samples of continuous choices (base pose, grasp, IK solution, placement) per step
     samples_per_step: int = 6
     #: IK restarts per sampled target

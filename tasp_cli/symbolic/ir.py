@@ -105,6 +105,56 @@ class Task:
         changed = {lit.predicate for a in self.actions for lit in a.eff}
         return frozenset(p for p in self.predicates if p not in changed)
 
+    def possible_groundings(self, action: Action, statics: frozenset[str]
+                            ) -> list[tuple[str, ...]]:
+        """The type-correct argument tuples of ``action`` whose static preconditions
+        hold in ``init`` (sorted, the order of ``groundings``).
+
+        Why: no state makes the others applicable, so whatever is encoded per grounding
+        (the obstruction guards) need not mention them. A join over the static atoms, not a
+        filter of the product: a place-to-place link of N places has O(N) atoms where the
+        product of its parameters has O(N^2) tuples, a door copy of GoTo O(N^3) in all."""
+        names = [param_ref(p.name) for p in action.params]
+        slot = {n: i for i, n in enumerate(names)}
+        pos = [lit for lit in action.pre if not lit.negated and lit.predicate in statics]
+        neg = [lit for lit in action.pre if lit.negated and lit.predicate in statics]
+        atoms: dict[str, list[Atom]] = {}
+        for atom in self.init:
+            atoms.setdefault(atom[0], []).append(atom[1:])
+        partial: list[dict[int, str]] = [{}]
+        for lit in sorted(pos, key=lambda lit: len(atoms.get(lit.predicate, ()))):
+            partial = [b for b0 in partial for args in atoms.get(lit.predicate, ())
+                       if (b := _unify(lit.args, args, slot, b0)) is not None]
+            if not partial:
+                return []
+        out: set[tuple[str, ...]] = set()
+        for b in partial:
+            free = [self.objects_of(p.type) if i not in b else [b[i]]
+                    for i, p in enumerate(action.params)]
+            for args in itertools.product(*free):
+                if all(self.is_a(a, p.type) for a, p in zip(args, action.params,
+                                                             strict=True)) and not any(
+                        ground(lit, dict(zip(names, args, strict=True))) in self.init
+                        for lit in neg):
+                    out.add(tuple(args))
+        return sorted(out)
+
+
+def _unify(lits: Sequence[str], args: Sequence[str], slot: Mapping[str, int],
+           b: dict[int, str]) -> dict[int, str] | None:
+    """``b`` extended so that the lifted arguments ``lits`` read as ``args``, or None."""
+    if len(lits) != len(args):
+        return None
+    out = dict(b)
+    for lifted, value in zip(lits, args, strict=True):
+        i = slot.get(lifted)
+        if i is None:
+            if lifted != value:                 # a constant
+                return None
+        elif out.setdefault(i, value) != value:
+            return None
+    return out
+
 
 def ground(lit: Lit, binding: Mapping[str, str]) -> Atom:
     return (lit.predicate, *(binding.get(a, a) for a in lit.args))

@@ -5,7 +5,7 @@ Semantics (docs/refinement.md): a fact is conditional and never deleted. When ``
 blocked again. Deleting facts on a state change would make the planner forget and loop.
 
 Encoding, quantifier-free so that A* with LM-cut (no axioms, no conditional effects) and
-every other engine accept it. For each schema of the blocked skill, its type-correct
+every other engine accept it. For each schema of the blocked skill, its possible
 groundings are split by *which* facts apply to them:
 - the original schema keeps the groundings no fact mentions, through a static guard
   ``(not (guarded_erase ?board ?eraser ?at))``;
@@ -184,12 +184,13 @@ def apply_facts(task: Task, vocab: Vocabulary, facts: Iterable[Any]) -> Task:
     init = set(task.init)
     guards = set(task.guards)
     actions: list[Action] = []
+    statics = task.static_predicates()
     for action in task.actions:
         relevant = [(f, tuple(sorted(set(f.clause(vocab))))) for f in facts
                     if f.skill == action.skill]
         groups: dict[frozenset[tuple[Atom, ...]], list[tuple[str, ...]]] = {}
         if relevant:
-            for args in task.groundings(action):
+            for args in task.possible_groundings(action, statics):
                 clauses = frozenset(c for f, c in relevant if _matches(f, args))
                 if clauses:
                     groups.setdefault(clauses, []).append(args)

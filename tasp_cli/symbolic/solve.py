@@ -119,11 +119,21 @@ def components() -> Components | None:
     return None
 
 
+#: The optimal search: A* on the larger of LM-cut and a Cartesian-abstraction (CEGAR)
+#: heuristic, both admissible. Why both: LM-cut alone is blind to what must be undone
+#: (a door opened to pass and closed again for a fact "while d is open, GoTo p is
+#: blocked"): on 24 rooms it expanded 45k states in 5.3 s where the abstraction, refined
+#: on exactly those flaws, expanded 99 (0.76 s in all, docs/task-level.md); where the
+#: abstraction is weak LM-cut still guides. The abstraction's size is bounded by counts
+#: (CEGAR's own 1M transitions, no time limit), so the same task gives the same plan.
+OPTIMAL_SEARCH = "astar(max([lmcut(), cegar()]))"
+
+
 def search_args(planner: str) -> list[str]:
-    """The search options of a configuration: our optimal A* with LM-cut, or the
-    driver's own ``lama-first`` alias (read from the installed driver, not copied)."""
+    """The search options of a configuration: our optimal A* (``OPTIMAL_SEARCH``), or
+    the driver's own ``lama-first`` alias (read from the installed driver, not copied)."""
     if planner != SATISFICING:
-        return ["--search", "astar(lmcut())"]
+        return ["--search", OPTIMAL_SEARCH]
     # aliases.py imports its package, so its ALIASES literal is read, not imported
     return _alias((_fd_root() / "driver" / "aliases.py").read_text(), "lama-first")
 

@@ -22,23 +22,22 @@ from tasp_cli.symbolic.explain import (
 from tasp_cli.symbolic.ir import (
     Action,
     GroundStep,
+    State,
     Task,
     apply,
     goal_holds,
     holds,
     rebind,
-    simulate,
+    step_action,
 )
 
 # ------------------------------------------------------------------- shortening
 
 
-def _without(task: Task, plan: Sequence[GroundStep], i: int) -> list[GroundStep] | None:
+def _without(task: Task, plan: Sequence[GroundStep], i: int, state: State
+             ) -> list[GroundStep] | None:
     """Drop step ``i`` and every later step that is no longer applicable; the result if it
-    still reaches the goal."""
-    state, failed = simulate(task, plan[:i])
-    if failed is not None:
-        return None
+    still reaches the goal. ``state`` is the state before step ``i``."""
     kept = list(plan[:i])
     for step in plan[i + 1:]:
         found = rebind(task, step, state)
@@ -55,12 +54,28 @@ def shorten(task: Task, plan: Sequence[GroundStep]) -> list[GroundStep]:
     plan stays valid. Removes the detours of satisficing search; never lengthens a plan."""
     out = list(plan)
     i = 0
-    while i < len(out):
-        shorter = _without(task, out, i)
+    states = _prefix_states(task, out)
+    while i < len(out) and i < len(states):
+        shorter = _without(task, out, i, states[i])
         if shorter is not None and len(shorter) < len(out):
             out = shorter
+            states = states[:i + 1] + _prefix_states(task, out[i:], states[i])[1:]
         else:
             i += 1
+    return out
+
+
+def _prefix_states(task: Task, plan: Sequence[GroundStep], start: State | None = None
+                   ) -> list[State]:
+    """The state before each step (and after the last) while the steps apply."""
+    state = task.init if start is None else start
+    out = [state]
+    for step in plan:
+        found = step_action(task, step, state)
+        if found is None:
+            break
+        state = apply(found, step.args, state)
+        out.append(state)
     return out
 
 

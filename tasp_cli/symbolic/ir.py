@@ -14,6 +14,7 @@ by construction or sorted, so output never depends on ``PYTHONHASHSEED``.
 
 from __future__ import annotations
 
+import functools
 import itertools
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -82,14 +83,34 @@ class Task:
         return out
 
     def is_a(self, obj: str, t: str) -> bool:
-        return t in self.ancestors(self.objects[obj])
+        return t in self._kinds[obj]
 
     def objects_of(self, t: str) -> list[str]:
         """Every object of type ``t`` or a subtype, sorted by name."""
-        return sorted(o for o in self.objects if self.is_a(o, t))
+        found = self._of_type.get(t)
+        if found is None:
+            found = self._of_type[t] = sorted(o for o in self.objects if self.is_a(o, t))
+        return list(found)
+
+    @functools.cached_property
+    def _kinds(self) -> dict[str, frozenset[str]]:
+        """Each object's type and its ancestors: ``is_a`` is asked millions of times
+        when plans are shortened or steps re-bound."""
+        return {o: frozenset(self.ancestors(t)) for o, t in self.objects.items()}
+
+    @functools.cached_property
+    def _of_type(self) -> dict[str, list[str]]:
+        return {}
 
     def actions_of(self, skill: str) -> list[Action]:
-        return [a for a in self.actions if a.skill == skill]
+        return list(self._by_skill.get(skill, ()))
+
+    @functools.cached_property
+    def _by_skill(self) -> dict[str, list[Action]]:
+        out: dict[str, list[Action]] = {}
+        for a in self.actions:
+            out.setdefault(a.skill, []).append(a)
+        return out
 
     def action(self, name: str) -> Action:
         for a in self.actions:
@@ -114,14 +135,20 @@ class Task:
         (the obstruction guards) need not mention them. A join over the static atoms, not a
         filter of the product: a place-to-place link of N places has O(N) atoms where the
         product of its parameters has O(N^2) tuples, a door copy of GoTo O(N^3) in all."""
-        names = [param_ref(p.name) for p in action.params]
-        slot = {n: i for i, n in enumerate(names)}
         pos = [lit for lit in action.pre if not lit.negated and lit.predicate in statics]
         neg = [lit for lit in action.pre if lit.negated and lit.predicate in statics]
-        atoms: dict[str, list[Atom]] = {}
-        for atom in self.init:
-            atoms.setdefault(atom[0], []).append(atom[1:])
-        partial: list[dict[int, str]] = [{}]
+        return self.matching(action, pos, neg, self.init)
+
+    def matching(self, action: Action, pos: Sequence[Lit], neg: Sequence[Lit],
+                 state: State, fixed: Sequence[str] = ()) -> list[tuple[str, ...]]:
+        """The type-correct argument tuples of ``action`` (starting with ``fixed``) under
+        which every literal of ``pos`` is in ``state`` and none of ``neg`` is; sorted.
+        The positive literals are joined against the state's atoms, the parameters they
+        leave free range over their type."""
+        names = [param_ref(p.name) for p in action.params]
+        slot = {n: i for i, n in enumerate(names)}
+        atoms = _by_predicate(state)
+        partial: list[dict[int, str]] = [dict(enumerate(fixed))]
         for lit in sorted(pos, key=lambda lit: len(atoms.get(lit.predicate, ()))):
             partial = [b for b0 in partial for args in atoms.get(lit.predicate, ())
                        if (b := _unify(lit.args, args, slot, b0)) is not None]
@@ -134,10 +161,19 @@ class Task:
             for args in itertools.product(*free):
                 if all(self.is_a(a, p.type) for a, p in zip(args, action.params,
                                                              strict=True)) and not any(
-                        ground(lit, dict(zip(names, args, strict=True))) in self.init
+                        ground(lit, dict(zip(names, args, strict=True))) in state
                         for lit in neg):
                     out.add(tuple(args))
         return sorted(out)
+
+@functools.lru_cache(maxsize=64)
+def _by_predicate(state: State) -> dict[str, tuple[Atom, ...]]:
+    """A state's atoms by predicate, arguments only (a frozenset caches its hash, so a
+    state re-bound against many schemas is indexed once)."""
+    out: dict[str, list[Atom]] = {}
+    for atom in sorted(state):
+        out.setdefault(atom[0], []).append(atom[1:])
+    return {k: tuple(v) for k, v in out.items()}
 
 
 def _unify(lits: Sequence[str], args: Sequence[str], slot: Mapping[str, int],
@@ -213,15 +249,21 @@ def rebind(task: Task, step: GroundStep, state: State) -> tuple[Action, GroundSt
         return action, step
     for action in task.actions_of(step.skill):
         declared = step.args[:action.declared]
-        if len(declared) != action.declared:
+        if len(declared) != action.declared or any(a not in task.objects for a in declared):
             continue
-        hidden = [task.objects_of(p.type) for p in action.params[action.declared:]]
-        for rest in itertools.product(*hidden):
-            args = (*declared, *rest)
-            if all(a in task.objects for a in declared) and all(
-                    task.is_a(a, p.type) for a, p in zip(args, action.params, strict=True)) \
-                    and applicable(action, args, state):
-                return action, GroundStep(step.skill, args)
+        # what the declared arguments alone decide is checked first: no hidden symbol
+        # can make it hold (most copies of a skill fail here, at the cost of a lookup)
+        bound = {param_ref(p.name): a
+                 for p, a in zip(action.params[:action.declared], declared, strict=True)}
+        hidden = {param_ref(p.name) for p in action.params[action.declared:]}
+        if not all(holds(lit, state, bound) for lit in action.pre
+                   if hidden.isdisjoint(lit.args)):
+            continue
+        pos = [lit for lit in action.pre if not lit.negated]
+        neg = [lit for lit in action.pre if lit.negated]
+        found = task.matching(action, pos, neg, state, declared)
+        if found:
+            return action, GroundStep(step.skill, found[0])
     return None
 
 

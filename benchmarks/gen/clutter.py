@@ -19,6 +19,7 @@ shipped Spot robot with one Pick (a top and a front grasp) and one Place; no nav
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 
@@ -148,11 +149,12 @@ def pitch(k: int) -> float:
     1 cm), so every block stays in the arm's reach from where the robot stands."""
     if k <= 0 or XT - PITCH * k >= NEAREST - 1e-9:
         return PITCH
-    p = round((XT - NEAREST) / k, 4)
+    p = math.floor((XT - NEAREST) / k * 1e4) / 1e4     # rounded down: the row stays short
     if p - GAP < MIN_DEPTH - 1e-9:
-        raise ValueError(f"the clutter family holds at most {int((XT - NEAREST) / (MIN_DEPTH + GAP))}"
-                         f" blocks: {k} in a row between x = {NEAREST} m and the target would "
-                         f"be thinner than {MIN_DEPTH * 100:.0f} cm")
+        most = int((XT - NEAREST) / (MIN_DEPTH + GAP))
+        raise ValueError(f"the clutter family holds at most {most} blocks: {k} in a row "
+                         f"between x = {NEAREST} m and the target would be thinner than "
+                         f"{MIN_DEPTH * 100:.0f} cm")
     return p
 
 

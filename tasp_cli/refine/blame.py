@@ -133,8 +133,9 @@ def _movable_obstructers(world: World, names: Sequence[str], failure: StepFailur
             out_except(None)
             ok = retest()
             world.restore(snap)
+        widened: list[str] = []
         if not ok and more:
-            names = [*names, *more]
+            names, widened = [*names, *more], list(more)
             out_except(None)
             ok = retest()
             world.restore(snap)
@@ -154,6 +155,7 @@ def _movable_obstructers(world: World, names: Sequence[str], failure: StepFailur
                                       "reason": failure.reason,
                                       "test": "alone" if len(names) > 1 else "removal",
                                       "with_out": [n for n in names if n != name],
+                                      **({"widened": widened} if widened else {}),
                                       "pose": [list(map(float, pos)),
                                                list(map(float, quat))]}))
         return found

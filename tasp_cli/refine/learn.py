@@ -104,6 +104,6 @@ def obstruction_facts(tp: Any, plan: Sequence[Any], i: int, skill_step: int, fai
                         "step_refined": i, "reason": failure.reason,
                         "freed_by": o.freed_by, "contacts": o.evidence.get("colliders", []),
                         "query": [list(map(list, q)) for q in failure.query],
-                        **{k: o.evidence[k] for k in ("test", "with_out", "pose")
+                        **{k: o.evidence[k] for k in ("test", "with_out", "pose", "widened")
                            if k in o.evidence}}))
     return out

@@ -59,13 +59,16 @@ class Loop:
         self.last_failure: Failure | None = None
         self.curve: list[dict[str, float]] = []
         self.plans_tried = 0
+        #: the optimal search ran out of its budget once in this run (``_search``)
+        self.optimal_spent = False
         self.round_ = 0
         self.revisited = False
         self.learned: list[Any] = []
         self.budget = settings.max_task_plans + settings.anytime_plans
         #: (plan, step): where the last failure taught something, for the graph
         self.frontier: tuple[tuple[Any, ...], int] | None = None
-        self.stats = {"replanned_from_node": 0, "failure_facts": 0, "budget_retries": 0}
+        self.stats: dict[str, Any] = {"replanned_from_node": 0, "failure_facts": 0,
+                                      "budget_retries": 0, "optimal_spent_at_plan": None}
 
     # ------------------------------------------------------------------ run
     def run(self) -> Outcome:
@@ -131,9 +134,19 @@ class Loop:
             res, searched_s = first.result()     # searched while the world was built
             self.clock.add("task_planning", searched_s)
             return res
+        from tasp_cli.symbolic import solve
+
         t1 = time.perf_counter()
-        res = tp.solve(self.settings.planner, time_limit=self.clock.remaining())
+        planner = self.settings.planner
+        if planner == solve.AUTO and self.optimal_spent:
+            planner = solve.SATISFICING
+        res = tp.solve(planner, time_limit=self.clock.remaining())
         self.clock.add("task_planning", time.perf_counter() - t1)
+        if planner == solve.AUTO and res.stats.calls > 1:
+            # the optimal search spent its budget; the task only grows harder as facts
+            # are added, so later searches of this run go straight to lama-first
+            self.optimal_spent = True
+            self.stats["optimal_spent_at_plan"] = self.plans_tried + 1
         return res
 
     def _next_plan(self) -> tuple[Any, tuple[Any, ...]]:

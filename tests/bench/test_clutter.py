@@ -5,8 +5,10 @@ c1_pose0, Pick(t, shelf) is blocked" and clearing c1 before the target is picked
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
+import pytest
 from bench_helpers import family, load, plan, written
 
 from tasp_cli.refine.atam import Refiner
@@ -101,3 +103,44 @@ def test_ik_gives_up_when_only_the_hand_is_blocked(tmp_path: Path) -> None:
     hits = blocked.attempts
     assert hits >= HAND_BLOCKED and hits < 30
     assert free.ok
+
+
+def test_rows_up_to_thirteen_blocks_fit_the_reach(tmp_path: Path) -> None:
+    """Beyond 8 blocks the row's blocks get thinner (1 cm gaps kept), so the nearest
+    stays where a top grasp clears the robot's body; 14 do not fit and are refused."""
+    for k in (8, 9, 12, 13):
+        lp = load("clutter", k, tmp_path / f"k{k}")
+        xs = sorted(lp.model.objects[f"c{j}"].pose.xyz[0] for j in range(1, k + 1))
+        assert xs[0] >= CLUTTER.NEAREST - 1e-9, k
+        assert lp.model.objects["t"].pose.xyz[0] == CLUTTER.XT
+        gaps = [b - a for a, b in itertools.pairwise(xs)]
+        assert all(abs(g - CLUTTER.pitch(k)) < 1e-6 for g in gaps), k
+    with pytest.raises(ValueError, match="at most 13 blocks"):
+        CLUTTER.text(14)
+
+
+@pytest.mark.slow
+def test_blame_widens_to_blocks_the_failed_queries_never_touched(tmp_path: Path) -> None:
+    """K = 7: the failed IK touches c1-c4 and the boxes round its targets meet c5-c6;
+    with those out c7 still blocks the arm's way down, so blame widens to the movables
+    the step could still meet (nearest first) and finds every block."""
+    lp = load("clutter", 7, tmp_path)
+    tp = TaskProblem.from_loaded(lp, initial_poses=True)
+    [pick] = tp.solve().plan
+    with World.from_problem(lp) as world:
+        ref = Refiner(lp, world, RefineSettings())
+        refs, _i, failure = ref.refine_plan([pick], 0)
+        assert refs is None and isinstance(failure, StepFailure)
+        assert "c7" not in failure.colliders
+        _step, found, _ = ref.blame([pick], 0, failure, 0)
+    assert sorted(o.obstructer for o in found) == [f"c{j}" for j in range(1, 8)]
+    assert all("c7" in o.evidence["widened"] for o in found)
+
+
+@pytest.mark.slow
+def test_twelve_blocks_plan(tmp_path: Path) -> None:
+    out = plan(load("clutter", 12, tmp_path))
+    assert out.status == "solved" and out.stats["task_plans"] == 2
+    assert str(out.plan[-1]) == "Pick(t, shelf)"
+    moved = {str(s.args[0]) for s in out.plan if s.skill == "Place"}
+    assert moved == {f.obstructer for f in out.facts}

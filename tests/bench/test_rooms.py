@@ -6,7 +6,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 from bench_helpers import family, load, plan, written
+
+from tasp_cli.refine.loop import refine_problem
+from tasp_cli.refine.settings import RefineSettings
 
 ROOMS = family("rooms")
 
@@ -41,3 +45,43 @@ def test_two_rooms_close_the_door_behind(tmp_path: Path) -> None:
     assert (fact.obstructer, fact.state, fact.kind, fact.skill) == ("d1", "open", "model",
                                                                       "Erase")
     assert out.stats["task_plans"] == 2
+
+
+@pytest.mark.slow
+def test_more_doors_than_the_task_plan_budget(tmp_path: Path) -> None:
+    """Four rooms need four task plans (one door learned by each failure); with a budget
+    of two, the plans that taught a new obstruction fact do not count, so it solves, the
+    three doors closed behind the robot, and no budget retry was needed."""
+    lp = load("rooms", 4, tmp_path)
+    out = refine_problem(lp, RefineSettings(seed=0, max_task_plans=2))
+    assert out.status == "solved"
+    assert out.stats["task_plans"] == 4 and out.stats["budget_retries"] == 0
+    closes = [str(s) for s in out.plan if s.skill == "CloseDoor"]
+    assert [c.split("(")[1].split(",")[0] for c in closes] == ["d1", "d2", "d3"]
+    # with learning of obstructions bounded to one fact, the budget binds again
+    capped = refine_problem(lp, RefineSettings(seed=0, max_task_plans=2, max_facts=1))
+    assert capped.status != "solved"
+
+
+@pytest.mark.slow
+def test_the_budget_retry_keeps_obstruction_facts(tmp_path: Path) -> None:
+    """Obstruction facts were shown (the changed world freed the step): the retry before
+    exit 4 drops only the failure facts learned under a sample budget."""
+    from tasp_cli.refine.atam import _Clock
+    from tasp_cli.refine.loop import Loop
+    from tasp_cli.symbolic.failure import FailureFact
+    from tasp_cli.symbolic.obstruction import ObstructionFact
+    from tasp_cli.world.scene import World
+
+    lp = load("rooms", 2, tmp_path)
+    settings = RefineSettings(seed=0)
+    with World.from_problem(lp) as world:
+        loop = Loop(lp, settings, lambda _m: None, None, _Clock(None, None), world)
+        shown = loop.tp.add_fact(ObstructionFact("d1", "open", "model", "Erase",
+                                                 ("b1", "e1", "p_b1")))
+        guess = loop.tp.add_fact(FailureFact(skill="Pick", args=("e1", "f1", "p_f1"),
+                                             conditions=(("state_open", "d1"),), budget=6))
+        assert set(loop.tp.facts) == {shown, guess}
+        assert loop._revisit("test")
+        assert list(loop.tp.facts) == [shown]
+        assert loop.ref.settings.samples_per_step == 2 * settings.samples_per_step

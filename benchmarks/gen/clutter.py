@@ -24,7 +24,7 @@ import os
 from pathlib import Path
 
 NAME = "clutter"
-SIZES = (0, 1, 2, 3, 4, 5, 6)
+SIZES = tuple(range(0, 11))
 QUICK_SIZES = (0, 2)
 SIZE_OFFSET = 1
 
@@ -138,8 +138,10 @@ def _block(name: str, x: float, y: float, color: str, depth: float = SIZE[0]) ->
 SHELF_FRONT_MIN = 0.48
 #: the nearest a block may stand: a top grasp closer than this meets the robot's body
 NEAREST = 0.60
-#: blocks thinner than this (along the row) are not made: the family's largest K is 13
-MIN_DEPTH = 0.02
+#: blocks thinner than this (along the row) are not made, so the family's largest K is
+#: 10: at K = 11 (2.6 cm blocks) the top grasp of the block next to the target meets the
+#: target (measured), where a 3 cm block leaves the jaw room
+MIN_DEPTH = 0.03
 GAP = PITCH - SIZE[0]
 
 

@@ -25,7 +25,7 @@ import os
 from pathlib import Path
 
 NAME = "rooms"
-SIZES = (2, 3, 4, 5, 6, 7, 8)
+SIZES = (2, 3, 4, 6, 8, 12, 16, 24, 32)
 QUICK_SIZES = (2, 4)
 SIZE_OFFSET = 0
 

@@ -22,7 +22,7 @@ CLUTTER = family("clutter")
 
 def test_interface() -> None:
     assert CLUTTER.NAME == "clutter" and CLUTTER.SIZE_OFFSET == 1
-    assert tuple(range(0, 7)) == CLUTTER.SIZES
+    assert tuple(range(0, 11)) == CLUTTER.SIZES
     assert set(CLUTTER.QUICK_SIZES) <= set(CLUTTER.SIZES)
 
 
@@ -105,18 +105,18 @@ def test_ik_gives_up_when_only_the_hand_is_blocked(tmp_path: Path) -> None:
     assert free.ok
 
 
-def test_rows_up_to_thirteen_blocks_fit_the_reach(tmp_path: Path) -> None:
+def test_rows_up_to_ten_blocks_fit_the_reach(tmp_path: Path) -> None:
     """Beyond 8 blocks the row's blocks get thinner (1 cm gaps kept), so the nearest
-    stays where a top grasp clears the robot's body; 14 do not fit and are refused."""
-    for k in (8, 9, 12, 13):
+    stays where a top grasp clears the robot's body; 11 do not fit and are refused."""
+    for k in (8, 9, 10):
         lp = load("clutter", k, tmp_path / f"k{k}")
         xs = sorted(lp.model.objects[f"c{j}"].pose.xyz[0] for j in range(1, k + 1))
         assert xs[0] >= CLUTTER.NEAREST - 1e-9, k
         assert lp.model.objects["t"].pose.xyz[0] == CLUTTER.XT
         gaps = [b - a for a, b in itertools.pairwise(xs)]
         assert all(abs(g - CLUTTER.pitch(k)) < 1e-6 for g in gaps), k
-    with pytest.raises(ValueError, match="at most 13 blocks"):
-        CLUTTER.text(14)
+    with pytest.raises(ValueError, match="at most 10 blocks"):
+        CLUTTER.text(11)
 
 
 @pytest.mark.slow
@@ -138,8 +138,8 @@ def test_blame_widens_to_blocks_the_failed_queries_never_touched(tmp_path: Path)
 
 
 @pytest.mark.slow
-def test_twelve_blocks_plan(tmp_path: Path) -> None:
-    out = plan(load("clutter", 12, tmp_path))
+def test_ten_blocks_plan(tmp_path: Path) -> None:
+    out = plan(load("clutter", 10, tmp_path))
     assert out.status == "solved" and out.stats["task_plans"] == 2
     assert str(out.plan[-1]) == "Pick(t, shelf)"
     moved = {str(s.args[0]) for s in out.plan if s.skill == "Place"}

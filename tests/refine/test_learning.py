@@ -73,3 +73,18 @@ def test_a_grasp_family_that_keeps_the_place_from_fitting_is_learned(tmp_path: P
     first = json.loads((report.bundle / "plan.json").read_text())["steps"][0]
     assert first["targets"][0]["rpy"] == [3.1416, 0.0, 1.5708]       # the top family
     assert "(pick can crate top)" in (report.bundle / "plan.pddl").read_text()
+
+
+def test_jars_the_failed_queries_never_touched_are_found(tmp_path: Path) -> None:
+    """A flask under a canopy behind five jars in a row (another robot than the clutter
+    family's Spot): the failed picks touch jar1-jar4 only, and with those out jar5 still
+    meets the arm on its way in. Blame widens to the movables the step could still meet,
+    finds all five, and the plan shelves every jar before taking the flask."""
+    report = plan(LEARN / "iiwa_reach_past.yaml", tmp_path / "out", seed=0)
+    p = steps(report)
+    assert p[-1] == ("Pick", ("flask", "bench"))
+    assert {a[0] for s, a in p if s == "Place"} == {f"jar{j}" for j in range(1, 6)}
+    first = [f for f in report.summary["facts"] if f["kind"] == "pose"
+             and f["state"].endswith("_pose0")]
+    assert sorted(f["obstructer"] for f in first) == [f"jar{j}" for j in range(1, 6)]
+    assert all(f["provenance"]["widened"] == ["jar5"] for f in first)

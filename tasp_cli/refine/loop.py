@@ -3,8 +3,10 @@
 ``Refiner.refine_plan`` (refine/atam.py) refines one task plan and says what failed;
 this module turns the failure into facts (refine/learn.py), chooses where to replan
 from (the refinement graph) and keeps the loop probabilistically complete: facts are
-evidence under a sample budget, so before giving up it retries once without them,
-with a larger budget.
+evidence under a sample budget, so before giving up it retries once without the failure
+facts (obstruction facts were shown, and stay), with a larger budget. A task plan that
+teaches a new obstruction fact does not count against the task-plan budget: the budget
+bounds fruitless plans, not the size of the problem.
 
 The refinement graph: its nodes are refined prefixes of task plans. After a failure
 at step k that taught something, the plan from the root is searched first; when it
@@ -57,13 +59,16 @@ class Loop:
         self.last_failure: Failure | None = None
         self.curve: list[dict[str, float]] = []
         self.plans_tried = 0
+        #: the optimal search ran out of its budget once in this run (``_search``)
+        self.optimal_spent = False
         self.round_ = 0
         self.revisited = False
         self.learned: list[Any] = []
         self.budget = settings.max_task_plans + settings.anytime_plans
         #: (plan, step): where the last failure taught something, for the graph
         self.frontier: tuple[tuple[Any, ...], int] | None = None
-        self.stats = {"replanned_from_node": 0, "failure_facts": 0, "budget_retries": 0}
+        self.stats: dict[str, Any] = {"replanned_from_node": 0, "failure_facts": 0,
+                                      "budget_retries": 0, "optimal_spent_at_plan": None}
 
     # ------------------------------------------------------------------ run
     def run(self) -> Outcome:
@@ -89,7 +94,11 @@ class Loop:
                     break
                 continue
             assert failure is not None
-            if self._learn(plan, i, failure) == 0:
+            shown_before = self._shown()
+            learned = self._learn(plan, i, failure)
+            if self._shown() > shown_before and self._shown() <= self.settings.max_facts:
+                self.budget += 1   # a plan that showed a new obstruction paid for itself
+            if learned == 0:
                 self.frontier = None
                 self.round_ += 1           # nothing learned: fresh samples next time
                 # the next task plan is this one again: never with the same budget
@@ -125,9 +134,19 @@ class Loop:
             res, searched_s = first.result()     # searched while the world was built
             self.clock.add("task_planning", searched_s)
             return res
+        from tasp_cli.symbolic import solve
+
         t1 = time.perf_counter()
-        res = tp.solve(self.settings.planner, time_limit=self.clock.remaining())
+        planner = self.settings.planner
+        if planner == solve.AUTO and self.optimal_spent:
+            planner = solve.SATISFICING
+        res = tp.solve(planner, time_limit=self.clock.remaining())
         self.clock.add("task_planning", time.perf_counter() - t1)
+        if planner == solve.AUTO and res.stats.calls > 1:
+            # the optimal search spent its budget; the task only grows harder as facts
+            # are added, so later searches of this run go straight to lama-first
+            self.optimal_spent = True
+            self.stats["optimal_spent_at_plan"] = self.plans_tried + 1
         return res
 
     def _next_plan(self) -> tuple[Any, tuple[Any, ...]]:
@@ -204,14 +223,24 @@ class Loop:
             self.frontier = (tuple(plan), skill_step)
         return new
 
+    def _shown(self) -> int:
+        """The obstruction facts learned so far: each was shown by a changed world."""
+        from tasp_cli.symbolic.obstruction import ObstructionFact
+
+        return sum(isinstance(f, ObstructionFact) for f in self.tp.facts)
+
     def _revisit(self, why: str) -> bool:
-        """Once, before giving up: drop the facts learned under a sample budget (evidence,
-        not proof) and retry with twice the samples per step and fresh samples. Definite
-        failure facts (proved impossible, refine/diagnose.py) are kept: no budget helps."""
+        """Once, before giving up: drop the failure facts learned under a sample budget
+        (evidence, not proof) and retry with twice the samples per step and fresh samples.
+        Obstruction facts (shown: changing the obstructer freed the step) and definite
+        failure facts (proved impossible, refine/diagnose.py) are kept: no budget
+        changes them."""
         from tasp_cli.refine.cip import StepContext
+        from tasp_cli.symbolic.obstruction import ObstructionFact
         from tasp_cli.symbolic.task import TaskProblem
 
-        kept = [f for f in self.tp.facts if getattr(f, "definite", False)]
+        kept = [f for f in self.tp.facts
+                if isinstance(f, ObstructionFact) or getattr(f, "definite", False)]
         if self.revisited or len(kept) == len(self.tp.facts):
             return False
         s = self.ref.settings

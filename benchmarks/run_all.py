@@ -53,7 +53,7 @@ PROBLEMS: dict[str, tuple[Path, float | None]] = {
 }
 QUICK_PROBLEMS = ("kuka_cook", "packed_blocks")
 FAMILIES = ("rooms", "clutter", "packed", "pr2like", "assignment")
-SLOPE_TARGET = 1.2
+SLOPE_TARGET = 1.1          # issue 17: log-log slope of planning time
 RUN_TIMEOUT_S = {"full": 600.0, "quick": 120.0}
 #: extra options for every `tasp plan` run (--plan-args), e.g. ["--replan", "root"]
 PLAN_ARGS: list[str] = []

@@ -17,7 +17,7 @@ ROOMS = family("rooms")
 
 def test_interface() -> None:
     assert ROOMS.NAME == "rooms" and ROOMS.SIZE_OFFSET == 0
-    assert (2, 3, 4, 6, 8, 12, 16, 24, 32) == ROOMS.SIZES
+    assert ROOMS.SIZES == (2, 3, 4, 6, 8, 12, 16, 24, 32)
     assert set(ROOMS.QUICK_SIZES) <= set(ROOMS.SIZES)
 
 

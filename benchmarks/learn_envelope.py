@@ -50,23 +50,94 @@ def simulate(bundle: Path, seed: int, perturb: float, **kw: Any) -> Any:
                                    perturbation=Perturbation.from_sigma(perturb), **kw))
 
 
-def record(bundle: Path, demos: Path, runs: int, *, perturb: float = 0.02,
-           explore: float = 0.02, skills: tuple[str, ...] = SKILLS, first_seed: int = 1000
-           ) -> dict[str, Any]:
-    """``runs`` perturbed, exploring simulations of the bundle, demonstrations appended
-    to ``demos``; seeds ``first_seed`` on, apart from the seeds the check uses."""
-    t0 = time.perf_counter()
-    for k in range(runs):
-        simulate(bundle, first_seed + k, perturb, record_demos=demos, explore=explore,
-                 explore_skills=frozenset(skills))
+def _record_one(job: tuple[Path, Path, int, float, float, tuple[str, ...]]) -> float:
+    """One recording simulation into its own file; its CPU seconds (user+sys)."""
+    bundle, out, seed, perturb, explore, skills = job
+    t0 = time.process_time()
+    if out.exists():
+        out.unlink()
+    simulate(bundle, seed, perturb, record_demos=out, explore=explore,
+             explore_skills=frozenset(skills))
+    return time.process_time() - t0
+
+
+def _pool_map(fn: Any, jobs: list[Any], workers: int) -> list[Any]:
+    """``fn`` over ``jobs`` in order, in ``workers`` processes (spawned: each has its own
+    PyBullet); the results come back in job order whatever finishes first."""
+    if workers <= 1:
+        return [fn(j) for j in jobs]
+    import multiprocessing as mp
+
+    with mp.get_context("spawn").Pool(workers) as pool:
+        return pool.map(fn, jobs, chunksize=1)
+
+
+def _record_batch(bundle: Path, demos: Path, seeds: range, perturb: float, explore: float,
+                  skills: tuple[str, ...], jobs: int) -> list[float]:
+    """Simulations of ``seeds``, each recording into its own file, then the files joined
+    onto ``demos`` in seed order; the CPU seconds of each."""
+    parts = demos.parent / f"{demos.stem}.runs"
+    parts.mkdir(parents=True, exist_ok=True)
+    work = [(bundle, parts / f"{seed}.jsonl", seed, perturb, explore, skills)
+            for seed in seeds]
+    cpu = _pool_map(_record_one, work, jobs)
+    with open(demos, "ab") as fh:
+        for job in work:
+            fh.write(job[1].read_bytes())
+    shutil.rmtree(parts)
+    return cpu
+
+
+def _counts(demos: Path, skills: tuple[str, ...]) -> dict[str, dict[str, int]]:
     from tasp_cli.demos.io import read_demos
 
     every = read_demos(demos)
-    counts = {s: {"runs": sum(d.skill == s for d in every),
-                  "successes": sum(d.skill == s and d.success for d in every)}
-              for s in skills}
-    return {"simulations": runs, "wall_s": round(time.perf_counter() - t0, 1),
+    return {s: {"runs": sum(d.skill == s for d in every),
+                "successes": sum(d.skill == s and d.success for d in every)}
+            for s in skills}
+
+
+def record(bundle: Path, demos: Path, runs: int, *, perturb: float = 0.02,
+           explore: float = 0.02, skills: tuple[str, ...] = SKILLS, first_seed: int = 1000,
+           jobs: int = 1, top_up: bool = True) -> dict[str, Any]:
+    """At least ``runs`` demonstrations of each skill, from perturbed, exploring
+    simulations of the bundle appended to ``demos``; seeds ``first_seed`` on, apart from
+    the seeds the check uses.
+
+    First ``runs`` simulations exploring every skill. A run stops at its first failed
+    step, so a later skill is reached less often; with ``top_up``, further simulations
+    (seeds continuing, as many as the reach rate so far says are missing, three rounds
+    at most) explore only the skills still short. Each run records into its own file
+    and the files are joined in seed order, so ``jobs`` changes the wall time only."""
+    t0 = time.perf_counter()
+    cpu = _record_batch(bundle, demos, range(first_seed, first_seed + runs), perturb,
+                        explore, skills, jobs)
+    counts, rounds, seed = _counts(demos, skills), [], first_seed + runs
+    for _ in range(3 if top_up else 0):
+        short = tuple(s for s in skills if counts[s]["runs"] < runs)
+        if not short:
+            break
+        rate = min(counts[s]["runs"] for s in short) / len(cpu)
+        need = max(runs - counts[s]["runs"] for s in short)
+        n = min(runs, math.ceil(need / max(rate, 0.1)))
+        cpu += _record_batch(bundle, demos, range(seed, seed + n), perturb, explore, short,
+                             jobs)
+        rounds.append({"skills": list(short), "seeds": [seed, seed + n - 1]})
+        seed += n
+        counts = _counts(demos, skills)
+    return {"simulations": len(cpu), "seeds": [first_seed, seed - 1], "top_up": rounds,
+            "jobs": jobs, "wall_s": round(time.perf_counter() - t0, 1),
+            "cpu_s": round(sum(cpu), 1), "cpu_s_per_run": _spread(cpu),
             "demonstrations": counts}
+
+
+def _spread(xs: list[float]) -> dict[str, float]:
+    import statistics
+
+    if not xs:
+        return {}
+    return {"median": round(statistics.median(xs), 2), "min": round(min(xs), 2),
+            "max": round(max(xs), 2)}
 
 
 def learned_copy(demos: Path, folder: Path, skills: tuple[str, ...] = SKILLS,
@@ -109,43 +180,45 @@ def volumes(manifest: Path, skill: str) -> dict[str, float]:
     return out
 
 
-def check(problem: Path, work: Path, seeds: int, perturb: float) -> dict[str, Any]:
+def _check_one(job: tuple[Path, int, float]) -> tuple[bool, str, float]:
+    bundle, seed, perturb = job
+    t0 = time.process_time()
+    r = simulate(bundle, seed, perturb)
+    return bool(r.success), "" if r.success else r.summary(), time.process_time() - t0
+
+
+def check(problem: Path, work: Path, seeds: int, perturb: float, jobs: int = 1
+          ) -> dict[str, Any]:
     """Plan the problem and simulate its bundle over ``seeds`` perturbed seeds."""
+    from tasp_cli.bundle.reader import read_bundle
+
     bundle = work / "bundle"
     if bundle.exists():
         shutil.rmtree(bundle)
     rep = plan(problem, bundle)
-    steps = [s.skill for s in __import__("tasp_cli.bundle.reader", fromlist=["x"])
-             .read_bundle(bundle).plan.steps]
-    ok, fails = 0, []
-    for seed in range(seeds):
-        r = simulate(bundle, seed, perturb)
-        ok += int(r.success)
-        if not r.success:
-            fails.append({"seed": seed, "message": r.summary()})
+    steps = [s.skill for s in read_bundle(bundle).plan.steps]
+    got = _pool_map(_check_one, [(bundle, seed, perturb) for seed in range(seeds)], jobs)
+    fails = [{"seed": seed, "message": msg} for seed, (ok, msg, _) in enumerate(got)
+             if not ok]
     return {"plan_steps": steps, "task_plans": rep.summary["statistics"]["task_plans"],
-            "goal_holds": ok, "seeds": seeds, "failures": fails}
+            "goal_holds": sum(ok for ok, _, _ in got), "seeds": seeds, "failures": fails,
+            "cpu_s_per_run": _spread([c for _, _, c in got])}
 
 
 def run(runs: int, seeds: int, work: Path, perturb: float = 0.02,
-        demos: Path | None = None) -> dict[str, Any]:
+        demos: Path | None = None, jobs: int = 1) -> dict[str, Any]:
     """The whole loop; with ``demos``, learn from that file instead of recording."""
     work.mkdir(parents=True, exist_ok=True)
-    hand = check(PROBLEM, work / "hand", seeds, perturb)
+    hand = check(PROBLEM, work / "hand", seeds, perturb, jobs)
     if demos is None:
         demos = work / "demos.jsonl"
         if demos.exists():
             demos.unlink()
-        rec = record(work / "hand" / "bundle", demos, runs)
+        rec = record(work / "hand" / "bundle", demos, runs, jobs=jobs)
     else:
-        from tasp_cli.demos.io import read_demos
-
-        every = read_demos(demos)
-        rec = {"file": str(demos), "demonstrations": {
-            s: {"runs": sum(d.skill == s for d in every),
-                "successes": sum(d.skill == s and d.success for d in every)} for s in SKILLS}}
+        rec = {"file": str(demos), "demonstrations": _counts(demos, SKILLS)}
     problem, fits = learned_copy(demos, work / "learned")
-    learned = check(problem, work / "learned", seeds, perturb)
+    learned = check(problem, work / "learned", seeds, perturb, jobs)
     sizes = {s: {"hand": volumes(MANIFEST, s),
                  "learned": volumes(work / "learned" / "manifests" / MANIFEST.name, s)}
              for s in SKILLS}
@@ -161,10 +234,12 @@ def main() -> None:
     ap.add_argument("--work", type=Path, default=Path("learn-envelope-work"))
     ap.add_argument("--out", type=Path)
     ap.add_argument("--demos", type=Path, help="learn from this file instead of recording")
+    ap.add_argument("--jobs", type=int, default=1, help="simulations at once (processes); "
+                    "the figures do not depend on it")
     ap.add_argument("--smoke", action="store_true", help="6 runs, 2 seeds")
     a = ap.parse_args()
     runs, seeds = (6, 2) if a.smoke else (a.runs, a.seeds)
-    result = run(runs, seeds, a.work, a.perturb, a.demos)
+    result = run(runs, seeds, a.work, a.perturb, a.demos, a.jobs)
     for s, fit in result["fits"].items():
         print(f"{s}: {fit['demonstrations']} demonstrations; training {fit['training']}; "
               f"held out {fit['held_out']}")

@@ -78,11 +78,15 @@ def validate_records(path: Path, rows: Iterable[tuple[int, Any]], row: bool = Fa
 
 
 def _read_jsonl(path: Path) -> list[Demonstration]:
+    lines = [(n, line) for n, line in enumerate(
+        path.read_text(encoding="utf-8").splitlines(), start=1) if line.strip()]
+    try:   # pydantic's own JSON parser, about twice as fast on a run's large sweeps
+        return [Demonstration.model_validate_json(line) for _, line in lines]
+    except ValidationError:
+        pass   # read again below, to say every bad line as a JSON or a schema error
     rows: list[tuple[int, Any]] = []
     diags: list[Diagnostic] = []
-    for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
-        if not line.strip():
-            continue
+    for n, line in lines:
         try:
             rows.append((n, json.loads(line)))
         except json.JSONDecodeError as exc:
@@ -130,21 +134,54 @@ def read_demos(path: str | Path) -> list[Demonstration]:
 
 def write_demos(path: str | Path, demos: Sequence[Demonstration], *, append: bool = True
                 ) -> int:
-    """Write demonstrations (after those already in the file when ``append``), atomically:
-    an interrupted run leaves the old file whole. Returns how many the file holds."""
+    """Write demonstrations (after those already in the file when ``append``). Returns how
+    many the file holds.
+
+    A new file, a rewrite and every Parquet write go through a temporary file and a
+    rename: an interrupted run leaves the old file whole. Appending to JSONL adds the new
+    lines only (:func:`_append_jsonl`), without reading the old records back: a
+    recording of N runs appended run by run would otherwise parse O(N^2) records."""
     p = Path(path)
     kind = _kind(p)
-    old = read_demos(p) if append and p.is_file() else []
-    every = [*old, *demos]
-    rows = [d.model_dump(mode="json") for d in every]
+    rows = [d.model_dump(mode="json") for d in demos]
     if kind == "jsonl":
-        write_text_atomic(p, "".join(json.dumps(r, separators=(",", ":")) + "\n"
-                                     for r in rows))
-    else:
-        pa, pq = pyarrow_modules()
-        import io
+        text = "".join(json.dumps(r, separators=(",", ":")) + "\n" for r in rows)
+        if append and p.is_file():
+            return _append_jsonl(p, text.encode("utf-8"))
+        write_text_atomic(p, text)
+        return len(rows)
+    old = read_demos(p) if append and p.is_file() else []
+    every = [*(d.model_dump(mode="json") for d in old), *rows]
+    pa, pq = pyarrow_modules()
+    import io
 
-        buf = io.BytesIO()
-        pq.write_table(pa.Table.from_pylist(rows), buf)
-        write_bytes_atomic(p, buf.getvalue())
+    buf = io.BytesIO()
+    pq.write_table(pa.Table.from_pylist(every), buf)
+    write_bytes_atomic(p, buf.getvalue())
     return len(every)
+
+
+def _append_jsonl(path: Path, data: bytes) -> int:
+    """Append whole lines in one write, fsynced; a write that fails is cut back off, so
+    the file keeps only whole records. A file whose last line is unterminated (cut by
+    something else) is refused rather than joined onto. Returns the records it holds."""
+    import os
+
+    with open(path, "r+b") as fh:
+        size = fh.seek(0, os.SEEK_END)
+        if size:
+            fh.seek(size - 1)
+            if fh.read(1) != b"\n":
+                raise InputError([Diagnostic(Location(str(path)), "demo-json",
+                                             "the last record is unterminated (an "
+                                             "interrupted write?): fix or remove it "
+                                             "before appending")])
+        try:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        except BaseException:
+            fh.truncate(size)
+            raise
+        fh.seek(0)
+        return sum(1 for line in fh if line.strip())

@@ -48,3 +48,27 @@ def test_unknown_suffix_and_missing_file(tmp_path: Path) -> None:
         write_demos(tmp_path / "d.csv", demos(1, 0))
     with pytest.raises(InputError, match="no such demonstration file"):
         read_demos(tmp_path / "missing.jsonl")
+
+
+def test_jsonl_append_is_the_files_joined(tmp_path: Path) -> None:
+    """Appending adds the new lines only: a recording appended run by run is the same
+    bytes as the runs recorded apart and joined (what benchmarks/learn_envelope.py's
+    --jobs relies on), and the count covers the old records without reading them."""
+    data = demos(4, 3)
+    whole, a, b = tmp_path / "whole.jsonl", tmp_path / "a.jsonl", tmp_path / "b.jsonl"
+    assert write_demos(whole, data[:3]) == 3
+    assert write_demos(whole, data[3:]) == 7
+    write_demos(a, data[:3])
+    write_demos(b, data[3:])
+    assert whole.read_bytes() == a.read_bytes() + b.read_bytes()
+    assert read_demos(whole) == data
+
+
+def test_append_refuses_an_unterminated_last_record(tmp_path: Path) -> None:
+    path = tmp_path / "d.jsonl"
+    write_demos(path, demos(2, 0))
+    raw = path.read_bytes()
+    path.write_bytes(raw[:-40])                       # cut mid-record
+    with pytest.raises(InputError, match="unterminated"):
+        write_demos(path, demos(1, 0))
+    assert path.read_bytes() == raw[:-40]             # left as it was

@@ -51,14 +51,35 @@ def simulate(bundle: Path, seed: int, perturb: float, **kw: Any) -> Any:
 
 
 def _record_one(job: tuple[Path, Path, int, float, float, tuple[str, ...]]) -> float:
-    """One recording simulation into its own file; its CPU seconds (user+sys)."""
+    """One recording simulation into its own file; its CPU seconds (user+sys), as
+    measured when it ran (a file kept from an earlier run is not simulated again)."""
     bundle, out, seed, perturb, explore, skills = job
+    cpu = out.with_suffix(".cpu")
+    if out.is_file():   # not measured: nan, left out of the CPU figures
+        return float(cpu.read_text()) if cpu.is_file() else math.nan
     t0 = time.process_time()
-    if out.exists():
-        out.unlink()
-    simulate(bundle, seed, perturb, record_demos=out, explore=explore,
+    tmp = out.with_suffix(".part.jsonl")
+    if tmp.exists():
+        tmp.unlink()
+    simulate(bundle, seed, perturb, record_demos=tmp, explore=explore,
              explore_skills=frozenset(skills))
-    return time.process_time() - t0
+    spent = time.process_time() - t0
+    cpu.write_text(f"{spent:.3f}\n")
+    tmp.replace(out)
+    return spent
+
+
+def _runs_folder(demos: Path, bundle: Path, perturb: float, explore: float,
+                 skills: tuple[str, ...]) -> Path:
+    """Where each run's recording is kept, named by what decides its bytes: the plan,
+    the perturbation, the exploration and the explored skills (with the seed, its file
+    name). A rerun of the same recording (after an interruption, or with more runs)
+    takes the runs already there instead of simulating them again."""
+    import hashlib
+
+    h = hashlib.sha256((bundle / "plan.json").read_bytes())
+    h.update(json.dumps([perturb, explore, sorted(skills)]).encode())
+    return demos.parent / f"{demos.stem}.runs" / h.hexdigest()[:12]
 
 
 def _pool_map(fn: Any, jobs: list[Any], workers: int) -> list[Any]:
@@ -76,7 +97,7 @@ def _record_batch(bundle: Path, demos: Path, seeds: range, perturb: float, explo
                   skills: tuple[str, ...], jobs: int) -> list[float]:
     """Simulations of ``seeds``, each recording into its own file, then the files joined
     onto ``demos`` in seed order; the CPU seconds of each."""
-    parts = demos.parent / f"{demos.stem}.runs"
+    parts = _runs_folder(demos, bundle, perturb, explore, skills)
     parts.mkdir(parents=True, exist_ok=True)
     work = [(bundle, parts / f"{seed}.jsonl", seed, perturb, explore, skills)
             for seed in seeds]
@@ -84,7 +105,6 @@ def _record_batch(bundle: Path, demos: Path, seeds: range, perturb: float, explo
     with open(demos, "ab") as fh:
         for job in work:
             fh.write(job[1].read_bytes())
-    shutil.rmtree(parts)
     return cpu
 
 
@@ -99,27 +119,27 @@ def _counts(demos: Path, skills: tuple[str, ...]) -> dict[str, dict[str, int]]:
 
 def record(bundle: Path, demos: Path, runs: int, *, perturb: float = 0.02,
            explore: float = 0.02, skills: tuple[str, ...] = SKILLS, first_seed: int = 1000,
-           jobs: int = 1, top_up: bool = True) -> dict[str, Any]:
+           jobs: int = 1, top_up: int = 0) -> dict[str, Any]:
     """At least ``runs`` demonstrations of each skill, from perturbed, exploring
     simulations of the bundle appended to ``demos``; seeds ``first_seed`` on, apart from
     the seeds the check uses.
 
     First ``runs`` simulations exploring every skill. A run stops at its first failed
-    step, so a later skill is reached less often; with ``top_up``, further simulations
-    (seeds continuing, as many as the reach rate so far says are missing, three rounds
-    at most) explore only the skills still short. Each run records into its own file
+    step, so a later skill is reached less often: up to ``top_up`` further simulations
+    (seeds continuing, in rounds of as many as the reach rate so far says are missing)
+    explore only the skills still short. Each run records into its own file
     and the files are joined in seed order, so ``jobs`` changes the wall time only."""
     t0 = time.perf_counter()
     cpu = _record_batch(bundle, demos, range(first_seed, first_seed + runs), perturb,
                         explore, skills, jobs)
     counts, rounds, seed = _counts(demos, skills), [], first_seed + runs
-    for _ in range(3 if top_up else 0):
+    while seed < first_seed + runs + top_up:
         short = tuple(s for s in skills if counts[s]["runs"] < runs)
         if not short:
             break
         rate = min(counts[s]["runs"] for s in short) / len(cpu)
         need = max(runs - counts[s]["runs"] for s in short)
-        n = min(runs, math.ceil(need / max(rate, 0.1)))
+        n = min(first_seed + runs + top_up - seed, math.ceil(need / max(rate, 0.1)))
         cpu += _record_batch(bundle, demos, range(seed, seed + n), perturb, explore, short,
                              jobs)
         rounds.append({"skills": list(short), "seeds": [seed, seed + n - 1]})
@@ -127,16 +147,17 @@ def record(bundle: Path, demos: Path, runs: int, *, perturb: float = 0.02,
         counts = _counts(demos, skills)
     return {"simulations": len(cpu), "seeds": [first_seed, seed - 1], "top_up": rounds,
             "jobs": jobs, "wall_s": round(time.perf_counter() - t0, 1),
-            "cpu_s": round(sum(cpu), 1), "cpu_s_per_run": _spread(cpu),
+            "cpu_s": round(sum(c for c in cpu if c == c), 1), "cpu_s_per_run": _spread(cpu),
             "demonstrations": counts}
 
 
 def _spread(xs: list[float]) -> dict[str, float]:
     import statistics
 
+    xs = [x for x in xs if x == x]   # nan: not measured
     if not xs:
         return {}
-    return {"median": round(statistics.median(xs), 2), "min": round(min(xs), 2),
+    return {"runs": len(xs), "median": round(statistics.median(xs), 2), "min": round(min(xs), 2),
             "max": round(max(xs), 2)}
 
 
@@ -206,7 +227,7 @@ def check(problem: Path, work: Path, seeds: int, perturb: float, jobs: int = 1
 
 
 def run(runs: int, seeds: int, work: Path, perturb: float = 0.02,
-        demos: Path | None = None, jobs: int = 1) -> dict[str, Any]:
+        demos: Path | None = None, jobs: int = 1, top_up: int = 0) -> dict[str, Any]:
     """The whole loop; with ``demos``, learn from that file instead of recording."""
     work.mkdir(parents=True, exist_ok=True)
     hand = check(PROBLEM, work / "hand", seeds, perturb, jobs)
@@ -214,7 +235,7 @@ def run(runs: int, seeds: int, work: Path, perturb: float = 0.02,
         demos = work / "demos.jsonl"
         if demos.exists():
             demos.unlink()
-        rec = record(work / "hand" / "bundle", demos, runs, jobs=jobs)
+        rec = record(work / "hand" / "bundle", demos, runs, jobs=jobs, top_up=top_up)
     else:
         rec = {"file": str(demos), "demonstrations": _counts(demos, SKILLS)}
     problem, fits = learned_copy(demos, work / "learned")
@@ -234,12 +255,15 @@ def main() -> None:
     ap.add_argument("--work", type=Path, default=Path("learn-envelope-work"))
     ap.add_argument("--out", type=Path)
     ap.add_argument("--demos", type=Path, help="learn from this file instead of recording")
+    ap.add_argument("--top-up", type=int, default=0, metavar="N",
+                    help="at most N more simulations, exploring only the skills that got "
+                    "fewer than --runs demonstrations")
     ap.add_argument("--jobs", type=int, default=1, help="simulations at once (processes); "
                     "the figures do not depend on it")
     ap.add_argument("--smoke", action="store_true", help="6 runs, 2 seeds")
     a = ap.parse_args()
     runs, seeds = (6, 2) if a.smoke else (a.runs, a.seeds)
-    result = run(runs, seeds, a.work, a.perturb, a.demos, a.jobs)
+    result = run(runs, seeds, a.work, a.perturb, a.demos, a.jobs, a.top_up)
     for s, fit in result["fits"].items():
         print(f"{s}: {fit['demonstrations']} demonstrations; training {fit['training']}; "
               f"held out {fit['held_out']}")

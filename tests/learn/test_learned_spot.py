@@ -34,7 +34,7 @@ def test_learned_envelopes_plan_and_simulate_like_the_hand_written(tmp_path: Pat
     hand = tmp_path / "hand"
     le.plan(le.PROBLEM, hand)
     demos = tmp_path / "demos.jsonl"
-    le.record(hand, demos, runs, top_up=False)
+    le.record(hand, demos, runs)
     got = read_demos(demos)
     for skill in le.SKILLS:
         assert any(d.skill == skill and d.success for d in got), skill

@@ -12,7 +12,12 @@ learned initiation region and sweep against the hand-written ones, and the plan 
 simulate results. Every run is seeded: the same arguments give the same figures.
 
     python benchmarks/learn_envelope.py [--runs 200] [--seeds 20] [--out result.json]
+        [--jobs 2] [--top-up N] [--work DIR]
     python benchmarks/learn_envelope.py --smoke      # 6 runs, 2 seeds: the pipeline only
+
+``--jobs`` runs simulations in that many processes; each recording run writes its own
+file under ``DIR/demos.runs/<plan and settings>/SEED.jsonl`` (kept: a rerun takes the
+runs already there), joined in seed order, so the figures do not depend on it.
 """
 
 from __future__ import annotations

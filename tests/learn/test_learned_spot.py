@@ -5,8 +5,8 @@ manifests/spot.yaml, then plan and simulate the Spot scenario with that copy.
 
 Sizes: TASP_LEARN_RUNS recording simulations (default 10) and TASP_LEARN_SEEDS
 perturbed check seeds (default 3); the issue's figures (200 runs, 20 seeds) come from
-benchmarks/learn_envelope.py, which takes about two hours here (a Spot run with its
-Erase is ~35 s on this machine)."""
+benchmarks/learn_envelope.py (docs/benchmarks.md: about 50 min wall with --jobs 2 on
+the shared two cores; a recording run is 3-18 s CPU)."""
 
 from __future__ import annotations
 

@@ -4,7 +4,8 @@ Each scenario is planned once (`--seed 0`) into a temporary bundle; then each se
 `tasp simulate BUNDLE --perturb SIGMA --seed N --format json` as its own process (one
 worker per job), with no rendering. Per scenario and perturbation: the success rate
 (every step succeeded and the goal holds), the failing step classes (step status and
-skill, with the reasons), and the wall time per run, against the targets in TARGETS.
+skill, with the reasons), and the wall and CPU (user+sys) time per run, against the
+targets in TARGETS.
 
     python benchmarks/simulate.py [--seeds 20] [--jobs 2] [--out FILE]
     python benchmarks/simulate.py --scenario spot --sigma 0.03 --seeds 10
@@ -21,6 +22,7 @@ import argparse
 import collections
 import concurrent.futures
 import json
+import resource
 import statistics
 import subprocess
 import sys
@@ -54,11 +56,14 @@ def plan(problem: Path, out: Path) -> Path:
 def run_once(bundle: Path, seed: int, sigma: float) -> dict[str, Any]:
     """One simulated run as its own process; the report's outcome and where it failed."""
     t0 = time.perf_counter()
+    ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     proc = subprocess.run([sys.executable, "-m", "tasp_cli.cli", "simulate", str(bundle),
                            "--perturb", str(sigma), "--seed", str(seed), "--format", "json"],
                           capture_output=True, text=True, timeout=900)
+    ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)   # this worker runs one child at a time
+    cpu = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
     rec: dict[str, Any] = {"seed": seed, "exit": proc.returncode,
-                           "wall_s": round(time.perf_counter() - t0, 3)}
+                           "wall_s": round(time.perf_counter() - t0, 3), "cpu_s": round(cpu, 3)}
     try:
         report = json.loads(proc.stdout)
     except json.JSONDecodeError:
@@ -86,6 +91,7 @@ def summarize(name: str, sigma: float, runs: list[dict[str, Any]]) -> dict[str, 
     where = collections.Counter(f"step {r['failed']['step']} {r['failed']['skill']}"
                                 for r in runs if "failed" in r)
     walls = [r["wall_s"] for r in runs]
+    cpus = [r["cpu_s"] for r in runs]
     target = TARGETS.get(name, {}).get(sigma)
     rate = len(ok) / len(runs)
     return {"scenario": name, "sigma": sigma, "runs": len(runs), "success": len(ok),
@@ -96,18 +102,21 @@ def summarize(name: str, sigma: float, runs: list[dict[str, Any]]) -> dict[str, 
             "failed_seeds": {r["seed"]: r.get("message", r.get("error")) for r in runs
                              if r["exit"] != 0},
             "wall_median_s": round(statistics.median(walls), 3),
-            "wall_min_s": round(min(walls), 3), "wall_max_s": round(max(walls), 3)}
+            "wall_min_s": round(min(walls), 3), "wall_max_s": round(max(walls), 3),
+            "cpu_median_s": round(statistics.median(cpus), 3),
+            "cpu_min_s": round(min(cpus), 3), "cpu_max_s": round(max(cpus), 3)}
 
 
 def print_table(results: list[dict[str, Any]], seeds: list[int]) -> None:
     print(f"tasp simulate --perturb SIGMA over seeds {seeds[0]}..{seeds[-1]}")
     print(f"{'scenario':<15}{'sigma':>6}{'success':>10}{'rate':>7}{'target':>8}"
-          f"{'median s':>10}  failures")
+          f"{'median s':>10}{'cpu s':>8}  failures")
     for r in results:
         fails = "; ".join(f"{k} x{v}" for k, v in r["failure_classes"].items()) or "-"
         tgt = "-" if r["target"] is None else f"{r['target']:.0%}"
         print(f"{r['scenario']:<15}{r['sigma']:>6.3f}{r['success']:>6}/{r['runs']:<3}"
-              f"{r['success_rate']:>7.0%}{tgt:>8}{r['wall_median_s']:>10.1f}  {fails}")
+              f"{r['success_rate']:>7.0%}{tgt:>8}{r['wall_median_s']:>10.1f}"
+              f"{r['cpu_median_s']:>8.1f}  {fails}")
 
 
 def write(out: Path, seeds: list[int], results: list[dict[str, Any]],

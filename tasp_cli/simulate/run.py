@@ -116,12 +116,50 @@ def _execute(b: Bundle, lp: Any, req: SimulateRequest, loaded: dict[str, Any],
              report: RunReport, stack: contextlib.ExitStack, progress: Progress | None) -> None:
     from tasp_cli.simulate.adjust import Adjuster
     from tasp_cli.simulate.checks import check_classifiers
-    from tasp_cli.simulate.context import RunState
     from tasp_cli.simulate.executor import SimExecutor
-    from tasp_cli.simulate.mirror import unpadded
     from tasp_cli.simulate.observation import displace
-    from tasp_cli.simulate.replay import PlanReplay
     from tasp_cli.simulate.runner import Runner
+
+    run, replay = _worlds(lp, req, stack)
+    report.displaced = displace(run.sim, req.perturbation,
+                                np.random.default_rng(derive_seed(req.seed, "displace")))
+    recorder = None
+    if req.record is not None:
+        from tasp_cli.simulate.record import Recorder
+
+        recorder = Recorder(req.record, req.record_size)
+    manifest_dir = PurePosixPath(next(i.path for i in b.info.inputs
+                                      if i.role == "manifest")).parent
+
+    def files(rel: str) -> Any:
+        return b.path(str(manifest_dir / rel))
+
+    demos, explore = _demos(b, lp, req, run.sim), _exploration(req)
+    executor = SimExecutor(run, req.perturbation,
+                           np.random.default_rng(derive_seed(req.seed, "observe")), loaded,
+                           files, lp.manifest.model, recorder)
+    runner = Runner(b.plan.steps, lp.manifest.model, executor, run.belief, replay,
+                    Adjuster(run.belief, req.seed, plan_world=replay.world),
+                    lambda: run.sim_time, progress, demos=demos, explore=explore)
+    runner.run(report)
+    if demos is not None and req.record_demos is not None:
+        from tasp_cli.demos.io import write_demos
+
+        report.demos = len(demos.demos)
+        write_demos(req.record_demos, demos.demos, append=True)
+    if report.failed is None:
+        goal, _ = check_classifiers(executor, lp.manifest.model, lp.model.goal, {})
+        report.goal.update(goal)
+    if recorder is not None:
+        report.records = recorder.write()
+
+
+def _worlds(lp: Any, req: SimulateRequest, stack: contextlib.ExitStack) -> tuple[Any, Any]:
+    """The physics (the truth), the mirror (the truth without padding, for checking
+    motions), the belief and the plan's own replay, closed with ``stack``."""
+    from tasp_cli.simulate.context import RunState
+    from tasp_cli.simulate.mirror import unpadded
+    from tasp_cli.simulate.replay import PlanReplay
     from tasp_cli.world.physics import PhysicsWorld
     from tasp_cli.world.scene import World
 
@@ -136,49 +174,25 @@ def _execute(b: Bundle, lp: Any, req: SimulateRequest, loaded: dict[str, Any],
                                   margin)
     replay = PlanReplay(lp)
     stack.callback(replay.close)
-    moved = displace(sim, req.perturbation,
-                     np.random.default_rng(derive_seed(req.seed, "displace")))
-    report.displaced = moved
-    run = RunState(sim, mirror, belief)
-    recorder = None
-    if req.record is not None:
-        from tasp_cli.simulate.record import Recorder
+    return RunState(sim, mirror, belief), replay
 
-        recorder = Recorder(req.record, req.record_size)
-    manifest_dir = PurePosixPath(next(i.path for i in b.info.inputs
-                                      if i.role == "manifest")).parent
 
-    def files(rel: str) -> Any:
-        return b.path(str(manifest_dir / rel))
+def _demos(b: Bundle, lp: Any, req: SimulateRequest, sim: Any) -> Any:
+    """The demonstration recorder of ``--record-demos``, or None."""
+    if req.record_demos is None:
+        return None
+    from tasp_cli.simulate.demorecord import DemoRecorder
 
-    demos = None
-    if req.record_demos is not None:
-        from tasp_cli.simulate.demorecord import DemoRecorder
+    return DemoRecorder(sim, lp.manifest.model, {
+        "problem": b.plan.problem, "seed": req.seed, "perturb": req.perturbation.sigma,
+        "explore": req.explore})
 
-        demos = DemoRecorder(sim, lp.manifest.model, {
-            "problem": b.plan.problem, "seed": req.seed, "perturb": req.perturbation.sigma,
-            "explore": req.explore})
-    explore = None
-    if req.explore > 0:
-        from tasp_cli.simulate.explore import Exploration
 
-        explore = Exploration(req.explore, np.random.default_rng(derive_seed(req.seed,
-                                                                             "explore")),
-                              req.explore_skills)
-    executor = SimExecutor(run, req.perturbation,
-                           np.random.default_rng(derive_seed(req.seed, "observe")), loaded,
-                           files, lp.manifest.model, recorder)
-    runner = Runner(b.plan.steps, lp.manifest.model, executor, belief, replay,
-                    Adjuster(belief, req.seed, plan_world=replay.world), lambda: run.sim_time,
-                    progress, demos=demos, explore=explore)
-    runner.run(report)
-    if demos is not None and req.record_demos is not None:
-        from tasp_cli.demos.io import write_demos
+def _exploration(req: SimulateRequest) -> Any:
+    """The initiation offsets of ``--explore``, or None."""
+    if req.explore <= 0:
+        return None
+    from tasp_cli.simulate.explore import Exploration
 
-        report.demos = len(demos.demos)
-        write_demos(req.record_demos, demos.demos, append=True)
-    if report.failed is None:
-        goal, _ = check_classifiers(executor, lp.manifest.model, lp.model.goal, {})
-        report.goal.update(goal)
-    if recorder is not None:
-        report.records = recorder.write()
+    return Exploration(req.explore, np.random.default_rng(derive_seed(req.seed, "explore")),
+                       req.explore_skills)

@@ -12,7 +12,6 @@ first failure stops the run with the step, the skill and the reason.
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
 from typing import Any
@@ -28,7 +27,8 @@ from tasp_cli.simulate.adjust import Adjuster, Goal, Path
 from tasp_cli.simulate.executor import Executor, SkillCall
 from tasp_cli.simulate.explore import Exploration
 from tasp_cli.simulate.mirror import sync
-from tasp_cli.simulate.placing import placement_goal, placement_shifts
+from tasp_cli.simulate.placing import placement_goal
+from tasp_cli.simulate.recovery import Recovery, stand_alternatives
 from tasp_cli.simulate.replay import PlanReplay, reference
 from tasp_cli.simulate.report import RunReport, StepReport
 from tasp_cli.skills.boundary import SkillCrash
@@ -39,7 +39,7 @@ from tasp_cli.world.transforms import PoseT, as_pose, compose, invert, planar, p
 Progress = Callable[[str], None]
 
 
-class Runner:
+class Runner(Recovery):
     def __init__(self, steps: list[Step], manifest: Any, executor: Executor, belief: World,
                  replay: PlanReplay, adjuster: Adjuster, sim_clock: Callable[[], float],
                  progress: Progress | None = None, *, demos: Any | None = None,
@@ -120,34 +120,13 @@ class Runner:
 
     # ------------------------------------------------------------------ manipulation
     def _manipulation(self, step: Step, skill: Skill, rep: StepReport) -> None:
-        start_obs = self.observe()
-        call = self.call_for(step, skill)
-        call.observation = start_obs
+        """Head, the checks at initiation, the skill, the checks at termination, tail."""
+        call, goal = self._approach(step, skill, rep)
+        if call is None:
+            return None
         tips = [t for t in step.targets if t.kind == "tip" and t.relative_to != "initiation"]
-        goal = self.goal_of(tips[0], call.group or "") if tips else None
-        if goal is not None:
-            goal = placement_goal(goal, call, self.belief, self.replay.world)
-        if goal is not None and self.explore is not None and self.explore.covers(step.skill):
-            goal = self.explore.tip(goal)
-        call.goals = [goal] if goal else []
-        if goal is not None:
-            goal = self._head(step, skill, call, goal, rep)
-            if goal is None:
-                return None
-        # the checks of a step use the poses it was planned against, not a fresh (and
-        # differently noisy) look: only the joints are read again
-        obs = self.ex.observe()
-        self.belief.set_positions(list(obs.joints), list(obs.joints.values()))
-        why = checks.kinematic_preconditions(call, obs)
-        if not why and goal is not None:
-            err = goal.error(self.adjust.tool_at(goal, self.belief.get_positions(
-                self.belief.group_joints(goal.group))))
-            rep.checks["initiation_error_m"] = round(err[0], 4)
-            if not goal.holds(self.adjust.tool_at(goal, self.belief.get_positions(
-                    self.belief.group_joints(goal.group)))):
-                why = (f"the tool is {err[0] * 100:.1f} cm / {err[1]:.2f} rad from the "
-                       "initiation target")
         binding = {param_ref(k): v for k, v in call.args.items()}
+        why = self._initiation(call, goal, rep)
         pre, pre_why = checks.check_classifiers(self.ex, self.m, skill.pre, binding)
         rep.checks["pre"] = pre
         if why or pre_why:
@@ -168,6 +147,55 @@ class Runner:
         if not out.ok:
             self._ended(False, out.message)
             return _fail(rep, out.status, f"{step.skill} failed: {out.message}")
+        if not self._outcome(step, skill, call, init_pose, binding, rep):
+            return None
+        if out.message:
+            rep.reason = out.message
+        self._tail(step, skill, call, rep)
+        return None
+
+    def _approach(self, step: Step, skill: Skill, rep: StepReport
+                  ) -> tuple[SkillCall | None, Goal | None]:
+        """The step resolved against a fresh look and its head followed: the call and
+        the initiation goal reached (None for a step without a tip target), or no call
+        with the failure in ``rep``."""
+        start_obs = self.observe()
+        call = self.call_for(step, skill)
+        call.observation = start_obs
+        tips = [t for t in step.targets if t.kind == "tip" and t.relative_to != "initiation"]
+        goal = self.goal_of(tips[0], call.group or "") if tips else None
+        if goal is not None:
+            goal = placement_goal(goal, call, self.belief, self.replay.world)
+        if goal is not None and self.explore is not None and self.explore.covers(step.skill):
+            goal = self.explore.tip(goal)
+        call.goals = [goal] if goal else []
+        if goal is not None:
+            goal = self._head(step, skill, call, goal, rep)
+            if goal is None:
+                return None, None
+        return call, goal
+
+    def _initiation(self, call: SkillCall, goal: Goal | None, rep: StepReport) -> str:
+        """Why the robot is not where the skill may start (kinematic preconditions, the
+        initiation envelope), or ''. The checks use the poses the step was planned
+        against, not a fresh (and differently noisy) look: only the joints are read."""
+        obs = self.ex.observe()
+        self.belief.set_positions(list(obs.joints), list(obs.joints.values()))
+        why = checks.kinematic_preconditions(call, obs)
+        if not why and goal is not None:
+            now = self.adjust.tool_at(goal, self.belief.get_positions(
+                self.belief.group_joints(goal.group)))
+            err = goal.error(now)
+            rep.checks["initiation_error_m"] = round(err[0], 4)
+            if not goal.holds(now):
+                why = (f"the tool is {err[0] * 100:.1f} cm / {err[1]:.2f} rad from the "
+                       "initiation target")
+        return why
+
+    def _outcome(self, step: Step, skill: Skill, call: SkillCall, init_pose: PoseT | None,
+                 binding: dict[str, str], rep: StepReport) -> bool:
+        """The termination envelope, the nominal effects and the effect classifiers;
+        False with the failure in ``rep``."""
         obs = self.ex.observe()
         self.belief.set_positions(list(obs.joints), list(obs.joints.values()))
         why = self._termination(step, call, init_pose, rep)
@@ -182,122 +210,28 @@ class Runner:
         self._ended(not (effects_why or post_why), effects_why or post_why)
         why = why or effects_why
         if why or post_why:
-            return _fail(rep, Status.POSTCONDITION_FAILURE, why or post_why)
-        if out.message:
-            rep.reason = out.message
-        if call.group is not None:
-            tail = self.adjust.tail(step, skill, call.group, call.named)
-            if not tail.ok:
-                return _fail(rep, Status.EXECUTION_FAILURE, f"tail of step {step.index + 1} "
-                             f"({step.skill}): {tail.failure}")
-            if tail.replanned:
-                rep.replanned.append("tail")
-            for path in tail.paths:
-                if not self._follow(path, call, rep):
-                    return None
-        return None
+            _fail(rep, Status.POSTCONDITION_FAILURE, why or post_why)
+            return False
+        return True
+
+    def _tail(self, step: Step, skill: Skill, call: SkillCall, rep: StepReport) -> None:
+        """Keep or re-plan the tail and follow it."""
+        if call.group is None:
+            return
+        tail = self.adjust.tail(step, skill, call.group, call.named)
+        if not tail.ok:
+            _fail(rep, Status.EXECUTION_FAILURE, f"tail of step {step.index + 1} "
+                  f"({step.skill}): {tail.failure}")
+            return
+        if tail.replanned:
+            rep.replanned.append("tail")
+        for path in tail.paths:
+            if not self._follow(path, call, rep):
+                return
 
     def _ended(self, success: bool, reason: str) -> None:
         if self.demos is not None:
             self.demos.ended(success, reason)
-
-    def _head(self, step: Step, skill: Skill, call: SkillCall, goal: Goal,
-              rep: StepReport) -> Goal | None:
-        """Keep or re-plan the head (another grasp of the set, another placement on the
-        support when the planned one cannot be reached) and follow it; the goal it
-        reached, or None with the failure in ``rep``."""
-        plan = self.adjust.head(step, skill, goal, call.named)
-        alts = (self._alternatives(step, skill, call, goal) + placement_shifts(goal)
-                if not plan.ok else [])
-        for alt in alts:
-            again = self.adjust.head(step, skill, alt, call.named)
-            if again.ok:   # another grasp of the same set: still inside the envelope
-                plan, goal = again, alt
-                call.goals = [goal]
-                break
-        if not plan.ok:
-            plan, goal = self._restand(step, skill, call, goal, rep, plan)
-        if not plan.ok:
-            _fail(rep, Status.EXECUTION_FAILURE, f"head of step {step.index + 1} "
-                  f"({step.skill}): {plan.failure}")
-            return None
-        if plan.replanned:
-            rep.replanned.append("head")
-        attach = any(c["kind"] == "attach" for c in call.changes)
-        for k, path in enumerate(plan.paths):
-            if attach and call.group and k == max(0, len(plan.paths) - 1):
-                self.ex.open_gripper(call.group, call)
-            if not self._follow(path, call, rep):
-                return None
-        call.head = plan.paths
-        return goal
-
-    def _restand(self, step: Step, skill: Skill, call: SkillCall, goal: Goal,
-                 rep: StepReport, failed: Any) -> tuple[Any, Goal]:
-        """No head reaches the target from where the base stopped: the object (or its
-        support) is far enough from where the plan saw it that the arm's reach or a
-        collision with the support rules out every grasp. Step the base to another pose
-        the navigation could have ended at (carried by translation only, the planned
-        pose, small steps towards the target), nearest first, and try the head again."""
-        try:
-            base = self.belief.group_joints("base")
-        except KeyError:        # a fixed base: nowhere else to stand
-            base = []
-        while base and self._stands:
-            stand = self._stands.pop(0)
-            here = self.belief.get_positions(base)
-            clear = self.belief.checker.is_valid(base, stand)   # poses the base there
-            self.belief.set_positions(base, here)
-            if not clear:       # inside what the belief pads: later motions would start there
-                continue
-            # a straight, checked step: what it would hit leaves the robot where it is
-            if not self.ex.follow(Path("navigate", base, np.array([here, stand])), call).ok:
-                continue
-            self.observe()
-            for alt in [goal, *self._alternatives(step, skill, call, goal)]:
-                plan = self.adjust.head(step, skill, alt, call.named)
-                if plan.ok:
-                    rep.replanned.append("base")
-                    call.goals = [alt]
-                    return plan, alt
-        return failed, goal
-
-    def _regrasp(self, step: Step, skill: Skill, call: SkillCall, target: Any,
-                 failed: Any, rep: StepReport) -> Any:
-        """A grasp that closed on nothing, or on one side of the object: the object is
-        not where the head was planned for (pushed on the way in, or seen off). Open the
-        hand, back out along the approach just made, look again, re-plan the head to
-        the object as seen now and try the grasp once more."""
-        attach = [c["object"] for c in call.changes if c["kind"] == "attach"]
-        head = call.head
-        if len(attach) != 1 or call.group is None or not head:
-            return failed
-        if attach[0] in self.ex.observe().held:
-            return failed
-        self.ex.open_gripper(call.group, call)
-        last = head[-1]
-        if not self._follow(Path(last.kind, last.joints, last.points[::-1]), call, rep):
-            return failed
-        call.observation = self.observe()
-        goal = self._head(step, skill, call, self.goal_of(target, call.group), rep)
-        if goal is None:
-            return failed
-        rep.replanned.append("regrasp")
-        return self.ex.run_skill(call)
-
-    def _alternatives(self, step: Step, skill: Skill, call: SkillCall, goal: Goal,
-                      most: int = 4) -> list[Goal]:
-        """The grasp set's other grasps of the object as observed, nearest in orientation
-        to the planned one first: the envelope allows any of them."""
-        if skill.grasps is None:
-            return []
-        from tasp_cli.world.transforms import angle_between
-
-        goals = env.grasp_goals(self.belief, self.m, skill.grasps, env.bind(skill, step.args))
-        alts = [Goal(g.group, None, g.pose, g.tol_xyz, g.tol_rpy) for g in goals]
-        alts = [a for a in alts if angle_between(a.pose[1], goal.pose[1]) > 1e-3]
-        alts.sort(key=lambda a: angle_between(a.pose[1], goal.pose[1]))
-        return alts[:most]
 
     def _tool_pose(self, call: SkillCall) -> PoseT | None:
         if call.group is None:
@@ -400,27 +334,6 @@ class Runner:
             if t.kind == "tip" and t.relative_to in objects:
                 return t.relative_to
         return None
-
-
-#: How far the base may step from where it stopped to let a head reach, m.
-STAND_STEPS = (0.05, 0.1)
-
-
-def stand_alternatives(goals: list[np.ndarray]) -> list[np.ndarray]:
-    """Other base poses for the step after a navigation, nearest the first goal first:
-    the planned goal carried by translation only (the support may have turned without
-    the robot needing to), the other goals, then steps of STAND_STEPS along the base's
-    own x and y. The first goal is where the navigation goes."""
-    first = goals[0]
-    out: list[np.ndarray] = []
-    if len(goals) > 1:
-        out.append(np.array([first[0], first[1], goals[-1][2]]))
-        out += [np.asarray(g, dtype=float) for g in goals[1:]]
-    c, s = math.cos(float(first[2])), math.sin(float(first[2]))
-    for d in STAND_STEPS:
-        for dx, dy in ((d, 0.0), (0.0, d), (0.0, -d), (-d, 0.0)):
-            out.append(first + np.array([c * dx - s * dy, s * dx + c * dy, 0.0]))
-    return out
 
 
 def moved_base(goal: np.ndarray, ref_plan: PoseT, ref_now: PoseT) -> np.ndarray:

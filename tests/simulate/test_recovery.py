@@ -115,7 +115,7 @@ def test_the_base_poses_a_runner_may_step_to_are_nearest_first_and_along_its_axe
     step (used when no head reaches from where it stopped): the goal carried by
     translation only and the other goals first, then 5 and 10 cm steps along the base's
     own x and y (forward first), never the pose it already stands at."""
-    from tasp_cli.simulate.runner import stand_alternatives
+    from tasp_cli.simulate.recovery import stand_alternatives
 
     moved = np.array([1.0, 2.0, math.pi / 2])        # carried with a turned reference
     planned = np.array([0.9, 2.1, math.pi / 2 - 0.2])

@@ -44,6 +44,7 @@ class Recovery:
         _stands: list[np.ndarray]
 
         def observe(self) -> Any: ...
+        def _look(self) -> Any: ...
         def goal_of(self, target: Any, group: str) -> Goal: ...
         def _follow(self, path: Path, call: SkillCall, rep: StepReport) -> bool: ...
 
@@ -118,7 +119,7 @@ class Recovery:
         head = call.head
         if len(attach) != 1 or call.group is None or not head:
             return failed
-        if attach[0] in self.ex.observe().held:
+        if attach[0] in self._look().held:
             return failed
         self.ex.open_gripper(call.group, call)
         last = head[-1]

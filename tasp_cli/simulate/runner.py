@@ -26,6 +26,7 @@ from tasp_cli.simulate import checks
 from tasp_cli.simulate.adjust import Adjuster, Goal, Path
 from tasp_cli.simulate.executor import Executor, SkillCall
 from tasp_cli.simulate.explore import Exploration
+from tasp_cli.simulate.inhand import TOOL_LOOKS, HeldEstimates
 from tasp_cli.simulate.mirror import sync
 from tasp_cli.simulate.placing import placement_goal
 from tasp_cli.simulate.recovery import Recovery, stand_alternatives
@@ -57,6 +58,7 @@ class Runner(Recovery):
         self.explore = explore
         #: other base poses the last navigation could have stopped at (see _restand)
         self._stands: list[np.ndarray] = []
+        self.held = HeldEstimates()
 
     # ------------------------------------------------------------------ plan
     def run(self, report: RunReport) -> None:
@@ -85,9 +87,15 @@ class Runner(Recovery):
                 return
 
     def observe(self) -> Any:
-        obs = self.ex.observe()
+        """Look, and bring the belief up to date with what was seen."""
+        obs = self._look()
         sync(self.belief, obs)
         return obs
+
+    def _look(self) -> Any:
+        """One observation, with the in-hand poses fused over the looks since each grasp
+        (inhand.py)."""
+        return self.held.fuse(self.ex.observe())
 
     # ------------------------------------------------------------------ resolution
     def call_for(self, step: Step, skill: Skill) -> SkillCall:
@@ -161,6 +169,10 @@ class Runner(Recovery):
         with the failure in ``rep``."""
         start_obs = self.observe()
         call = self.call_for(step, skill)
+        if call.tool is not None and call.tool[0] in start_obs.held:
+            # the skill works with the held tool's frame: look at it a few more times
+            for _ in range(TOOL_LOOKS):
+                start_obs = self.observe()
         call.observation = start_obs
         tips = [t for t in step.targets if t.kind == "tip" and t.relative_to != "initiation"]
         goal = self.goal_of(tips[0], call.group or "") if tips else None
@@ -179,7 +191,7 @@ class Runner(Recovery):
         """Why the robot is not where the skill may start (kinematic preconditions, the
         initiation envelope), or ''. The checks use the poses the step was planned
         against, not a fresh (and differently noisy) look: only the joints are read."""
-        obs = self.ex.observe()
+        obs = self._look()
         self.belief.set_positions(list(obs.joints), list(obs.joints.values()))
         why = checks.kinematic_preconditions(call, obs)
         if not why and goal is not None:
@@ -196,7 +208,7 @@ class Runner(Recovery):
                  binding: dict[str, str], rep: StepReport) -> bool:
         """The termination envelope, the nominal effects and the effect classifiers;
         False with the failure in ``rep``."""
-        obs = self.ex.observe()
+        obs = self._look()
         self.belief.set_positions(list(obs.joints), list(obs.joints.values()))
         why = self._termination(step, call, init_pose, rep)
         sync(self.belief, obs)

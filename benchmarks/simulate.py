@@ -36,13 +36,17 @@ PROBLEMS = ROOT / "problems"
 SCENARIOS = {"spot": PROBLEMS / "spot_erase_board.yaml",
              "bimanual": PROBLEMS / "bimanual_peanut_butter.yaml",
              "kuka_cook": PROBLEMS / "bench" / "kuka_cook.yaml",
-             "packed_blocks": PROBLEMS / "bench" / "packed_blocks.yaml"}
+             "packed_blocks": PROBLEMS / "bench" / "packed_blocks.yaml",
+             # our own scenario of the bimanual Spread's class (a tool seen hanging,
+             # then laid flat on its surface), on another robot
+             "iiwa_paint": PROBLEMS / "bench" / "iiwa_paint.yaml"}
 #: Success-rate targets per scenario and perturbation sigma (m) (issue 16).
 TARGETS: dict[str, dict[float, float]] = {
     "spot": {0.02: 0.95, 0.03: 0.90},
     "bimanual": {0.02: 0.95, 0.03: 0.90},
     "kuka_cook": {0.02: 0.95, 0.03: 0.90},
     "packed_blocks": {0.01: 0.90},
+    "iiwa_paint": {0.02: 0.95, 0.03: 0.90},
 }
 DEFAULT_TARGET = 0.9
 

@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from sim_helpers import PROBLEMS, plan
 
 from tasp_cli.simulate import executor as executor_mod
 from tasp_cli.simulate.inhand import SLIPPED, HeldEstimates
@@ -52,14 +53,29 @@ def test_a_look_far_from_the_estimate_or_in_the_other_hand_starts_it_again() -> 
     assert est.looks("k") == 1
 
 
+@pytest.fixture(scope="module")
+def paint_bundle(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return plan(PROBLEMS / "bench" / "iiwa_paint.yaml", tmp_path_factory.mktemp("paint") / "b")
+
+
+#: The shipped bimanual scenario's knife and our own iiwa_paint's brush, the tools whose
+#: playback skill works with their frame; and the surface each last step covers.
+SCENARIOS = {"bimanual": ("knife", "coverage_b0"), "paint": ("brush", "coverage_t1")}
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("fused", [True, False])
-def test_spread_reaches_the_bread_when_single_looks_at_the_knife_are_a_centimetre_off(
-        bimanual_bundle: Path, monkeypatch: pytest.MonkeyPatch, fused: bool) -> None:
-    """Every look at the held knife is 1.2 cm off in the world plane, alternately to
-    either side (zero-mean noise, constructed). The knife hangs vertically after the
-    scoop, so the look before Spread puts the blade too high or too low once it is laid
-    flat: with one look the blade misses the bread; the mean of the looks finds it."""
+@pytest.mark.parametrize("scenario", sorted(SCENARIOS))
+def test_a_tool_laid_flat_reaches_its_surface_when_single_looks_are_a_centimetre_off(
+        request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch, scenario: str,
+        fused: bool) -> None:
+    """Every look at the held tool is 1.2 cm off in the world plane, alternately to
+    either side (zero-mean noise, constructed). The tool hangs vertically after the
+    dip, so the look before the stroke puts its working face too high or too low once
+    it is laid flat: with one look it misses the surface; the mean of the looks finds
+    it."""
+    bundle = request.getfixturevalue(f"{scenario}_bundle")
+    kind, covered = SCENARIOS[scenario]
     observe = executor_mod.observe
     looks: list[int] = []
 
@@ -68,7 +84,7 @@ def test_spread_reaches_the_bread_when_single_looks_at_the_knife_are_a_centimetr
         if pert is executor_mod.EXACT:   # the mirror's view: the truth
             return obs
         for name, (group, local) in list(obs.held.items()):
-            if sim.problem.model.objects[name].type != "knife":
+            if sim.problem.model.objects[name].type != kind:
                 continue
             looks.append(1)
             tip = sim.link_frame(sim.holds[name].tip)
@@ -81,12 +97,27 @@ def test_spread_reaches_the_bread_when_single_looks_at_the_knife_are_a_centimetr
     monkeypatch.setattr(executor_mod, "observe", alternating)
     if not fused:
         monkeypatch.setattr(HeldEstimates, "fuse", lambda self, obs: obs)
-    report = simulate(SimulateRequest(bimanual_bundle))
+    report = simulate(SimulateRequest(bundle))
     spread = report.steps[-1]
     assert looks, "the knife was seen in the hand"
     if fused:
         assert report.success, report.summary()
-        assert spread.data["coverage_b0"] >= 0.8
+        assert spread.data[covered] >= 0.8
     else:   # the situation is the failure: one look is not enough
         assert not report.success
-        assert spread.data.get("coverage_b0", 0.0) < 0.5, report.summary()
+        assert spread.data.get(covered, 0.0) < 0.5, report.summary()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_our_own_painting_scenario_simulates_under_three_centimetres(
+        paint_bundle: Path, seed: int) -> None:
+    """iiwa_paint (a single iiwa, a brush dipped bristles-down, then laid flat on a tile:
+    the Spread class on another robot and bench) under 3 cm of displacement and its
+    observation noise; the 20-seed rate is benchmarks/simulate.py's."""
+    from tasp_cli.simulate.settings import Perturbation
+
+    report = simulate(SimulateRequest(paint_bundle, seed=seed,
+                                      perturbation=Perturbation.from_sigma(0.03)))
+    assert report.success, report.summary()
+    assert report.steps[-1].data["coverage_t1"] >= 0.5

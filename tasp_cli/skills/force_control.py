@@ -59,6 +59,8 @@ DEPTH = (-0.01, 0.015)
 KP = 1.5e-4
 #: How far the tool backs off the surface to change arm configuration, m.
 CLEARANCE = 0.12
+#: How closely a lift follows its line once the tool is off the surface, m (on it: 2 mm).
+AIR_TOL = 0.01
 #: How far the search for contact may shift the commanded depth along the surface
 #: normal beyond DEPTH, m (the tool's face is only where the perceived grasp puts it),
 #: and the shift per search step.
@@ -134,13 +136,14 @@ class _Wiper(StrokePlanner):
         return compose(self.surface, as_pose((self.face - d, pt[0], pt[1])))[0], \
             self.start[1]
 
-    def ik(self, pt: Point, depth: float, seed: np.ndarray) -> np.ndarray | None:
+    def ik(self, pt: Point, depth: float, seed: np.ndarray, tol: float = 0.002
+           ) -> np.ndarray | None:
         """An arm configuration for the tool at ``pt``, or None when none near ``seed``
         is free: IK knows nothing of the walls around the surface, and under pose noise
         the planned branch can put the elbow into one, so strokes are planned (and
         followed) only through configurations that hit nothing but the step's objects."""
         sol = self.ctx.ik(self.group, self.pose_at(pt, depth), tool=self.tool, seed=seed,
-                          tol_xyz=0.002, tol_rpy=0.05, free_roll=True, base=self.plan_base)
+                          tol_xyz=tol, tol_rpy=0.05, free_roll=True, base=self.plan_base)
         if sol is None:
             return None
         if self.plan_base is not None and self.base_joints:
@@ -256,7 +259,10 @@ class _Wiper(StrokePlanner):
             out: list[np.ndarray] = []
             qq = q
             for k in range(1, n + 1):
-                sol = self.ik(pt, depth - (CLEARANCE + depth) * k / n, qq)
+                d = depth - (CLEARANCE + depth) * k / n
+                # off the surface the tool need not be where it would press: a wrist
+                # pinned at its limit leaves it a few millimetres off the line
+                sol = self.ik(pt, d, qq, AIR_TOL if d < 0 else 0.002)
                 if sol is None or float(np.max(np.abs(sol - qq))) > jump:
                     break
                 out.append(sol)

@@ -130,3 +130,28 @@ def test_the_base_poses_a_runner_may_step_to_are_nearest_first_and_along_its_axe
         [0.05] * 4 + [0.1] * 4
     only = stand_alternatives([moved])                 # one goal: only the steps
     assert len(only) == 8
+
+
+@pytest.mark.slow
+def test_a_lift_off_the_surface_goes_on_where_the_arm_holds_its_line_only_roughly(
+        spot_bundle: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every arm configuration more than 1 cm off the board is a few millimetres off the
+    lift's line (as with a wrist pinned at its limit, seen under 3 cm of noise): held to
+    the 2 mm of a press, every lift stopped short and every stroke after the first was
+    left out ('the arm cannot back off the surface'); off the surface the lift follows
+    its line to AIR_TOL and the wipe covers the board."""
+    from tasp_cli.skills import force_control
+
+    ik = force_control._Wiper.ik
+
+    def pinned(self: Any, pt: Any, depth: float, seed: Any, tol: float = 0.002) -> Any:
+        if depth + self.loop.bias < -0.01 and tol < 0.005:
+            return None
+        return ik(self, pt, depth, seed, tol)
+
+    monkeypatch.setattr(force_control._Wiper, "ik", pinned)
+    report = simulate(SimulateRequest(spot_bundle))
+    erase = report.steps[-1]
+    assert report.success, report.summary()
+    assert erase.data["skipped"] == 0
+    assert erase.data["coverage"] >= 0.9

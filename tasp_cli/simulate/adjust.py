@@ -228,31 +228,53 @@ class Adjuster:
         q_goal = q_init if still_in else self._ik(goal, goal.pose, q_init, key, named, True)
         if q_goal is None:
             return Plan([], True, "no IK solution reaches the re-resolved initiation target")
-        paths: list[Path] = []
-        q_pre = q_goal
+        q_pre: np.ndarray | None = q_goal
         pre_pose = goal.pose
+        seg: Path | None = None
         if approach is not None:
             pre_pose = env.offset_pose(goal.pose, approach)
-            seed_q = planned[0].points[-1] if len(planned) > 1 else q_goal
-            pre_goal = Goal(goal.group, goal.tool, pre_pose, goal.tol_xyz, goal.tol_rpy)
-            if not (len(planned) > 1 and pre_goal.holds(self.tool_at(goal, seed_q))):
-                seed_q = self._ik(pre_goal, pre_pose, seed_q, (*key, "pre"), named, False)
-                if seed_q is None:
-                    return Plan([], True, "no IK solution at the re-resolved pre-pose")
-            q_pre = np.asarray(seed_q)
+            q_pre, seg = self._approach(goal, q_goal, pre_pose, planned, named, key)
+            if seg is None:
+                return Plan([], True, "no IK solution at the re-resolved pre-pose"
+                            if q_pre is None else "the straight approach to the "
+                            "re-resolved target is blocked or out of reach")
+        assert q_pre is not None
         pairs = touching(self.w, sorted(named), goal.group) if approach is None else []
         free = self._plan(joints, q_now, q_pre, (*key, "free"), pairs)
         if not free.ok:
             return free
-        paths += free.paths
-        if approach is not None:
+        return Plan([*free.paths, *([seg] if seg is not None else [])], True)
+
+    def _approach(self, goal: Goal, q_goal: np.ndarray, pre_pose: PoseT, planned: list[Path],
+                  named: frozenset[str], key: tuple[Any, ...]
+                  ) -> tuple[np.ndarray | None, Path | None]:
+        """The straight approach from the pre-pose to the target: (the configuration it
+        starts from, the path), the path None when there is none. From an IK solution at
+        the pre-pose first (the planned one if it still holds); when that has none, or
+        its straight line is blocked or leaves the reach, the line is traced backwards
+        from the configuration at the target and reversed: after the support turned, the
+        pre-pose IK near the planned branch can fail where the target's own branch
+        still backs straight out."""
+        seed_q = planned[0].points[-1] if len(planned) > 1 else q_goal
+        pre_goal = Goal(goal.group, goal.tool, pre_pose, goal.tol_xyz, goal.tol_rpy)
+        q_pre: np.ndarray | None = np.asarray(seed_q)
+        if not (len(planned) > 1 and pre_goal.holds(self.tool_at(goal, seed_q))):
+            q_pre = self._ik(pre_goal, pre_pose, seed_q, (*key, "pre"), named, False)
+        if q_pre is not None:
             seg = self.cartesian(goal.group, q_pre, pre_pose, goal.pose, goal.tool, "head",
                                  named, (*key, "approach"))
-            if seg is None:
-                return Plan([], True, "the straight approach to the re-resolved target is "
-                                      "blocked or out of reach")
-            paths.append(seg)
-        return Plan(paths, True)
+            if seg is not None:
+                return q_pre, seg
+        back = self.cartesian(goal.group, q_goal, goal.pose, pre_pose, goal.tool, "head",
+                              named, (*key, "approach-back"))
+        if back is None:
+            return q_pre, None
+        before = self.w.get_positions(back.joints)
+        clear = self.w.checker.is_valid(back.joints, back.points[-1])   # poses the arm there
+        self.w.set_positions(back.joints, before)
+        if not clear:   # the free motion could not end there
+            return q_pre, None
+        return back.points[-1], Path("head", back.joints, back.points[::-1].copy())
 
     def _plan(self, joints: list[str], q0: np.ndarray, q1: np.ndarray, key: tuple[Any, ...],
               pairs: list[tuple[str, str]], kind: str = "head") -> Plan:

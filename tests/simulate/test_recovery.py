@@ -155,3 +155,29 @@ def test_a_lift_off_the_surface_goes_on_where_the_arm_holds_its_line_only_roughl
     assert report.success, report.summary()
     assert erase.data["skipped"] == 0
     assert erase.data["coverage"] >= 0.9
+
+
+def test_a_head_whose_pre_pose_has_no_ik_backs_the_line_out_of_the_target(
+        kuka_bundle: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every re-resolved pre-pose has no IK solution near the planned branch (as after a
+    support turned under the object): each re-planned head traces its straight approach
+    backwards from the configuration at the target and follows it reversed."""
+    from tasp_cli.simulate.adjust import Adjuster
+    from tasp_cli.simulate.settings import Perturbation
+
+    ik = Adjuster._ik
+    refused: list[tuple[Any, ...]] = []
+
+    def no_pre_pose(self: Adjuster, goal: Any, pose: Any, seed_q: Any, key: tuple[Any, ...],
+                    named: frozenset[str], allow: bool) -> Any:
+        if "pre" in key:
+            refused.append(key)
+            return None
+        return ik(self, goal, pose, seed_q, key, named, allow)
+
+    monkeypatch.setattr(Adjuster, "_ik", no_pre_pose)
+    report = simulate(SimulateRequest(kuka_bundle, seed=1,
+                                      perturbation=Perturbation.from_sigma(0.01)))
+    assert refused, "some head was re-planned with a straight approach"
+    assert report.success, report.summary()
+    assert any("head" in s.replanned for s in report.steps)

@@ -19,17 +19,17 @@ from __future__ import annotations
 
 import contextlib
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from tasp_cli.bundle.format import Segment, Step
+from tasp_cli.bundle.format import Step
 from tasp_cli.manifest.model import Skill
 from tasp_cli.motion import envelope as env
 from tasp_cli.motion.bind import bind, navigate_base
 from tasp_cli.motion.planner import PlannerSettings, plan_motion
 from tasp_cli.motion.seeding import derive_seed
+from tasp_cli.simulate.targets import Goal, Path, Plan
 from tasp_cli.world.kinematics import ik, tool_pose
 from tasp_cli.world.pathcheck import check_path
 from tasp_cli.world.scene import World
@@ -41,55 +41,6 @@ SAME_Q = 1e-4
 NEAR_TRIES = 6
 #: An object this far (m, rad) from where the plan has it has moved.
 MOVED = 1e-3
-
-
-@dataclass
-class Path:
-    """One executable motion: joint names and an (N, dof) array of waypoints."""
-
-    kind: str
-    joints: list[str]
-    points: np.ndarray
-
-    @classmethod
-    def of(cls, seg: Segment) -> Path:
-        return cls(seg.kind, list(seg.joint_names),
-                   np.array([pt.positions for pt in seg.points], dtype=float))
-
-
-@dataclass
-class Goal:
-    """A re-resolved tip (or tool-frame) target."""
-
-    group: str
-    tool: tuple[str, str] | None
-    pose: PoseT
-    tol_xyz: float
-    tol_rpy: float
-    #: rotation taking a direction in the tip frame into this target's frame, when the
-    #: target is a held object's (a placement) and the manifest's approach is the tip's
-    approach_in: np.ndarray | None = None
-
-    def error(self, pose: PoseT) -> tuple[float, float]:
-        return (float(np.linalg.norm(pose[0] - self.pose[0])),
-                angle_between(pose[1], self.pose[1]))
-
-    def holds(self, pose: PoseT, slack: float = 1.0) -> bool:
-        ep, er = self.error(pose)
-        return ep <= self.tol_xyz * slack and (self.tol_rpy >= np.pi or er <= self.tol_rpy * slack)
-
-
-@dataclass
-class Plan:
-    """Adjusted motions for one phase, or why there are none."""
-
-    paths: list[Path]
-    replanned: bool = False
-    failure: str = ""
-
-    @property
-    def ok(self) -> bool:
-        return not self.failure
 
 
 def touching(world: World, named: Sequence[str], group: str | None) -> list[tuple[str, str]]:

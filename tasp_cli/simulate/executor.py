@@ -16,11 +16,11 @@ from typing import Any, Protocol
 import numpy as np
 
 from tasp_cli.bundle.format import Step
-from tasp_cli.simulate.adjust import Goal, Path
 from tasp_cli.simulate.context import RunState, SimContext
 from tasp_cli.simulate.mirror import sync
 from tasp_cli.simulate.observation import Observation, observe
 from tasp_cli.simulate.settings import Perturbation
+from tasp_cli.simulate.targets import Goal, Path
 from tasp_cli.skills.boundary import guarded
 from tasp_cli.skills.protocol import Motion, SkillOutcome, Status
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tasp_cli.simulate.adjust import Goal
+from tasp_cli.simulate.targets import Goal
 from tasp_cli.world.transforms import quat_mul
 
 

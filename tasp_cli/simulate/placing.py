@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from tasp_cli.simulate.adjust import Goal
 from tasp_cli.simulate.executor import SkillCall
+from tasp_cli.simulate.targets import Goal
 from tasp_cli.world.scene import World
 from tasp_cli.world.transforms import compose, quat_to_matrix
 

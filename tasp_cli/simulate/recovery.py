@@ -20,10 +20,10 @@ import numpy as np
 from tasp_cli.bundle.format import Step
 from tasp_cli.manifest.model import Skill
 from tasp_cli.motion import envelope as env
-from tasp_cli.simulate.adjust import Goal, Path
 from tasp_cli.simulate.executor import SkillCall
 from tasp_cli.simulate.placing import placement_shifts
 from tasp_cli.simulate.report import StepReport
+from tasp_cli.simulate.targets import Goal, Path
 from tasp_cli.skills.protocol import Status
 from tasp_cli.world.transforms import angle_between
 

@@ -23,7 +23,7 @@ from tasp_cli.manifest.common import param_ref
 from tasp_cli.manifest.model import AttachChange, DetachChange, ModelChange, Skill
 from tasp_cli.motion import envelope as env
 from tasp_cli.simulate import checks
-from tasp_cli.simulate.adjust import Adjuster, Goal, Path
+from tasp_cli.simulate.adjust import Adjuster
 from tasp_cli.simulate.executor import Executor, SkillCall
 from tasp_cli.simulate.explore import Exploration
 from tasp_cli.simulate.inhand import TOOL_LOOKS, HeldEstimates
@@ -32,6 +32,7 @@ from tasp_cli.simulate.placing import placement_goal
 from tasp_cli.simulate.recovery import Recovery, stand_alternatives
 from tasp_cli.simulate.replay import PlanReplay, reference
 from tasp_cli.simulate.report import RunReport, StepReport
+from tasp_cli.simulate.targets import Goal, Path
 from tasp_cli.skills.boundary import SkillCrash
 from tasp_cli.skills.protocol import Status
 from tasp_cli.world.scene import World

@@ -39,13 +39,16 @@ def placement_goal(goal: Goal, call: SkillCall, belief: World, plan_w: World) ->
 
 #: How far a placement may be moved when the planned one cannot be reached (m): a
 #: physical grasp is off the planned one by up to a centimetre or two, which can put
-#: the hand where the plan left the object only a centimetre of room.
-PLACEMENT_SHIFTS = (0.015, 0.03)
+#: the hand where the plan left the object only a centimetre of room; and a support
+#: displaced towards a fixed arm can bring the planned placement inside the arm's
+#: reach from above (closer to its base than it can fold), which only 5-8 cm further
+#: out gets back.
+PLACEMENT_SHIFTS = (0.015, 0.03, 0.05, 0.08)
 
 
 def placement_shifts(goal: Goal, turns: int = 8) -> list[Goal]:
     """A placement target moved on its support, nearest first: ``turns`` directions at
-    the first distance, the four axes at the next. The envelope of a placing skill is
+    the first distance, the four axes at each further one. The envelope of a placing skill is
     any resting pose on the support (``on``), so these are other poses of it; the skill
     checks that the object rests on the support."""
     if goal.tool is None or goal.tool[1]:

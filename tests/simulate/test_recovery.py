@@ -181,3 +181,24 @@ def test_a_head_whose_pre_pose_has_no_ik_backs_the_line_out_of_the_target(
     assert refused, "some head was re-planned with a straight approach"
     assert report.success, report.summary()
     assert any("head" in s.replanned for s in report.steps)
+
+
+def test_a_placement_brought_inside_a_fixed_arms_reach_is_moved_out_on_its_support(
+        kuka_bundle: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The sink stands 9 cm nearer the fixed arm than the map says (as the floor's and its
+    own displacement put it under 3 cm of noise): the planned placement is then closer
+    to the arm's base than it can reach from above, and so are the 1.5 and 3 cm shifts;
+    a placement 5-8 cm further out on the sink is reached and the celery rests there."""
+    from tasp_cli.simulate import observation
+
+    def nearer(world: Any, pert: Any, rng: Any) -> dict[str, list[float]]:
+        pos, quat = world.object_pose("sink")
+        world.set_object_pose("sink", (pos + np.array([0.09, 0.0, 0.0]), quat))
+        return {"sink": [0.09, 0.0, 0.0]}
+
+    monkeypatch.setattr(observation, "displace", nearer)
+    report = simulate(SimulateRequest(kuka_bundle))
+    assert report.displaced == {"sink": [0.09, 0.0, 0.0]}
+    assert report.success, report.summary()
+    place = report.steps[1]
+    assert place.skill == "Place" and "head" in place.replanned

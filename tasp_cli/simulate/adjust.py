@@ -19,17 +19,17 @@ from __future__ import annotations
 
 import contextlib
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from tasp_cli.bundle.format import Segment, Step
+from tasp_cli.bundle.format import Step
 from tasp_cli.manifest.model import Skill
 from tasp_cli.motion import envelope as env
 from tasp_cli.motion.bind import bind, navigate_base
 from tasp_cli.motion.planner import PlannerSettings, plan_motion
 from tasp_cli.motion.seeding import derive_seed
+from tasp_cli.simulate.targets import Goal, Path, Plan
 from tasp_cli.world.kinematics import ik, tool_pose
 from tasp_cli.world.pathcheck import check_path
 from tasp_cli.world.scene import World
@@ -41,55 +41,6 @@ SAME_Q = 1e-4
 NEAR_TRIES = 6
 #: An object this far (m, rad) from where the plan has it has moved.
 MOVED = 1e-3
-
-
-@dataclass
-class Path:
-    """One executable motion: joint names and an (N, dof) array of waypoints."""
-
-    kind: str
-    joints: list[str]
-    points: np.ndarray
-
-    @classmethod
-    def of(cls, seg: Segment) -> Path:
-        return cls(seg.kind, list(seg.joint_names),
-                   np.array([pt.positions for pt in seg.points], dtype=float))
-
-
-@dataclass
-class Goal:
-    """A re-resolved tip (or tool-frame) target."""
-
-    group: str
-    tool: tuple[str, str] | None
-    pose: PoseT
-    tol_xyz: float
-    tol_rpy: float
-    #: rotation taking a direction in the tip frame into this target's frame, when the
-    #: target is a held object's (a placement) and the manifest's approach is the tip's
-    approach_in: np.ndarray | None = None
-
-    def error(self, pose: PoseT) -> tuple[float, float]:
-        return (float(np.linalg.norm(pose[0] - self.pose[0])),
-                angle_between(pose[1], self.pose[1]))
-
-    def holds(self, pose: PoseT, slack: float = 1.0) -> bool:
-        ep, er = self.error(pose)
-        return ep <= self.tol_xyz * slack and (self.tol_rpy >= np.pi or er <= self.tol_rpy * slack)
-
-
-@dataclass
-class Plan:
-    """Adjusted motions for one phase, or why there are none."""
-
-    paths: list[Path]
-    replanned: bool = False
-    failure: str = ""
-
-    @property
-    def ok(self) -> bool:
-        return not self.failure
 
 
 def touching(world: World, named: Sequence[str], group: str | None) -> list[tuple[str, str]]:
@@ -228,31 +179,53 @@ class Adjuster:
         q_goal = q_init if still_in else self._ik(goal, goal.pose, q_init, key, named, True)
         if q_goal is None:
             return Plan([], True, "no IK solution reaches the re-resolved initiation target")
-        paths: list[Path] = []
-        q_pre = q_goal
+        q_pre: np.ndarray | None = q_goal
         pre_pose = goal.pose
+        seg: Path | None = None
         if approach is not None:
             pre_pose = env.offset_pose(goal.pose, approach)
-            seed_q = planned[0].points[-1] if len(planned) > 1 else q_goal
-            pre_goal = Goal(goal.group, goal.tool, pre_pose, goal.tol_xyz, goal.tol_rpy)
-            if not (len(planned) > 1 and pre_goal.holds(self.tool_at(goal, seed_q))):
-                seed_q = self._ik(pre_goal, pre_pose, seed_q, (*key, "pre"), named, False)
-                if seed_q is None:
-                    return Plan([], True, "no IK solution at the re-resolved pre-pose")
-            q_pre = np.asarray(seed_q)
+            q_pre, seg = self._approach(goal, q_goal, pre_pose, planned, named, key)
+            if seg is None:
+                return Plan([], True, "no IK solution at the re-resolved pre-pose"
+                            if q_pre is None else "the straight approach to the "
+                            "re-resolved target is blocked or out of reach")
+        assert q_pre is not None
         pairs = touching(self.w, sorted(named), goal.group) if approach is None else []
         free = self._plan(joints, q_now, q_pre, (*key, "free"), pairs)
         if not free.ok:
             return free
-        paths += free.paths
-        if approach is not None:
+        return Plan([*free.paths, *([seg] if seg is not None else [])], True)
+
+    def _approach(self, goal: Goal, q_goal: np.ndarray, pre_pose: PoseT, planned: list[Path],
+                  named: frozenset[str], key: tuple[Any, ...]
+                  ) -> tuple[np.ndarray | None, Path | None]:
+        """The straight approach from the pre-pose to the target: (the configuration it
+        starts from, the path), the path None when there is none. From an IK solution at
+        the pre-pose first (the planned one if it still holds); when that has none, or
+        its straight line is blocked or leaves the reach, the line is traced backwards
+        from the configuration at the target and reversed: after the support turned, the
+        pre-pose IK near the planned branch can fail where the target's own branch
+        still backs straight out."""
+        seed_q = planned[0].points[-1] if len(planned) > 1 else q_goal
+        pre_goal = Goal(goal.group, goal.tool, pre_pose, goal.tol_xyz, goal.tol_rpy)
+        q_pre: np.ndarray | None = np.asarray(seed_q)
+        if not (len(planned) > 1 and pre_goal.holds(self.tool_at(goal, seed_q))):
+            q_pre = self._ik(pre_goal, pre_pose, seed_q, (*key, "pre"), named, False)
+        if q_pre is not None:
             seg = self.cartesian(goal.group, q_pre, pre_pose, goal.pose, goal.tool, "head",
                                  named, (*key, "approach"))
-            if seg is None:
-                return Plan([], True, "the straight approach to the re-resolved target is "
-                                      "blocked or out of reach")
-            paths.append(seg)
-        return Plan(paths, True)
+            if seg is not None:
+                return q_pre, seg
+        back = self.cartesian(goal.group, q_goal, goal.pose, pre_pose, goal.tool, "head",
+                              named, (*key, "approach-back"))
+        if back is None:
+            return q_pre, None
+        before = self.w.get_positions(back.joints)
+        clear = self.w.checker.is_valid(back.joints, back.points[-1])   # poses the arm there
+        self.w.set_positions(back.joints, before)
+        if not clear:   # the free motion could not end there
+            return q_pre, None
+        return back.points[-1], Path("head", back.joints, back.points[::-1].copy())
 
     def _plan(self, joints: list[str], q0: np.ndarray, q1: np.ndarray, key: tuple[Any, ...],
               pairs: list[tuple[str, str]], kind: str = "head") -> Plan:

@@ -115,7 +115,7 @@ def test_the_base_poses_a_runner_may_step_to_are_nearest_first_and_along_its_axe
     step (used when no head reaches from where it stopped): the goal carried by
     translation only and the other goals first, then 5 and 10 cm steps along the base's
     own x and y (forward first), never the pose it already stands at."""
-    from tasp_cli.simulate.runner import stand_alternatives
+    from tasp_cli.simulate.recovery import stand_alternatives
 
     moved = np.array([1.0, 2.0, math.pi / 2])        # carried with a turned reference
     planned = np.array([0.9, 2.1, math.pi / 2 - 0.2])
@@ -130,3 +130,75 @@ def test_the_base_poses_a_runner_may_step_to_are_nearest_first_and_along_its_axe
         [0.05] * 4 + [0.1] * 4
     only = stand_alternatives([moved])                 # one goal: only the steps
     assert len(only) == 8
+
+
+@pytest.mark.slow
+def test_a_lift_off_the_surface_goes_on_where_the_arm_holds_its_line_only_roughly(
+        spot_bundle: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every arm configuration more than 1 cm off the board is a few millimetres off the
+    lift's line (as with a wrist pinned at its limit, seen under 3 cm of noise): held to
+    the 2 mm of a press, every lift stopped short and every stroke after the first was
+    left out ('the arm cannot back off the surface'); off the surface the lift follows
+    its line to AIR_TOL and the wipe covers the board."""
+    from tasp_cli.skills import force_control
+
+    ik = force_control._Wiper.ik
+
+    def pinned(self: Any, pt: Any, depth: float, seed: Any, tol: float = 0.002) -> Any:
+        if depth + self.loop.bias < -0.01 and tol < 0.005:
+            return None
+        return ik(self, pt, depth, seed, tol)
+
+    monkeypatch.setattr(force_control._Wiper, "ik", pinned)
+    report = simulate(SimulateRequest(spot_bundle))
+    erase = report.steps[-1]
+    assert report.success, report.summary()
+    assert erase.data["skipped"] == 0
+    assert erase.data["coverage"] >= 0.9
+
+
+def test_a_head_whose_pre_pose_has_no_ik_backs_the_line_out_of_the_target(
+        kuka_bundle: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every re-resolved pre-pose has no IK solution near the planned branch (as after a
+    support turned under the object): each re-planned head traces its straight approach
+    backwards from the configuration at the target and follows it reversed."""
+    from tasp_cli.simulate.adjust import Adjuster
+    from tasp_cli.simulate.settings import Perturbation
+
+    ik = Adjuster._ik
+    refused: list[tuple[Any, ...]] = []
+
+    def no_pre_pose(self: Adjuster, goal: Any, pose: Any, seed_q: Any, key: tuple[Any, ...],
+                    named: frozenset[str], allow: bool) -> Any:
+        if "pre" in key:
+            refused.append(key)
+            return None
+        return ik(self, goal, pose, seed_q, key, named, allow)
+
+    monkeypatch.setattr(Adjuster, "_ik", no_pre_pose)
+    report = simulate(SimulateRequest(kuka_bundle, seed=1,
+                                      perturbation=Perturbation.from_sigma(0.01)))
+    assert refused, "some head was re-planned with a straight approach"
+    assert report.success, report.summary()
+    assert any("head" in s.replanned for s in report.steps)
+
+
+def test_a_placement_brought_inside_a_fixed_arms_reach_is_moved_out_on_its_support(
+        kuka_bundle: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The sink stands 9 cm nearer the fixed arm than the map says (as the floor's and its
+    own displacement put it under 3 cm of noise): the planned placement is then closer
+    to the arm's base than it can reach from above, and so are the 1.5 and 3 cm shifts;
+    a placement 5-8 cm further out on the sink is reached and the celery rests there."""
+    from tasp_cli.simulate import observation
+
+    def nearer(world: Any, pert: Any, rng: Any) -> dict[str, list[float]]:
+        pos, quat = world.object_pose("sink")
+        world.set_object_pose("sink", (pos + np.array([0.09, 0.0, 0.0]), quat))
+        return {"sink": [0.09, 0.0, 0.0]}
+
+    monkeypatch.setattr(observation, "displace", nearer)
+    report = simulate(SimulateRequest(kuka_bundle))
+    assert report.displaced == {"sink": [0.09, 0.0, 0.0]}
+    assert report.success, report.summary()
+    place = report.steps[1]
+    assert place.skill == "Place" and "head" in place.replanned

@@ -95,10 +95,11 @@ def test_a_press_beyond_the_arms_reach_leaves_the_point_instead_of_searching_dee
             first.append(pt)
         return press(self, pt, seed)
 
-    def short_reach(self: Any, pt: Any, depth: float, seed: Any) -> Any:
+    def short_reach(self: Any, pt: Any, depth: float, seed: Any, tol: float = 0.002
+                    ) -> Any:
         if first and pt == first[0] and depth > 0.0:
             return None
-        return ik(self, pt, depth, seed)
+        return ik(self, pt, depth, seed, tol)
 
     monkeypatch.setattr(force_control._Wiper, "press", first_press)
     monkeypatch.setattr(force_control._Wiper, "ik", short_reach)

@@ -115,8 +115,9 @@ def _movable_obstructers(world: World, names: Sequence[str], failure: StepFailur
     that block only jointly (each leaves a gap the other closes) yield no fact: a
     conjunction of conditions is not a fact this version encodes.
 
-    When taking ``names`` out does not free the step, ``more`` (the movables it could
-    still meet) are taken out with them, and the test goes on over the union."""
+    When taking ``names`` out does not free the step and the failure met something,
+    ``more`` (the movables it could still meet) are taken out with them, and the test
+    goes on over the union."""
     if not names and not more:
         return []
     snap = world.snapshot()
@@ -134,7 +135,9 @@ def _movable_obstructers(world: World, names: Sequence[str], failure: StepFailur
             ok = retest()
             world.restore(snap)
         widened: list[str] = []
-        if not ok and more:
+        # only a failure that met something is worth widening: out of reach, no
+        # object taken away brings the target closer
+        if not ok and more and failure.colliders:
             names, widened = [*names, *more], list(more)
             out_except(None)
             ok = retest()

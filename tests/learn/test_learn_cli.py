@@ -12,6 +12,7 @@ from demo_helpers import demos
 
 from tasp_cli.cli import _run
 from tasp_cli.demos.io import write_demos
+from tasp_cli.manifest.files import display_path
 from tasp_cli.manifest.load import load_manifest
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -100,7 +101,7 @@ def test_bad_input_exits_2(capsys: pytest.CaptureFixture[str], setup: tuple[Path
     manifest, path = setup
     code, _, err = _cli(capsys, "learn-envelope", path, "-m", manifest, "--skill", "CloseDor")
     assert code == 2 and "no skill 'CloseDor' (did you mean 'CloseDoor'?)" in err
-    assert f"{manifest}:" in err
+    assert f"{display_path(manifest)}:" in err     # as messages show paths
     code, _, err = _cli(capsys, "learn-envelope", path, "-m", manifest, "--skill", "Erase")
     assert code == 2 and "no demonstrations of skill 'Erase' (the files hold CloseDoor)" in err
     code, _, err = _cli(capsys, "learn-envelope", path, "-m", manifest, "--skill", "GoTo")

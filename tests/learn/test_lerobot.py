@@ -8,6 +8,7 @@ import pytest
 
 from tasp_cli.demos.io import read_demos
 from tasp_cli.errors import InputError
+from tasp_cli.manifest.files import display_path
 
 pa = pytest.importorskip("pyarrow")
 pq = pytest.importorskip("pyarrow.parquet")
@@ -63,7 +64,8 @@ def test_mapping_errors_point_into_the_mapping(tmp_path: Path) -> None:
     path.write_text(MAPPING.replace("arm: {xyz: [0, 1, 2]", "arm: {xyz: [0, 1, 42]"))
     with pytest.raises(InputError) as exc:
         read_demos(path)
-    assert f"{path}:8:" in str(exc.value) and "index 42 is outside the 13-long" in str(exc.value)
+    msg = str(exc.value)
+    assert f"{display_path(path)}:8:" in msg and "index 42 is outside the 13-long" in msg
     path.write_text(MAPPING.replace("success: {column: next.success}",
                                     "succes: {column: next.success}"))
     with pytest.raises(InputError) as exc:

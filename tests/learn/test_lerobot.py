@@ -70,7 +70,7 @@ def test_mapping_errors_point_into_the_mapping(tmp_path: Path) -> None:
                                     "succes: {column: next.success}"))
     with pytest.raises(InputError) as exc:
         read_demos(path)
-    assert f"{path}:5:1" in str(exc.value) and "success" in str(exc.value)
+    assert f"{display_path(path)}:5:1" in str(exc.value) and "success" in str(exc.value)
     path.write_text(MAPPING.replace("column: next.success", "column: next.sucess"))
     with pytest.raises(InputError) as exc:
         read_demos(path)

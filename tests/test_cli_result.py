@@ -16,8 +16,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from bundles import edit_plan
 
-from tasp_cli.bundle.writer import canonical_json, sha256
 from tasp_cli.cli import _run
 from tasp_cli.data import schema_file, schema_text
 
@@ -151,15 +151,13 @@ def test_simulate(capsys: pytest.CaptureFixture[str], bundle: Path, tmp_path: Pa
     code, doc = result(capsys, "simulate", bundle, "--format", "json")
     assert code == 0 and doc["data"]["failed_step"] is None
     bad = shutil.copytree(bundle, tmp_path / "into_floor")
-    plan = json.loads((bad / "plan.json").read_text())
-    head = plan["steps"][1]["segments"][0]["points"]     # step 2's approach
-    mid = dict(head[-1], positions=[0.0, 2.6, 0.0, 0.0, 0.0, 0.0, 0.0])  # arm into the floor
-    head.insert(len(head) - 1, mid)
-    raw = canonical_json(plan)
-    (bad / "plan.json").write_bytes(raw)
-    info = json.loads((bad / "bundle.json").read_text())
-    info["files"]["plan.json"] = sha256(raw)
-    (bad / "bundle.json").write_bytes(canonical_json(info))
+
+    def into_floor(plan: dict[str, Any]) -> None:
+        head = plan["steps"][1]["segments"][0]["points"]     # step 2's approach
+        mid = dict(head[-1], positions=[0.0, 2.6, 0.0, 0.0, 0.0, 0.0, 0.0])  # into the floor
+        head.insert(len(head) - 1, mid)
+
+    edit_plan(bad, into_floor)
     code, doc = result(capsys, "simulate", bad, "--format", "json")
     assert code == 4
     assert doc["data"]["failed_step"] == doc["failure"]["details"]["step"] == 2

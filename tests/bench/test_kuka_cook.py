@@ -14,11 +14,11 @@ import json
 from pathlib import Path
 from typing import Any
 
+import bundles
 import numpy as np
 import pybullet_data
 import pytest
 
-from tasp_cli.bundle.writer import canonical_json, sha256
 from tasp_cli.cli import _run
 from tasp_cli.refine.run import PlanReport, PlanRequest, run
 from tasp_cli.refine.settings import RefineSettings
@@ -61,13 +61,7 @@ def edit_plan(src: Path, dst: Path, change: Any) -> Path:
     import shutil
 
     shutil.copytree(src, dst)
-    data = json.loads((dst / "plan.json").read_text())
-    change(data)
-    raw = canonical_json(data)
-    (dst / "plan.json").write_bytes(raw)
-    info = json.loads((dst / "bundle.json").read_text())
-    info["files"]["plan.json"] = sha256(raw)
-    (dst / "bundle.json").write_bytes(canonical_json(info))
+    bundles.edit_plan(dst, change)
     return dst
 
 

@@ -8,32 +8,20 @@ from __future__ import annotations
 import json
 import math
 import shutil
-from collections.abc import Callable
 from itertools import pairwise
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
+from bundles import edit_plan
 
-from tasp_cli.bundle.writer import canonical_json, sha256
 from tasp_cli.cli import _run
 from tasp_cli.manifest.urdf import read_urdf
 from tasp_cli.refine.output import _segment
 from tasp_cli.refine.result import SegmentOut
 
 REPO = Path(__file__).resolve().parents[2]
-
-
-def _edit(bundle: Path, change: Callable[[dict[str, Any]], None]) -> None:
-    """Change plan.json and re-hash it, so that what fails is the content."""
-    raw = json.loads((bundle / "plan.json").read_text())
-    change(raw)
-    data = canonical_json(raw)
-    (bundle / "plan.json").write_bytes(data)
-    info = json.loads((bundle / "bundle.json").read_text())
-    info["files"]["plan.json"] = sha256(data)
-    (bundle / "bundle.json").write_bytes(canonical_json(info))
 
 
 def _inspect(bundle: Path, capsys: pytest.CaptureFixture[str]) -> tuple[int, dict[str, Any]]:
@@ -91,7 +79,7 @@ def test_a_tampered_bundle_fails(kuka_bundle: Path, tmp_path: Path, change: str,
         else:
             pts[2]["time_from_start"] = pts[1]["time_from_start"]
 
-    _edit(bundle, tamper)
+    edit_plan(bundle, tamper)
     code, doc = _inspect(bundle, capsys)
     assert code == 2 and doc["data"]["checks"]["limits"] == "failed"
     assert any(says in p for p in doc["data"]["problems"]), doc["data"]["problems"]

@@ -10,7 +10,8 @@ import textwrap
 from pathlib import Path
 
 import pytest
-from sim_helpers import PROBLEMS, copy_bundle, edit_plan, plan
+from bundles import edit_plan
+from sim_helpers import PROBLEMS, copy_bundle, plan
 
 from tasp_cli.cli import _run
 

@@ -11,7 +11,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from sim_helpers import copy_bundle, edit_plan
+from bundles import edit_plan
+from sim_helpers import copy_bundle
 
 from tasp_cli.cli import _run
 from tasp_cli.simulate.run import simulate

@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from bundles import edit_plan
 
 from tasp_cli.cli import _run
 
@@ -139,19 +140,6 @@ def test_a_failed_report_highlights_the_failed_step(capsys: pytest.CaptureFixtur
     banner = re.search(r'<div id="banner" class="active">([^<]*)</div>', text)
     assert banner and "failed at step 1, GoTo(" in banner.group(1)
     screenshot(tmp_path, page, "step=1", "spot_failed_step1.png")
-
-
-def edit_plan(bundle: Path, change: Any) -> None:
-    """Edit plan.json and re-hash it, so that what is checked is the content."""
-    from tasp_cli.bundle.writer import canonical_json, sha256
-
-    plan = json.loads((bundle / "plan.json").read_text())
-    change(plan)
-    raw = canonical_json(plan)
-    (bundle / "plan.json").write_bytes(raw)
-    info = json.loads((bundle / "bundle.json").read_text())
-    info["files"]["plan.json"] = sha256(raw)
-    (bundle / "bundle.json").write_bytes(canonical_json(info))
 
 
 def _data_json(html: str) -> str:

@@ -48,10 +48,8 @@ def wider(world: World, failure: StepFailure, exclude: Sequence[str],
     """The movables not in ``first`` that the step could still meet, nearest the failed
     queries first: what the arm passes over on its way is not always in the boxes round
     its targets, nor among the contacts a failed query reports."""
-    boxes = [(np.asarray(lo, float), np.asarray(hi, float)) for lo, hi in failure.query]
-    centre = (np.mean([b[0] for b in boxes], axis=0) + np.mean([b[1] for b in boxes],
-                                                                axis=0)) / 2 \
-        if boxes else np.zeros(3)
+    centre = np.mean([(np.asarray(lo, float) + np.asarray(hi, float)) / 2
+                      for lo, hi in failure.query], axis=0) if failure.query else np.zeros(3)
 
     def distance(name: str) -> float:
         lo, hi = world.aabb(name, None)

@@ -96,7 +96,7 @@ class Loop:
             assert failure is not None
             shown_before = self._shown()
             learned = self._learn(plan, i, failure)
-            if self._shown() > shown_before and self._shown() <= self.settings.max_facts:
+            if shown_before < self._shown() <= self.settings.max_facts:
                 self.budget += 1   # a plan that showed a new obstruction paid for itself
             if learned == 0:
                 self.frontier = None

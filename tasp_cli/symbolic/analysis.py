@@ -28,7 +28,7 @@ from tasp_cli.symbolic.ir import (
     goal_holds,
     holds,
     rebind,
-    step_action,
+    trace,
 )
 
 # ------------------------------------------------------------------- shortening
@@ -54,28 +54,14 @@ def shorten(task: Task, plan: Sequence[GroundStep]) -> list[GroundStep]:
     plan stays valid. Removes the detours of satisficing search; never lengthens a plan."""
     out = list(plan)
     i = 0
-    states = _prefix_states(task, out)
+    states = trace(task, out)
     while i < len(out) and i < len(states):
         shorter = _without(task, out, i, states[i])
         if shorter is not None and len(shorter) < len(out):
             out = shorter
-            states = states[:i + 1] + _prefix_states(task, out[i:], states[i])[1:]
+            states = states[:i + 1] + trace(task, out[i:], states[i])[1:]
         else:
             i += 1
-    return out
-
-
-def _prefix_states(task: Task, plan: Sequence[GroundStep], start: State | None = None
-                   ) -> list[State]:
-    """The state before each step (and after the last) while the steps apply."""
-    state = task.init if start is None else start
-    out = [state]
-    for step in plan:
-        found = step_action(task, step, state)
-        if found is None:
-            break
-        state = apply(found, step.args, state)
-        out.append(state)
     return out
 
 

@@ -87,10 +87,7 @@ class Task:
 
     def objects_of(self, t: str) -> list[str]:
         """Every object of type ``t`` or a subtype, sorted by name."""
-        found = self._of_type.get(t)
-        if found is None:
-            found = self._of_type[t] = sorted(o for o in self.objects if self.is_a(o, t))
-        return list(found)
+        return list(self._of_type.get(t, ()))
 
     @functools.cached_property
     def _kinds(self) -> dict[str, frozenset[str]]:
@@ -99,8 +96,13 @@ class Task:
         return {o: frozenset(self.ancestors(t)) for o, t in self.objects.items()}
 
     @functools.cached_property
-    def _of_type(self) -> dict[str, list[str]]:
-        return {}
+    def _of_type(self) -> dict[str, tuple[str, ...]]:
+        """The objects of each type that has any (its subtypes' included), sorted."""
+        out: dict[str, list[str]] = {}
+        for o in sorted(self.objects):
+            for t in self._kinds[o]:
+                out.setdefault(t, []).append(o)
+        return {t: tuple(os) for t, os in out.items()}
 
     def actions_of(self, skill: str) -> list[Action]:
         return list(self._by_skill.get(skill, ()))
@@ -165,6 +167,7 @@ class Task:
                         for lit in neg):
                     out.add(tuple(args))
         return sorted(out)
+
 
 @functools.lru_cache(maxsize=64)
 def _by_predicate(state: State) -> dict[str, tuple[Atom, ...]]:
@@ -271,13 +274,23 @@ def simulate(task: Task, steps: Sequence[GroundStep], state: State | None = None
              ) -> tuple[State, int | None]:
     """Run ``steps`` from ``state`` (default: the initial state). Returns the state reached
     and the index of the first inapplicable step (None when every step applied)."""
+    states = trace(task, steps, state)
+    return states[-1], (None if len(states) > len(steps) else len(states) - 1)
+
+
+def trace(task: Task, steps: Sequence[GroundStep], state: State | None = None
+          ) -> list[State]:
+    """The state before each of ``steps`` (and after the last) from ``state`` (default:
+    the initial state), as far as the steps apply."""
     cur = task.init if state is None else state
-    for i, step in enumerate(steps):
+    out = [cur]
+    for step in steps:
         action = step_action(task, step, cur)
         if action is None:
-            return cur, i
+            break
         cur = apply(action, step.args, cur)
-    return cur, None
+        out.append(cur)
+    return out
 
 
 def valid_plan(task: Task, steps: Sequence[GroundStep]) -> bool:

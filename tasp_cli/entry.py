@@ -1,6 +1,6 @@
 """The console entry point (``tasp``): answers ``tasp --version`` before any import.
 
-Why a module of its own: ``cli.py`` builds the typer app when it is imported, and typer
+Why a module of its own: ``cli/`` builds the typer app when it is imported, and typer
 (with click, and pydantic for its parameter coercion) costs about 0.1 s of CPU before
 the first line of a command runs; printing the version needs none of it. Every other
 invocation goes to ``cli.main`` unchanged, so the app alone parses arguments.

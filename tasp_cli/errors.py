@@ -1,7 +1,7 @@
 """Error types that carry an exit code and, for input errors, source locations.
 
 Why: the CLI has exactly one place that turns a user error into a message and an
-exit code (``cli.py``); everything below raises these types and never prints.
+exit code (``cli/run.py``); everything below raises these types and never prints.
 Exit codes are part of the public interface (shell pipelines depend on them) and
 are documented in ``docs/cli.md``.
 """

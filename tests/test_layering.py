@@ -20,13 +20,12 @@ BASE = {"errors", "atomic", "console", "hardstop", "__init__"}
 #: package -> the tasp_cli packages it may import (docs/architecture.md, "Dependency rules").
 ALLOWED: dict[str, set[str]] = {
     "entry": {"cli"},
-    "cli": {"refine", "simulate", "manifest", "result", "data", "batch", "cli_batch",
+    "cli": {"refine", "simulate", "manifest", "result", "data", "batch",
             "learn", "view", "export"},
     "export": {"bundle", "manifest", "world"},
     "result": set(),
     "result_models": set(),
     "data": {"manifest", "result_models", "batch"},
-    "cli_batch": {"batch"},
     "batch": {"refine", "manifest"},
     "refine": {"bundle", "symbolic", "motion", "world", "manifest"},
     "simulate": {"bundle", "skills", "motion", "world", "manifest", "demos"},

@@ -2,7 +2,7 @@
 
 Why in refine (beside ``run.py``, ``tasp plan``'s entry): the CLI parses arguments and
 renders; everything between the problem file and the symbolic layer goes through the
-planning library, so cli.py imports no package below refine, simulate and learn.
+planning library, so cli/ imports no package below refine, simulate and learn.
 """
 
 from __future__ import annotations

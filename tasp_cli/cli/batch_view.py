@@ -1,6 +1,6 @@
 """How ``tasp batch`` shows itself on stderr: a progress bar, a line per item, a summary.
 
-Why apart from cli.py: the command stays a thin options-to-request function, and the
+Why apart from batching.py: the command stays a thin options-to-request function, and the
 library (``tasp_cli/batch``) never imports rich. On a terminal rich draws a live bar
 with the item lines above it and a summary table; off a terminal (CI logs, ``2>file``)
 every line is plain text, one per item, and the summary is aligned columns.

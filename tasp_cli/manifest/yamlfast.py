@@ -21,7 +21,7 @@ from __future__ import annotations
 import re
 from typing import Any
 
-from tasp_cli.manifest.yamlio import MAX_DEPTH
+from tasp_cli.manifest.yamlscan import MAX_DEPTH
 
 #: Nesting beyond this is left to ruamel, which reports it (with its own limit).
 _MAX_NEST = MAX_DEPTH // 2

@@ -11,25 +11,16 @@ garbage, oversized files, directories) is in ``files.py``.
 
 from __future__ import annotations
 
-import re
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from tasp_cli.errors import Diagnostic, InputError, Location
-from tasp_cli.manifest.common import old_param_message
+from tasp_cli.manifest import yamlscan
 from tasp_cli.manifest.files import display_path, read_text
 from tasp_cli.manifest.files import file_error as _fail
-
-#: Nesting deeper than this is refused (real manifests nest fewer than 10 levels).
-MAX_DEPTH = 64
-#: Nodes after alias expansion; a billion-laughs document exceeds it quickly.
-MAX_NODES = 200_000
-#: Values written in a document, counted while parsing, so a huge list is refused after
-#: its first MAX_VALUES values whatever the size cap (the largest shipped or generated
-#: document has about 1,000; a problem of 1,000 objects about 20,000).
-MAX_VALUES = 50_000
+from tasp_cli.manifest.yamlscan import TooDeep, TooLarge, bounded_scanner, syntax_message
 
 _STD = "tag:yaml.org,2002:"
 #: Plain scalars YAML 1.1 reads as booleans and YAML 1.2 as strings.
@@ -98,94 +89,6 @@ def load(path: str | Path) -> Document:
     return loads(text, p)
 
 
-class _TooDeep(Exception):
-    """Raised by the scanner as soon as nesting passes MAX_DEPTH (carries the mark)."""
-
-    def __init__(self, mark: Any) -> None:
-        super().__init__("too deep")
-        self.mark = mark
-
-
-class _TooLarge(Exception):
-    """Raised by the scanner at the value past MAX_NODES (carries the mark)."""
-
-    def __init__(self, mark: Any) -> None:
-        super().__init__("too many values")
-        self.mark = mark
-
-
-def _scanner_class() -> Any:
-    """ruamel's scanner, refusing deep nesting while it scans.
-
-    Why here: the depth must be bounded before anything recursive runs (ruamel's
-    composer recurses per level), and before the scanner's simple-key bookkeeping,
-    which is quadratic in the flow depth (10k ``[`` take seconds otherwise). The
-    scanner is otherwise ruamel's own: tasp files are plain YAML 1.2, read the same
-    way by every stock parser.
-    """
-    from ruamel.yaml.scanner import Scanner
-
-    class BoundedScanner(Scanner):  # type: ignore[misc]
-        def fetch_flow_collection_start(self, token_class: Any, to_push: str) -> None:
-            if self.flow_level + len(self.indents) >= MAX_DEPTH:
-                raise _TooDeep(self.reader.get_mark())
-            super().fetch_flow_collection_start(token_class, to_push)
-
-        def add_indent(self, column: int) -> bool:
-            if len(self.indents) >= MAX_DEPTH:
-                raise _TooDeep(self.reader.get_mark())
-            return bool(super().add_indent(column))
-
-        def _one_more(self) -> None:
-            self.tasp_values = getattr(self, "tasp_values", 0) + 1
-            if self.tasp_values > MAX_VALUES:
-                raise _TooLarge(self.reader.get_mark())
-
-        def fetch_plain(self) -> None:
-            self._one_more()
-            super().fetch_plain()
-
-        def fetch_flow_scalar(self, style: Any) -> None:
-            self._one_more()
-            super().fetch_flow_scalar(style)
-
-        def fetch_block_scalar(self, style: Any) -> None:
-            self._one_more()
-            super().fetch_block_scalar(style)
-
-    return BoundedScanner
-
-
-_OLD_PARAM = re.compile(r"\?([A-Za-z_][A-Za-z0-9_-]*)")
-
-
-def _old_param_at(text: str, line: int, col: int) -> str | None:
-    """PDDL's ``?name`` at or just before a syntax error's mark (1-based), if any.
-
-    Why look: ``{to: ?to}`` is the one syntax error an author of PDDL makes by habit;
-    stock parsers report it as "expected the node content, but found '?'".
-    """
-    lines = text.split("\n")
-    if not 1 <= line <= len(lines):
-        return None
-    for m in _OLD_PARAM.finditer(lines[line - 1]):
-        if m.start() <= col - 1 <= m.end():
-            return m.group()
-    return None
-
-
-def _yaml_problem(exc: Any, text: str = "", line: int = 0, col: int = 0) -> str:
-    """A short, friendly text for a ruamel syntax error."""
-    old = _old_param_at(text, line, col)
-    if old is not None:
-        return old_param_message(old)
-    problem = str(exc.problem or "")
-    if "character '\\t'" in problem:
-        return "a tab character cannot indent YAML: use spaces"
-    msg = " ".join(x for x in (exc.context, exc.problem) if x) or "invalid YAML"
-    return f"invalid YAML: {msg}"
-
-
 def _short_tag(tag: str) -> str:
     return "!!" + tag[len(_STD):] if tag.startswith(_STD) else tag
 
@@ -199,23 +102,23 @@ def loads(text: str, path: Path) -> Document:
     from tasp_cli.manifest import yamlfast
 
     yaml = YAML(typ="safe", pure=True)
-    yaml.Scanner = _scanner_class()
+    yaml.Scanner = bounded_scanner()
     try:
         nodes = _compose_fast(yaml, text)
         if nodes is None:
             nodes = list(_compose_all(yaml, text))
-    except _TooDeep as exc:
-        raise _fail(path, "too-deep", f"nesting is deeper than {MAX_DEPTH} levels",
+    except TooDeep as exc:
+        raise _fail(path, "too-deep", yamlscan.too_deep(),
                     exc.mark.line + 1, exc.mark.column + 1) from None
-    except (_TooLarge, yamlfast.TooLarge) as exc:
-        raise _fail(path, "too-large", f"the document has more than {MAX_VALUES} values "
-                    "(tasp documents hold far fewer: refused while parsing, so a huge file "
+    except (TooLarge, yamlfast.TooLarge) as exc:
+        raise _fail(path, "too-large", f"the document has more than {yamlscan.MAX_VALUES} "
+                    "values (tasp documents hold far fewer: refused while parsing, so a huge file "
                     "costs no more than its first values)", exc.mark.line + 1,
                     exc.mark.column + 1) from None
     except MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
-        raise _fail(path, "yaml-syntax", _yaml_problem(exc, text, line, col), line,
+        raise _fail(path, "yaml-syntax", syntax_message(exc, text, line, col), line,
                     col) from None
     except ReaderError as exc:  # a control character: ruamel gives an offset, not a mark
         pos = max(0, min(int(exc.position), len(text)))
@@ -226,7 +129,7 @@ def loads(text: str, path: Path) -> Document:
         raise _fail(path, "yaml-syntax", f"character U+{code:04X} is not allowed in YAML text "
                     "(a control character: is this a binary file?)", line, col) from None
     except RecursionError:  # a last resort: the scanner bounds depth first
-        raise _fail(path, "too-deep", f"nesting is deeper than {MAX_DEPTH} levels", 1, 1) from None
+        raise _fail(path, "too-deep", yamlscan.too_deep(), 1, 1) from None
     except YAMLError as exc:
         raise _fail(path, "yaml-syntax", f"invalid YAML: {exc}", 1, 1) from None
     if not nodes or nodes[0] is None:
@@ -250,7 +153,7 @@ def _compose_fast(yaml: Any, text: str) -> list[Any] | None:
     from tasp_cli.manifest import yamlfast
 
     try:
-        root = yamlfast.compose(text, yaml.resolver, MAX_VALUES)
+        root = yamlfast.compose(text, yaml.resolver, yamlscan.MAX_VALUES)
     except yamlfast.Unsupported:
         return None
     return [] if root is None else [root]
@@ -304,31 +207,29 @@ class _Builder:
                 active.discard(key)
             return sizes[key]
 
-        if size(root) <= MAX_NODES:
+        if size(root) <= yamlscan.MAX_NODES:
             return
         node = root
         while True:  # descend to the smallest collection that is still too large
             children = node.value if isinstance(node.value, list) else []
             parts = [p for c in children for p in (c if isinstance(c, tuple) else (c,))]
-            big = [p for p in parts if size(p) > MAX_NODES]
+            big = [p for p in parts if size(p) > yamlscan.MAX_NODES]
             if not big:
                 break
             node = big[0]
         raise InputError([Diagnostic(self._loc(node), "too-large",
-                                     f"document expands to more than {MAX_NODES} values "
-                                     "through aliases (an alias bomb?)")])
+                                     yamlscan.too_many_nodes())])
 
     def build(self, node: Any, path: Path_t, depth: int) -> Any:
         from ruamel.yaml.nodes import MappingNode, ScalarNode, SequenceNode
 
         self.count += 1
-        if self.count > MAX_NODES:
+        if self.count > yamlscan.MAX_NODES:
             raise InputError([Diagnostic(self._loc(node), "too-large",
-                                         f"document expands to more than {MAX_NODES} values "
-                                         "through aliases (an alias bomb?)")])
-        if depth > MAX_DEPTH:
+                                         yamlscan.too_many_nodes())])
+        if depth > yamlscan.MAX_DEPTH:
             raise InputError([Diagnostic(self._loc(node), "too-deep",
-                                         f"nesting is deeper than {MAX_DEPTH} levels")])
+                                         yamlscan.too_deep())])
         m = node.start_mark
         self.doc.positions[path] = (m.line + 1, m.column + 1)
         tag = str(node.tag) if node.tag is not None else ""

@@ -100,6 +100,29 @@ def find_obstructions(world: World, failure: StepFailure, exclude: Sequence[str]
     return found, fixed
 
 
+def _frees_alone(world: World, snap: Any, name: str, out_except: Callable[[str], None],
+                 retest: Callable[[], bool]) -> bool:
+    """Whether the step refines with every candidate out but ``name``: if so, ``name``
+    does not block it on its own."""
+    out_except(name)
+    ok = retest()
+    world.restore(snap)
+    return ok
+
+
+def _fact(name: str, names: Sequence[str], pose: Any, failure: StepFailure,
+          widened: list[str]) -> Obstruction:
+    """The obstruction "while ``name`` is where it is, the step is blocked", with how it
+    was shown."""
+    pos, quat = pose
+    return Obstruction(name, "present", "pose", "removal",
+                       {"colliders": list(failure.colliders), "reason": failure.reason,
+                        "test": "alone" if len(names) > 1 else "removal",
+                        "with_out": [n for n in names if n != name],
+                        **({"widened": widened} if widened else {}),
+                        "pose": [list(map(float, pos)), list(map(float, quat))]})
+
+
 def _movable_obstructers(world: World, names: Sequence[str], failure: StepFailure,
                          retest: Callable[[], bool], more: Sequence[str] = ()
                          ) -> list[Obstruction]:
@@ -142,23 +165,7 @@ def _movable_obstructers(world: World, names: Sequence[str], failure: StepFailur
             world.restore(snap)
         if not ok:
             return []
-        found = []
-        for name in names:
-            if len(names) > 1:
-                out_except(name)
-                alone_ok = retest()
-                world.restore(snap)
-                if alone_ok:
-                    continue
-            pos, quat = poses[name]
-            found.append(Obstruction(name, "present", "pose", "removal",
-                                     {"colliders": list(failure.colliders),
-                                      "reason": failure.reason,
-                                      "test": "alone" if len(names) > 1 else "removal",
-                                      "with_out": [n for n in names if n != name],
-                                      **({"widened": widened} if widened else {}),
-                                      "pose": [list(map(float, pos)),
-                                               list(map(float, quat))]}))
-        return found
+        return [_fact(name, names, poses[name], failure, widened) for name in names
+                if len(names) == 1 or not _frees_alone(world, snap, name, out_except, retest)]
     finally:
         world.restore(snap)

@@ -113,9 +113,9 @@ def test_values_are_counted_while_parsing(tmp_path: Path, style: str,
                                           monkeypatch: pytest.MonkeyPatch) -> None:
     """The value cap fires while the file is parsed, at the value past it (so a huge
     file costs what its first values cost), on the fast path and on ruamel's."""
-    from tasp_cli.manifest import yamlio
+    from tasp_cli.manifest import yamlio, yamlscan
 
-    monkeypatch.setattr(yamlio, "MAX_VALUES", 2000)
+    monkeypatch.setattr(yamlscan, "MAX_VALUES", 2000)
     items = [f"{i:05d}" for i in range(10_000)]
     head = "tasp: 1\nname: x\nitems:"
     if style == "block":

@@ -16,7 +16,7 @@ from typing import Any
 import pytest
 
 from tasp_cli.manifest.files import DEFAULT_MAX_BYTES
-from tasp_cli.manifest.yamlio import MAX_DEPTH
+from tasp_cli.manifest.yamlscan import MAX_DEPTH
 
 BOMB = "tasp: 1\na: &a [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n" + "".join(
     f"{c}: &{c} [{', '.join([f'*{p}'] * 9)}]\n" for p, c in zip("abcdefgh", "bcdefghi",

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from ruamel.yaml import YAML
 
 from tasp_cli.errors import InputError
-from tasp_cli.manifest import yamlfast, yamlio
+from tasp_cli.manifest import yamlfast, yamlio, yamlscan
 
 ROOT = Path(__file__).resolve().parents[2]
 FILES = sorted(p for p in ROOT.glob("**/*.yaml")
@@ -28,7 +28,7 @@ SHIPPED = sorted([*ROOT.glob("manifests/**/*.yaml"), *ROOT.glob("problems/**/*.y
 
 def _yaml() -> Any:
     y = YAML(typ="safe", pure=True)
-    y.Scanner = yamlio._scanner_class()
+    y.Scanner = yamlscan.bounded_scanner()
     return y
 
 

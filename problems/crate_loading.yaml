@@ -1,10 +1,10 @@
 # yaml-language-server: $schema=../docs/tasp.schema.json
 # crate_loading (issue 11): a fixed iiwa loads two tins (cocoa, tea) into a narrow crate
 # and moves a milk carton onto a ledge. The crate holds the two tins only side by side
-# at its two ends: a first tin set down near the crate's middle leaves no room for the
-# second. Refinement finds that out only at the second tin's placement, several steps
-# later (the carton is moved in between), and must jump back to the first placement and
-# refine every step after it again: the world they start from has changed.
+# at its two ends: a first tin set down near the crate's middle would leave no room for
+# the second. Placements packed on a lattice of the tin's footprint put them there at
+# once; problems/mixed_crate.yaml (a jar and a tin of different sizes) is where a
+# back-jump is still needed.
 #
 # Layout (metres, world frame, z up): the arm stands at the origin; the ground's top is
 # at z = 0; the crate (0.12 x 0.15, 4 cm high) at x = 0.55; the tins 0.06 x 0.06 x 0.12

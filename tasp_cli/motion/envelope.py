@@ -36,13 +36,10 @@ from tasp_cli.world.transforms import (
     as_pose,
     compose,
     invert,
-    planar,
     pose_from,
     quat_mul,
     quat_to_matrix,
-    quat_to_rpy,
     rpy_to_quat,
-    yaw_quat,
 )
 
 Binding = Mapping[str, str]
@@ -217,69 +214,4 @@ def sweep_boxes(world: World, sweeps: Sequence[SweepBox], binding: Binding,
 def base_region(skill: Skill) -> BaseRegion | None:
     env = skill.envelope
     return env.initiation.base if env is not None else None
-
-
-def _rested_extent(world: World, name: str, quat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The object's extent about its origin, oriented ``quat`` (from its current AABB
-    rotated back: a box's corners are enough for the primitives tasp builds)."""
-    lo, hi = world.aabb(name)
-    pos, now = world.object_pose(name)
-    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
-                        for z in (lo[2], hi[2])]) - pos
-    r_now = quat_to_matrix(now)
-    local = corners @ r_now            # in the object frame (rows: R^T v)
-    rested = local @ quat_to_matrix(quat).T
-    return rested.min(axis=0), rested.max(axis=0)
-
-
-def placement_poses(world: World, surface_obj: str, held: str, rng: np.random.Generator,
-                    n: int, *, region: tuple[tuple[float, float], tuple[float, float, float],
-                                             float], rest_quat: np.ndarray,
-                    avoid: Sequence[tuple[np.ndarray, np.ndarray]] = (), gap: float = 0.01,
-                    draws: int = 10) -> list[PoseT]:
-    """Up to ``n`` stable poses of ``held`` on a surface: uniform in the surface's region
-    less its margin and the object's half footprint, upright as it rested (``rest_quat``,
-    its orientation when it last stood on something), yaw in quarter turns of the
-    surface's frame, its bottom on the surface. ``region`` is (size, xyz, margin) in the
-    surface's frame.
-
-    Why ``avoid``: on a crowded surface most uniform draws land on objects already
-    there, and each such draw costs a full IK with restarts before it is refused. A
-    draw whose box (``gap`` wider) overlaps one of the ``avoid`` boxes (world AABBs of
-    the objects standing around) is skipped for free; at most ``draws`` x ``n`` draws
-    are made, so a full surface returns fewer poses (none: no room left)."""
-    size, xyz, margin = region
-    rest = np.asarray(rest_quat, dtype=float)
-    _, _, yaw_now = quat_to_rpy(rest)
-    # the object's upright part, its yaw taken out: a placement is square to the
-    # surface's frame (quarter turns of it), whatever yaw the object rested at, so
-    # that boxes set down side by side leave each other the most room
-    quat = tilt = quat_mul(yaw_quat(-float(yaw_now)), rest)
-    lo, hi = _rested_extent(world, held, quat)
-    half = (hi - lo) / 2.0
-    bottom = float(-lo[2])                    # object origin height above its lowest point
-    sx = max(size[0] / 2.0 - margin - float(max(half[0], half[1])), 0.0)
-    sy = max(size[1] / 2.0 - margin - float(max(half[0], half[1])), 0.0)
-    surface = world.object_pose(surface_obj)
-    # the rested box's corners (world-aligned at ``quat``); a draw turns them about z
-    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
-                        for z in (lo[2], hi[2])])
-    out: list[PoseT] = []
-    for _ in range(max(n, draws * n if avoid else n)):
-        if len(out) >= n:
-            break
-        u = rng.uniform(-1.0, 1.0, size=2)
-        k = int(rng.integers(0, 4))
-        local = np.array([xyz[0] + u[0] * sx, xyz[1] + u[1] * sy, xyz[2]])
-        wpos, wquat = compose(surface, as_pose(local))
-        _, _, syaw = planar((wpos, wquat))
-        q = quat_mul(yaw_quat(float(syaw) + k * math.pi / 2.0), tilt)
-        pos = np.array([wpos[0], wpos[1], wpos[2] + bottom + 1e-3])
-        if avoid:
-            pts = corners @ quat_to_matrix(yaw_quat(float(syaw) + k * math.pi / 2.0)).T + pos
-            lo_c, hi_c = pts.min(axis=0) - gap, pts.max(axis=0) + gap
-            if any(bool(np.all(lo_c < b_hi) and np.all(b_lo < hi_c)) for b_lo, b_hi in avoid):
-                continue
-        out.append((pos, q))
-    return out
 

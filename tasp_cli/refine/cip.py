@@ -51,11 +51,11 @@ from tasp_cli.world.selfcontact import SelfContact, self_contacts
 __all__ = ["StepContext", "refine_manipulation"]
 
 
-def _touching(ctx: StepContext, skill: Skill, binding: dict[str, str], group: str
-              ) -> list[tuple[str, str]]:
+def allowed_contacts(w: World, skill: Skill, binding: dict[str, str], group: str
+                     ) -> list[tuple[str, str]]:
     """Contacts a skill may make: its hand on the objects it names, and what it holds on
-    them (the eraser on the board); never fixed scenery the skill does not name."""
-    w = ctx.world
+    them (the eraser on the board); never fixed scenery the skill does not name, but
+    what a surface it sets something on stands on (see below)."""
     named = sorted({v for v in binding.values() if v in w.object_names()})
     hand = w.hand_links(group)
     grasped = [env.ref(skill.grasps.object, binding)] if skill.grasps is not None else []
@@ -68,7 +68,22 @@ def _touching(ctx: StepContext, skill: Skill, binding: dict[str, str], group: st
     # attached, inside the padded support for the first centimetre), it may touch it
     pairs += [(o, s) for o in grasped if o not in w.attached()
               for s in [*named, *supports] if s != o]
+    # what is set down may touch what its surface stands on: the table's padding
+    # reaches through a thin plate on it to the bottom of a block set on the plate
+    detach = change_of(skill, DetachChange)
+    if detach is not None and detach.onto is not None:
+        obj, surface = env.ref(detach.detach, binding), env.ref(detach.onto, binding)
+        if obj in w.attached():
+            pairs += [(obj, s) for s in _beneath(w, surface) if s not in named]
     return pairs
+
+
+def _beneath(w: World, surface: str) -> list[str]:
+    """What ``surface`` stands on: the fixed objects touching it whose top is no higher
+    than its own (both padded alike; what stands on it, or beside it, reaches higher)."""
+    top = float(w.aabb(surface)[1][2])
+    return sorted(n for n in w.supports(frozenset([surface]))
+                  if float(w.aabb(n)[1][2]) <= top + 1e-4)
 
 
 def _supports(w: World, obj: str) -> list[str]:
@@ -212,7 +227,7 @@ def _try(ctx: StepContext, skill: Skill, binding: dict[str, str], goal: env.TipG
     group = goal.group
     joints = w.group_joints(group)
     named = frozenset(v for v in binding.values() if v in w.object_names())
-    touching = _touching(ctx, skill, binding, group)
+    touching = allowed_contacts(w, skill, binding, group)
     q_start = w.get_positions(joints)
     init_target = target_out(goal, w)   # before the head moves what the hands hold
     far = out_of_reach(ctx, skill, binding, goal)

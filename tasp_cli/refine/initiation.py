@@ -13,6 +13,7 @@ import numpy as np
 
 from tasp_cli.manifest.model import DetachChange, Skill
 from tasp_cli.motion import envelope as env
+from tasp_cli.motion.placement import placement_poses
 from tasp_cli.refine.result import (
     Sampled,
 )
@@ -54,20 +55,20 @@ def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
             return []
         grasp = w.grasp_of(obj)   # object in tip frame
         n = ctx.settings.samples_per_step
-        poses = env.placement_poses(w, surface, obj, rng, DRAWS * n,
-                                    region=(spec.size, spec.xyz, spec.margin),
-                                    rest_quat=ctx.rest.get(obj, w.object_pose(obj)[1]),
-                                    avoid=[w.aabb(o) for o in standing(w, obj, surface)])
-        # nearest the arm's root first: an arm reaches near placements more often than
-        # far ones, and every unreachable draw costs a full IK with restarts (measured
-        # on packed_blocks: half the plate is out of reach from either side)
+        # packed toward the arm's root, nearest it first: an arm reaches near
+        # placements more often than far ones, every unreachable draw costs a full IK
+        # with restarts, and packed ones leave the rest of the surface in one piece
+        root = w.first_joint_position(group)
+        poses = placement_poses(w, surface, obj, rng, DRAWS * n,
+                                region=(spec.size, spec.xyz, spec.margin),
+                                rest_quat=ctx.rest.get(obj, w.object_pose(obj)[1]),
+                                avoid=[w.aabb(o) for o in standing(w, obj, surface)],
+                                toward=root)
         if avoid:
             radius = avoid_radius(w, obj)
             poses = [(pos, quat) for pos, quat in poses if not near_placement(
                 pos, avoid, radius)]
-        root = w.first_joint_position(group)
-        dist = [float(np.hypot(*(pos[:2] - root[:2]))) for pos, _ in poses]
-        poses = [poses[k] for k in sorted(range(len(poses)), key=lambda k: (dist[k], k))][:n]
+        poses = poses[:n]
         approach = None
         if skill.head and skill.head.approach:
             d = np.asarray(skill.head.approach.direction, dtype=float)

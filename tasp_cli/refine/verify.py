@@ -141,7 +141,8 @@ def check_trajectories(b: Bundle, *, step: float = 0.01, lp: Any = None) -> list
         for st in b.plan.steps:
             named = {a for a in st.args if a in names}
             for k, seg in enumerate(st.segments):
-                bad = _check_segment(w, seg, frozenset(named | set(w.attached())), step)
+                bad = _check_segment(w, seg, frozenset(named | set(w.attached())), step,
+                                     w.supports(frozenset(named)))
                 if bad is not None:
                     out.append(f"step {st.index + 1} {st.skill}({', '.join(st.args)}), "
                                f"{seg.kind} segment: collides with {', '.join(bad[1])} "
@@ -153,13 +154,15 @@ def check_trajectories(b: Bundle, *, step: float = 0.01, lp: Any = None) -> list
     return out
 
 
-def _check_segment(w: Any, seg: Any, allowed: frozenset[str], step: float
-                   ) -> tuple[int, list[str]] | None:
-    """A bundle segment re-checked densely in the fresh world (world/pathcheck.py)."""
+def _check_segment(w: Any, seg: Any, allowed: frozenset[str], step: float,
+                   grazable: frozenset[str]) -> tuple[int, list[str]] | None:
+    """A bundle segment re-checked densely in the fresh world (world/pathcheck.py):
+    the robot and what it holds may touch the step's objects, and what it holds may
+    graze what they stand on (``grazable``), as planning and simulation allow."""
     from tasp_cli.world.pathcheck import check_path
 
     pts = np.array([p.positions for p in seg.points], dtype=float)
-    return check_path(w, list(seg.joint_names), pts, allowed, step=step)
+    return check_path(w, list(seg.joint_names), pts, allowed, step=step, grazable=grazable)
 
 
 def load_inputs(b: Bundle) -> Any:

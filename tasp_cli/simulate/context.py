@@ -21,7 +21,6 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from tasp_cli.simulate.coverage import Coverage
-from tasp_cli.simulate.mirror import supports
 from tasp_cli.simulate.observation import Observation
 from tasp_cli.skills.protocol import Motion, Pose
 from tasp_cli.world.kinematics import ik
@@ -139,7 +138,7 @@ class SimContext:
             return self.sim.robot_hits(extra_bodies, allowed)
 
         if self._grazable is None:
-            self._grazable = supports(m, self.named)
+            self._grazable = m.supports(frozenset(self.named))
         return check_path(m, joints, path, allowed, frozenset(extra_bodies) & set(
             m.object_names()), extra if extra_bodies else None, grazable=self._grazable)
 

@@ -60,13 +60,3 @@ def sync(world: World, obs: Observation) -> None:
     for obj, (group, local) in obs.held.items():
         if obj in names and obj not in world.attached():
             world.attach(obj, group, local)
-
-
-def supports(world: World, names: frozenset[str], gap: float = 0.005) -> frozenset[str]:
-    """Fixed objects touching (within ``gap``) one of ``names`` that nothing holds: the
-    world's one "what touches this object" query (:meth:`World.touching`), fixed ones."""
-    held = set(world.attached())
-    candidates = set(world.movable_or_articulated())
-    return frozenset(o for n in names if n not in held and n in world.object_names()
-                     for o in world.touching(n, gap)
-                     if o not in names and o not in held and o not in candidates)

@@ -223,6 +223,22 @@ class World(RobotCore):
             return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
         return self.scene.aabb(self.scene.get(name), model)
 
+    def local_box(self, name: str) -> tuple[Array, Array]:
+        """An object's box in its own frame (current static model, padding included):
+        its extent at any orientation, where a world AABB grows with the turn."""
+        geo = self.scene.get(name).geometry
+        return geo.local_lo.copy(), geo.local_hi.copy()
+
+    def supports(self, names: frozenset[str], gap: float = 0.005) -> frozenset[str]:
+        """Fixed objects touching (within ``gap``) one of ``names`` that nothing holds:
+        what they are mounted on or stand on (the wall behind a board, the table under a
+        plate), which what the robot holds may graze while it works on them."""
+        held = set(self.attached())
+        candidates = set(self.movable_or_articulated())
+        return frozenset(o for n in names if n not in held and n in self.object_names()
+                         for o in self.touching(n, gap)
+                         if o not in names and o not in held and o not in candidates)
+
     def touching(self, name: str, gap: float = 0.003) -> list[str]:
         """Objects within ``gap`` of ``name`` (what it rests on, what rests on it, what
         leans on it), in the problem's object order."""

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from tasp_cli.manifest.load import load_problem
-from tasp_cli.motion.envelope import placement_poses
+from tasp_cli.motion.placement import placement_poses
 from tasp_cli.world.scene import World
 
 PACKED_BLOCKS = Path(__file__).parents[2] / "problems" / "bench" / "packed_blocks.yaml"

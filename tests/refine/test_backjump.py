@@ -1,10 +1,10 @@
 """Back-jumps refine again every step after the one re-sampled (issue 11, item 1).
 
-crate_loading: the second tin's placement (step 6) finds no room left in the crate
-because of where the first tin (step 2) was put; the back-jump to step 2 must bring
-steps 3-5 (the carton moved in between, the second tin picked) back with the new
-world, not from the cache made before step 2 changed. Real Fast Downward, OMPL and
-PyBullet.
+mixed_crate: the tin's placement (step 6) finds no room left in the crate because of
+where the spice jar (step 4) was put; the back-jump to step 4 must bring step 5 (the
+tin picked) back with the new world, not from the cache made before step 4 changed.
+crate_loading (two tins of one size) packs on the placement lattice without a
+back-jump. Real Fast Downward, OMPL and PyBullet.
 """
 
 from __future__ import annotations
@@ -22,37 +22,38 @@ from tasp_cli.symbolic.task import TaskProblem
 from tasp_cli.world.scene import World
 
 CRATE = PROBLEMS / "crate_loading.yaml"
+MIXED = PROBLEMS / "mixed_crate.yaml"
 
 
-def test_backjump_over_three_steps_refines_them_again(tmp_path: Path) -> None:
-    report = plan(CRATE, tmp_path / "crate", seed=1)
+def test_backjump_over_two_steps_refines_the_one_between_again(tmp_path: Path) -> None:
+    report = plan(MIXED, tmp_path / "crate", seed=1)
     st = report.summary["statistics"]
     assert [str(s["skill"]) for s in report.summary["plan"]] == [
         "Pick", "Place", "Pick", "Place", "Pick", "Place"]
     assert st["task_plans"] == 1
-    assert st["backjump_log"] == [{"from": 6, "to": 2, "round": 0,
+    assert st["backjump_log"] == [{"from": 6, "to": 4, "round": 0,
                                    "reason": "no free placement left on 'crate'",
                                    "because": "which changed what is in the way"}]
-    # steps 3, 4 and 5 started from another world after step 2 was re-sampled
-    assert st["re_refinements"] == 3
+    # step 5 started from another world after step 4 was re-sampled
+    assert st["re_refinements"] == 1
 
 
 def test_refinements_after_a_backjump_start_from_the_new_world() -> None:
     """Each step's start state is the end state of the step before it, after the jump
     (the bug: steps between came back from the cache with the world before it)."""
-    lp = load_problem(CRATE)
+    lp = load_problem(MIXED)
     tp = TaskProblem.from_loaded(lp, initial_poses=True)
     task_plan = tp.solve().plan
     with World.from_problem(lp) as world:
         ref = Refiner(lp, world, RefineSettings(seed=1))
         refs, _, failure = ref.refine_plan(task_plan, 0)
         assert failure is None and refs is not None
-        assert [(b.from_step, b.to_step) for b in ref.trace.backjumps] == [(5, 1)]
-        assert ref.trace.re_refined == [2, 3, 4]
+        assert [(b.from_step, b.to_step) for b in ref.trace.backjumps] == [(5, 3)]
+        assert ref.trace.re_refined == [4]
         starts = ref.trace.starts
-        placed = {o.name: o.pos for o in starts[2].objects}["cocoa"]
-        for k in (3, 4, 5):
-            now = {o.name: o.pos for o in starts[k].objects}["cocoa"]
+        placed = {o.name: o.pos for o in starts[4].objects}["spice"]
+        for k in (4, 5):
+            now = {o.name: o.pos for o in starts[k].objects}["spice"]
             assert now == placed, k
     assert all(isinstance(r, StepRefinement) for r in refs)
 
@@ -62,7 +63,7 @@ def test_refinements_after_a_backjump_start_from_the_new_world() -> None:
 def test_crate_loading_solves_in_one_task_plan(tmp_path: Path, seed: int) -> None:
     st = plan(CRATE, tmp_path / f"crate{seed}", seed=seed).summary["statistics"]
     assert st["task_plans"] == 1
-    assert st["re_refinements"] == 3 * st["backjumps"]
+    assert st["backjumps"] == 0       # two tins of one size: the lattice packs them
 
 
 @pytest.mark.slow

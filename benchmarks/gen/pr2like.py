@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 NAME = "pr2like"
-SIZES: tuple[int, ...] = (1, 2, 3, 4, 5)   # the default run; any M >= 1 with --sizes
+SIZES: tuple[int, ...] = tuple(range(1, 10))   # 9 fill the plate; any M >= 1 with --sizes
 QUICK_SIZES: tuple[int, ...] = (1,)
 SIZE_OFFSET = 0
 LAYOUT_SEED = 0

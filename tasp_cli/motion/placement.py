@@ -149,7 +149,7 @@ def placement_poses(world: World, surface_obj: str, held: str, rng: np.random.Ge
                                              float], rest_quat: np.ndarray,
                     avoid: Sequence[Box] = (), gap: float = 0.01, draws: int = 10,
                     toward: np.ndarray | None = None) -> list[PoseT]:
-    """Up to ``n`` stable poses of ``held`` on a surface: uniform in the surface's region
+    """Up to ``n`` stable poses of ``held`` drawn on a surface: uniform in its region
     less its margin and the object's half footprint, upright as it rested (``rest_quat``,
     its orientation when it last stood on something), yaw in quarter turns of the
     surface's frame, its bottom on the surface. ``region`` is (size, xyz, margin) in the

@@ -96,7 +96,8 @@ def _supports(w: World, obj: str) -> list[str]:
 def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
                         key: tuple[Any, ...], avoid: frozenset[Sampled] = frozenset()
                         ) -> StepRefinement | StepFailure:
-    """Try up to ``samples_per_step`` initiation samples; the first full CIP wins.
+    """Try up to ``samples_per_step`` initiation samples (a placement twice as many: as
+    many lattice cells as uniform draws); the first full CIP wins.
 
     ``avoid``: samples an earlier refinement of this step took from the same start
     state, which a later step could not live with (a back-jump): grasps are skipped,
@@ -121,7 +122,10 @@ def refine_manipulation(ctx: StepContext, skill: Skill, args: Sequence[str],
     misses = _Misses()
     arm_blocked: set[tuple[Any, ...]] = set()
     snap = w.snapshot()
-    for i, goal in enumerate(goals[: ctx.settings.samples_per_step]):
+    # a placement tries lattice cells and draws alike, samples_per_step of each
+    first = sampled(skill, goals[0])
+    tries = ctx.settings.samples_per_step * (2 if first and first.kind == "placement" else 1)
+    for i, goal in enumerate(goals[:tries]):
         if _ik_query(goal) in arm_blocked:
             # the same target again, whose IK ended in another arm: the same query with
             # other restarts; the step that placed that arm is where help lies

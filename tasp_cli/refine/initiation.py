@@ -68,7 +68,7 @@ def initiation_goals(ctx: StepContext, skill: Skill, binding: dict[str, str],
             radius = avoid_radius(w, obj)
             poses = [(pos, quat) for pos, quat in poses if not near_placement(
                 pos, avoid, radius)]
-        poses = poses[:n]
+        poses = poses[:2 * n]      # as many lattice cells as draws: a placement tries both
         approach = None
         if skill.head and skill.head.approach:
             d = np.asarray(skill.head.approach.direction, dtype=float)

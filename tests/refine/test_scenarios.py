@@ -146,7 +146,8 @@ def test_second_grasp_head_avoids_the_holding_arm(bimanual: PlanReport) -> None:
         joints = list(head.joint_names)
         start = np.asarray(head.points[0].positions)
         w.set_positions(joints, start)
-        assert _check_segment(w, head, frozenset({"k0", *w.attached()}), 0.01) is None
+        assert _check_segment(w, head, frozenset({"k0", *w.attached()}), 0.01,
+                              frozenset()) is None
         m = lp.manifest.model
         hits = []
         for g in env.grasp_goals(w, m, m.skills["Grasp"].grasps, {"$obj": "k0", "$hand": free}):

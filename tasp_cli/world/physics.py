@@ -88,6 +88,8 @@ class PhysicsWorld(RobotCore, ObjectsMixin, HandsMixin):
         self.holds: dict[str, Hold] = {}
         self.grips: dict[str, tuple[int, int]] = {}
         self.parts: dict[str, int] = {}
+        #: (body, joint, lower, upper) of every sim-model joint: its end stops (:meth:`step`)
+        self.stops: list[tuple[int, int, float, float]] = []
         self._park = 0
         for name in lp.model.objects:
             self._create(name)
@@ -126,6 +128,8 @@ class PhysicsWorld(RobotCore, ObjectsMixin, HandsMixin):
                               physicsClientId=self.client)
             p.setJointMotorControl2(body, j, p.VELOCITY_CONTROL, targetVelocity=0.0,
                                     force=float(info[7]), physicsClientId=self.client)
+            if info[8] < info[9]:
+                self.stops.append((body, j, float(info[8]), float(info[9])))
             obj = SimObject(name, spec, body, str(spec.state), "articulated", joint=j, link=j)
         else:
             model = str(spec.state)
@@ -205,12 +209,27 @@ class PhysicsWorld(RobotCore, ObjectsMixin, HandsMixin):
         pinned = [o for o in self.objects.values() if o.mode == "pinned"]
         for _ in range(n):
             p.stepSimulation(physicsClientId=cid)
+            self._end_stops()
             for o in pinned:
                 p.resetBasePositionAndOrientation(o.body, o.pose[0].tolist(), o.pose[1].tolist(),
                                                   physicsClientId=cid)
                 p.resetBaseVelocity(o.body, [0, 0, 0], [0, 0, 0], physicsClientId=cid)
             if self.on_step is not None:
                 self.on_step()
+
+    def _end_stops(self) -> None:
+        """A sim-model joint pushed past a limit stops there, at rest.
+
+        Why: Bullet enforces a limit as a soft constraint, and the robot's stiff motors
+        can press a door a few hundredths of a radian past its closed stop; once let go,
+        the constraint's correction throws it back as a swing (0.04 rad past the stop
+        reopened the Spot door fully). A real door rests against its frame: the stop is
+        inelastic. Joints within their limits are not touched."""
+        cid = self.client
+        for body, j, lo, hi in self.stops:
+            q = p.getJointState(body, j, physicsClientId=cid)[0]
+            if q > hi or q < lo:
+                p.resetJointState(body, j, hi if q > hi else lo, 0.0, physicsClientId=cid)
 
     def speed(self, name: str) -> float:
         v, w = p.getBaseVelocity(self.body_of(name), physicsClientId=self.client)

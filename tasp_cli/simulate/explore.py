@@ -8,10 +8,16 @@ same simulated skills.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 import numpy as np
 
 from tasp_cli.simulate.targets import Goal
 from tasp_cli.world.transforms import quat_mul
+
+#: offsets drawn for one explored head at most, the first included (:meth:`Exploration.reachable`)
+HEAD_DRAWS = 4
 
 
 class Exploration:
@@ -42,6 +48,22 @@ class Exploration:
         quat = quat_mul(turn, goal.pose[1])
         return Goal(goal.group, goal.tool, (pos, quat / np.linalg.norm(quat)),
                     min(goal.tol_xyz, self.sigma / 4), min(goal.tol_rpy, self.rot / 4))
+
+    def reachable(self, goal: Goal, head: Callable[[Goal], Any]) -> tuple[Goal, Any]:
+        """An offset of ``goal`` whose head plans (``head(offset).ok``), and that plan;
+        up to HEAD_DRAWS offsets, the last one and its failed plan when none does.
+
+        Why: an offset pose inside the object the skill acts on, or out of the arm's
+        reach, ends the run before the skill starts, and such a run records nothing;
+        drawing again (from the same seeded stream, so a run stays reproducible) makes
+        it a demonstration. The skill's own failures are still recorded: only where
+        the head cannot go is drawn again."""
+        for _ in range(HEAD_DRAWS):
+            offset = self.tip(goal)
+            plan = head(offset)
+            if plan.ok:
+                break
+        return offset, plan
 
     def base(self, goal: np.ndarray) -> np.ndarray:
         d = self.rng.normal(0.0, 1.0, size=3)

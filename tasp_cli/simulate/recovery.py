@@ -49,11 +49,13 @@ class Recovery:
         def _follow(self, path: Path, call: SkillCall, rep: StepReport) -> bool: ...
 
     def _head(self, step: Step, skill: Skill, call: SkillCall, goal: Goal,
-              rep: StepReport) -> Goal | None:
+              rep: StepReport, plan: Any = None) -> Goal | None:
         """Keep or re-plan the head (another grasp of the set, another placement on the
         support when the planned one cannot be reached) and follow it; the goal it
-        reached, or None with the failure in ``rep``."""
-        plan = self.adjust.head(step, skill, goal, call.named)
+        reached, or None with the failure in ``rep``. ``plan``: the head already planned
+        to ``goal``, if it was."""
+        if plan is None:
+            plan = self.adjust.head(step, skill, goal, call.named)
         alts = (self._alternatives(step, skill, call, goal) + placement_shifts(goal)
                 if not plan.ok else [])
         for alt in alts:

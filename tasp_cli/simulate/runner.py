@@ -179,11 +179,13 @@ class Runner(Recovery):
         goal = self.goal_of(tips[0], call.group or "") if tips else None
         if goal is not None:
             goal = placement_goal(goal, call, self.belief, self.replay.world)
+        planned = None
         if goal is not None and self.explore is not None and self.explore.covers(step.skill):
-            goal = self.explore.tip(goal)
+            goal, planned = self.explore.reachable(
+                goal, lambda g: self.adjust.head(step, skill, g, call.named))
         call.goals = [goal] if goal else []
         if goal is not None:
-            goal = self._head(step, skill, call, goal, rep)
+            goal = self._head(step, skill, call, goal, rep, planned)
             if goal is None:
                 return None, None
         return call, goal

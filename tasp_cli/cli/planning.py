@@ -118,7 +118,7 @@ def _refine(rep: Any, problem: Path, out: Path | None, settings: RefineSettings,
         def progress(msg: str) -> None:
             status.update(msg)
             if msg.startswith(_KEPT):
-                say(msg)
+                console.print(msg, markup=False)   # the spinner's own console
 
         report = run(req, progress)      # exit 4's diagnosis: the error's details
     st = report.summary["statistics"]

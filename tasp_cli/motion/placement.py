@@ -82,8 +82,8 @@ class _Footprint:
 
 
 class _Lattice:
-    """The centres of a grid of one footprint over the region, at least the footprint
-    and its gap apart, centred on the region: equal objects set on it fill the region
+    """The centres of a grid of one footprint over the region, each cell the footprint
+    and its gap wide, centred on the region: equal objects set on it fill the region
     row by row whichever cells the earlier ones took."""
 
     def __init__(self, centre: tuple[float, float], half: tuple[float, float],
@@ -91,16 +91,14 @@ class _Lattice:
         self.centre, self.half, self.size, self.gap = centre, half, size, gap
 
     def cells(self, turn: int) -> np.ndarray:
-        """Every cell's centre (K, 2) for the footprint at ``turn`` quarter turns: as many
-        cells as fit with the gap between, spread over the whole region (the slack goes
-        between them: execution sets objects down a little off where planned)."""
+        """Every cell's centre (K, 2) for the footprint at ``turn`` quarter turns."""
         size = self.size if turn % 2 == 0 else self.size[::-1]
         axes = []
         for axis in (0, 1):
-            span = 2.0 * self.half[axis]
-            count = min(int(span // (size[axis] + self.gap + SLACK)) + 1, MAX_CELLS)
-            pitch = span / (count - 1) if count > 1 else 0.0
-            axes.append(self.centre[axis] - span / 2.0 * (count > 1) + pitch * np.arange(count))
+            pitch = size[axis] + self.gap + SLACK
+            count = min(int(2.0 * self.half[axis] // pitch) + 1, MAX_CELLS)
+            start = self.centre[axis] - (count - 1) * pitch / 2.0
+            axes.append(start + pitch * np.arange(count))
         xs, ys = np.meshgrid(axes[0], axes[1], indexing="ij")
         return np.column_stack([xs.ravel(), ys.ravel()])
 

@@ -21,7 +21,7 @@ GAP = 0.01
 
 def _nine_blocks(folder: Path) -> Path:
     """The pr2like packed instance with nine 7 cm blocks for a 27 cm plate (its margin
-    0): a lattice of 3 x 3 cells 10 cm apart holds them all, 3 cm between."""
+    0): a lattice of 3 x 3 cells of 8.1 cm holds them all, with 1 cm between."""
     if str(ROOT) not in sys.path:
         sys.path.insert(0, str(ROOT))
     from benchmarks.gen.packed import write_pr2like
@@ -81,7 +81,7 @@ def test_lattice_cells_nearest_the_arm_alternate_with_the_draws(tmp_path: Path) 
         again = placement_poses(w, "plate", "b1", np.random.default_rng(4), n, region=region,
                                 rest_quat=rest, toward=toward)
         assert [p[0].tolist() for p in poses] == [p[0].tolist() for p in again]
-        cells = (-0.1, 0.0, 0.1)        # three cells spread over the 0.2 m range
+        cells = (-0.081, 0.0, 0.081)
 
         def on_lattice(pos: np.ndarray) -> bool:
             return all(min(abs(pos[i] - plate[i] - c) for c in cells) < 1e-6 for i in (0, 1))
@@ -92,5 +92,5 @@ def test_lattice_cells_nearest_the_arm_alternate_with_the_draws(tmp_path: Path) 
         dist = [float(np.hypot(*(p[0][:2] - toward[:2]))) for p in lattice]
         assert dist == sorted(dist)
         # the nearest cell is on the side of the arm, in its row
-        assert abs(lattice[0][0][0] - (plate[0] - 0.1)) < 1e-6
+        assert abs(lattice[0][0][0] - (plate[0] - 0.081)) < 1e-6
         assert abs(lattice[0][0][1] - plate[1]) < 1e-6

@@ -51,11 +51,13 @@ class SimContext:
                  changes: list[dict[str, Any]], segment: tuple[list[str], np.ndarray] | None,
                  rng: np.random.Generator, obs: Observation, named: frozenset[str],
                  files: Any, termination: Pose | None = None,
-                 trajectory: str | None = None) -> None:
+                 trajectory: str | None = None,
+                 initiation: tuple[Pose, float, float] | None = None) -> None:
         self.run = run
         self.skill, self.args, self.params = skill, args, params
         self.group, self.tool, self.changes, self.segment = group, tool, changes, segment
         self.termination, self.trajectory = termination, trajectory
+        self.initiation = initiation
         self.rng = rng
         self.state = run.memory
         self.obs = obs
@@ -82,13 +84,21 @@ class SimContext:
         names = self.sim.rb.movable_names
         self.run.belief.set_positions(names, self.sim.get_positions(names))
 
-    def tool_pose(self, group: str, tool: tuple[str, str] | None = None) -> Pose:
+    def tool_pose(self, group: str, tool: tuple[str, str] | None = None,
+                  q: ArrayLike | None = None) -> Pose:
         """The tip (or a held tool frame) where the robot believes it is: exact joints,
-        the grasp as perceived."""
+        the grasp as perceived; with ``q``, where it would be with the group there."""
         self._sync_belief_joints()
         from tasp_cli.world.kinematics import tool_pose
 
-        return tool_pose(self.run.belief, group, tool)
+        if q is None:
+            return tool_pose(self.run.belief, group, tool)
+        joints = self.joints(group)
+        self.run.belief.set_positions(joints, np.asarray(q, dtype=float))
+        try:
+            return tool_pose(self.run.belief, group, tool)
+        finally:
+            self._sync_belief_joints()
 
     def ik(self, group: str, pose: Pose, *, tool: tuple[str, str] | None = None,
            seed: ArrayLike | None = None, tol_xyz: float = 0.003, tol_rpy: float = 0.03,

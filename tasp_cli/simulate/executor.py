@@ -46,6 +46,7 @@ class SkillCall:
     segment: Path | None = None            # the (re-planned) skill/navigate motion
     goals: list[Goal] = field(default_factory=list)
     termination: Any = None                # where the envelope says the tool ends
+    initiation: Any = None                 # (pose, tol_xyz, tol_rpy): where it may start
     observation: Observation | None = None  # what the step was planned against
     head: list[Any] = field(default_factory=list)   # the head motions followed
     trajectory: str | None = None          # the manifest's implementation.trajectory
@@ -141,7 +142,8 @@ class SimExecutor:
         return SimContext(self.run, skill=call.skill, args=call.args, params=call.params,
                           group=call.group, tool=call.tool, changes=call.changes, segment=seg,
                           rng=self.rng, obs=obs, named=call.named, files=self.files,
-                          termination=call.termination, trajectory=call.trajectory)
+                          termination=call.termination, trajectory=call.trajectory,
+                          initiation=call.initiation)
 
     def follow(self, path: Path, call: SkillCall) -> Motion:
         return self.context(call).move(path.joints, path.points)

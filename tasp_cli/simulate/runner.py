@@ -142,6 +142,8 @@ class Runner(Recovery):
             return _fail(rep, Status.PRECONDITION_FAILURE, why or pre_why)
         init_pose = self._tool_pose(call)
         call.termination = self._termination_pose(step, init_pose)
+        if goal is not None:
+            call.initiation = (goal.pose, goal.tol_xyz, goal.tol_rpy)
         call.trajectory = skill.implementation.trajectory
         segs = [Path.of(s) for s in step.segments if s.kind == "skill"]
         call.segment = segs[0] if segs else None

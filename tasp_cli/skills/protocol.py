@@ -95,8 +95,10 @@ class SkillContext(Protocol):
     objects), ``segment`` (the planned motion of the skill segment, possibly re-planned:
     joint names and an (N, dof) array), ``termination`` (where the envelope says the
     tool ends, resolved from where it started; None if it says nothing),
-    ``trajectory`` (the manifest's ``implementation.trajectory`` file, if any), ``rng``
-    and ``state`` (per-run memory shared with classifiers)."""
+    ``initiation`` ((pose, tol_xyz, tol_rpy): the initiation target the step's head
+    reached and the tolerances around it the skill may start anywhere within; None for
+    a step without one), ``trajectory`` (the manifest's ``implementation.trajectory``
+    file, if any), ``rng`` and ``state`` (per-run memory shared with classifiers)."""
 
     skill: str
     args: dict[str, str]
@@ -106,6 +108,7 @@ class SkillContext(Protocol):
     changes: list[dict[str, Any]]
     segment: tuple[list[str], NDArray[np.float64]] | None
     termination: Pose | None
+    initiation: tuple[Pose, float, float] | None
     trajectory: str | None
     rng: np.random.Generator
     state: dict[str, Any]
@@ -118,7 +121,11 @@ class SkillContext(Protocol):
     # robot
     def joints(self, group: str) -> list[str]: ...
     def positions(self, joints: Sequence[str]) -> NDArray[np.float64]: ...
-    def tool_pose(self, group: str, tool: tuple[str, str] | None = None) -> Pose: ...
+    def tool_pose(self, group: str, tool: tuple[str, str] | None = None,
+                  q: ArrayLike | None = None) -> Pose:
+        """Where the tip (or held tool frame) is; with ``q``, where it would be with the
+        group's joints at ``q`` (nothing moves)."""
+        ...
     def ik(self, group: str, pose: Pose, *, tool: tuple[str, str] | None = None,
            seed: ArrayLike | None = None, tol_xyz: float = 0.003, tol_rpy: float = 0.03,
            free_roll: bool = False, base: ArrayLike | None = None

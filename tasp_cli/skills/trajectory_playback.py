@@ -15,11 +15,14 @@ Why the initiation frame: the planner put the tool in the initiation envelope re
 to the object (the handle, the jar's mouth, the bread), so a trajectory relative to
 that pose is relative to the object, wherever the object turned out to be.
 
-The trajectory is followed through IK waypoint by waypoint (seeded from the previous
-one, 1 cm and 0.05 rad apart) and executed kinematically, checked for collisions; the
-tool may touch the objects the step names, and marks what it touches (butter on the
-bread). The step's model switches and released parts happen at the end, for objects
-without a sim model (their static models are all the simulation knows of them).
+The whole trajectory is planned before the tool moves (``tasp_cli.skills.playback_plan``:
+IK waypoint by waypoint, seeded from the previous one, 1 cm and 0.05 rad apart, each
+configuration checked for collisions; when that fails, from another start inside the
+initiation envelope or with the arm's redundancy spent elsewhere), then executed
+kinematically, checked for collisions; the tool may touch the objects the step names,
+and marks what it touches (butter on the bread). The step's model switches and
+released parts happen at the end, for objects without a sim model (their static models
+are all the simulation knows of them).
 """
 
 from __future__ import annotations
@@ -28,12 +31,11 @@ import json
 
 import numpy as np
 
+from tasp_cli.skills.playback_plan import TOL, PlaybackPlanner
 from tasp_cli.skills.protocol import SkillContext, SkillOutcome
-from tasp_cli.world.transforms import compose, pose_from
+from tasp_cli.world.transforms import pose_from
 
-#: How closely the tool follows each waypoint, m and rad.
-TOL = (0.005, 0.05)
-
+__all__ = ["TOL", "follow", "load_motion", "waypoints"]
 
 def load_motion(ctx: SkillContext) -> tuple[np.ndarray, float]:
     """(path (N, 3), twist) from params or a trajectory file."""
@@ -95,19 +97,20 @@ def follow(ctx: SkillContext) -> SkillOutcome:
     start = ctx.tool_pose(group, tool)
     held = {tool[0]} if tool else set()
     marks = [o for o in ctx.args.values() if o not in held and _touchable(ctx, o)]
+    offsets = [pose_from(off.tolist(), [0.0, 0.0, angle])
+               for off, angle in waypoints(path, twist)[1:]]
+    planner = PlaybackPlanner(ctx, group, tool, start, offsets, ctx.positions(joints))
+    plan = planner.plan(getattr(ctx, "initiation", None))
+    if not plan.ok:
+        assert plan.failed is not None
+        where = f"waypoint {plan.failed - plan.lead + 1} of the trajectory"
+        tried = f" ({planner.tried} other starts tried)" if planner.tried else ""
+        why = f"{where} is out of reach" if plan.why == "out of reach" else \
+            f"the trajectory {plan.why} at {where}"
+        return SkillOutcome.failure(why + tried)
     q = ctx.positions(joints)
     coverage: dict[str, float] = {}
-    for k, (offset, angle) in enumerate(waypoints(path, twist)[1:], start=1):
-        target = compose(start, pose_from(offset.tolist(), [0.0, 0.0, angle]))
-        sol = None
-        for attempt in range(4):   # a nudge gets an arm out of a singularity or a limit
-            seed = q if attempt == 0 else q + ctx.rng.normal(0.0, 0.05, len(q))
-            sol = ctx.ik(group, target, tool=tool, seed=seed, tol_xyz=TOL[0], tol_rpy=TOL[1])
-            if sol is not None and float(np.max(np.abs(sol - q))) <= 0.4:
-                break
-            sol = None
-        if sol is None:
-            return SkillOutcome.failure(f"waypoint {k} of the trajectory is out of reach")
+    for sol in plan.path:
         m = ctx.move(joints, np.array([q, sol]))
         if not m.ok:
             return SkillOutcome.failure(f"the trajectory {m.message}")
@@ -116,8 +119,12 @@ def follow(ctx: SkillContext) -> SkillOutcome:
             for obj in marks:
                 coverage[obj] = ctx.mark_coverage(tool[0], obj)
     ctx.apply_changes(("model", "release"))
-    return SkillOutcome.success("trajectory played back",
-                                **{f"coverage_{o}": round(c, 3) for o, c in coverage.items()})
+    data = {f"coverage_{o}": round(c, 3) for o, c in coverage.items()}
+    if plan.lead:
+        assert plan.start is not None
+        data["start_moved_m"] = round(float(np.linalg.norm(plan.start[0] - start[0])), 4)
+        data["lead_in"] = plan.lead
+    return SkillOutcome.success("trajectory played back", **data)
 
 
 def _touchable(ctx: SkillContext, name: str) -> bool:

@@ -25,6 +25,7 @@ from tasp_cli.world.transforms import PoseT, compose, invert, pose_from
 
 ROOT = Path(__file__).resolve().parents[2]
 SPOT = ROOT / "problems" / "spot_erase_board.yaml"
+BIMANUAL = ROOT / "problems" / "bimanual_peanut_butter.yaml"
 BASE = ["base_x", "base_y", "base_yaw"]
 
 
@@ -85,7 +86,8 @@ class Bench:
                 tool: tuple[str, str] | None = None,
                 changes: list[dict[str, Any]] | None = None,
                 segment: tuple[list[str], np.ndarray] | None = None,
-                termination: PoseT | None = None) -> SimContext:
+                termination: PoseT | None = None,
+                initiation: tuple[PoseT, float, float] | None = None) -> SimContext:
         """What the skill sees now: the step's objects (``args`` bound to objects, not
         places) may be touched."""
         args = args or {}
@@ -94,7 +96,7 @@ class Bench:
                           group=group, tool=tool, changes=changes or [], segment=segment,
                           rng=self.rng, obs=obs,
                           named=frozenset(v for v in args.values() if v in self.lp.model.objects),
-                          files=self._file, termination=termination)
+                          files=self._file, termination=termination, initiation=initiation)
 
     def skill_params(self, skill: str) -> dict[str, Any]:
         impl = self.lp.manifest.model.skills[skill].implementation
@@ -103,6 +105,10 @@ class Bench:
 
 def spot() -> Bench:
     return Bench(load_problem(SPOT))
+
+
+def bimanual() -> Bench:
+    return Bench(load_problem(BIMANUAL))
 
 
 def hold(bench: Bench, obj: str, grasp: PoseT, group: str = "arm") -> None:

@@ -91,6 +91,8 @@ class PlaybackPlanner:
         self.start, self.offsets, self.q0 = start, offsets, q0
         self.joints = ctx.joints(group)
         self.tried = 0
+        self.best = Trace()
+        self.shifted: list[Pose] = []
 
     # ------------------------------------------------------------------ tracing
     def step_ik(self, target: Pose, q: np.ndarray) -> np.ndarray | None:
@@ -143,32 +145,31 @@ class PlaybackPlanner:
         first = self.trace(self.start, self.q0)
         if first.ok:
             return first
+        self.best = first
         # a waypoint out of reach is first a matter of where the path lies, a collision
-        # of how the arm is folded along it
-        kinds = [self._shifts, self._swivels, self._nudges]
+        # of how the arm is folded along it; shifts follow the start that got furthest
+        kinds = [self._shifts, self._swivels, self._nudges, self._shifts]
         if first.why != "out of reach":
-            kinds = [self._swivels, self._nudges]
+            kinds = [self._swivels, self._nudges, self._shifts]
         for kind in kinds:
-            for alt in kind(first, envelope):
+            for alt in kind(envelope):
                 if alt.ok:
                     return alt
+                if alt.why == "out of reach" and progress(alt) > progress(self.best):
+                    self.best = alt
         return first
 
-    def _shifts(self, first: Trace, envelope: tuple[Pose, float, float] | None
-                ) -> Iterator[Trace]:
+    def _shifts(self, envelope: tuple[Pose, float, float] | None) -> Iterator[Trace]:
         """Traces from starts shifted inside the envelope, each from the failure of
-        the previous."""
-        last = first
+        the trace that got furthest so far."""
         for _ in range(MAX_SHIFTS if envelope is not None else 0):
             assert envelope is not None
-            alt = self._shifted(last, envelope)
+            alt = self._shifted(self.best, envelope)
             if alt is None:
                 return
             yield alt
-            last = alt
 
-    def _nudges(self, first: Trace, envelope: tuple[Pose, float, float] | None
-                ) -> Iterator[Trace]:
+    def _nudges(self, envelope: tuple[Pose, float, float] | None) -> Iterator[Trace]:
         """Traces from starts moved inside the envelope along and about the start's
         own axes (the frame the path is given in), for a path that meets something
         whichever way the arm is folded."""
@@ -184,7 +185,7 @@ class PlaybackPlanner:
             self.tried += 1
             yield self.trace(moved, self.q0, lead=line(self.start, moved))
 
-    def _swivels(self, first: Trace, envelope: object = None) -> Iterator[Trace]:
+    def _swivels(self, envelope: object = None) -> Iterator[Trace]:
         """Traces from other configurations at the start pose, nearest first, each
         reached by a self-motion (IK at the start pose along the way)."""
         found: list[np.ndarray] = []
@@ -244,12 +245,21 @@ class PlaybackPlanner:
         reached = self.ctx.tool_pose(self.group, self.tool, q=near)
         want = compose(reached, invert(self.offsets[k]))      # the start that lands there
         shifted = clamp(extend(last.start, want, OVERSHOOT), envelope)
-        moved = float(np.linalg.norm(shifted[0] - last.start[0]))
-        if moved < 1e-4 and float(np.linalg.norm(rotation_vector(
-                quat_mul(shifted[1], quat_conj(last.start[1]))))) < 1e-3:
+        if any(same_pose(shifted, s) for s in [self.start, *self.shifted]):
             return None
+        self.shifted.append(shifted)
         self.tried += 1
         return self.trace(shifted, self.q0, lead=line(self.start, shifted))
+
+
+def progress(t: Trace) -> int:
+    """How many of the waypoints a failed trace reached."""
+    return (t.failed if t.failed is not None else len(t.path)) - t.lead
+
+
+def same_pose(a: Pose, b: Pose) -> bool:
+    return float(np.linalg.norm(a[0] - b[0])) < 1e-4 and float(np.linalg.norm(
+        rotation_vector(quat_mul(a[1], quat_conj(b[1]))))) < 1e-3
 
 
 def extend(a: Pose, b: Pose, factor: float) -> Pose:

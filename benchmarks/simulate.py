@@ -39,7 +39,10 @@ SCENARIOS = {"spot": PROBLEMS / "spot_erase_board.yaml",
              "packed_blocks": PROBLEMS / "bench" / "packed_blocks.yaml",
              # our own scenario of the bimanual Spread's class (a tool seen hanging,
              # then laid flat on its surface), on another robot
-             "iiwa_paint": PROBLEMS / "bench" / "iiwa_paint.yaml"}
+             "iiwa_paint": PROBLEMS / "bench" / "iiwa_paint.yaml",
+             # our own scenario of the bimanual Open's class (a playback whose nominal
+             # waypoints fold an elbow to its limit), on another robot
+             "iiwa_pump": PROBLEMS / "bench" / "iiwa_pump.yaml"}
 #: Success-rate targets per scenario and perturbation sigma (m) (issue 16).
 TARGETS: dict[str, dict[float, float]] = {
     "spot": {0.02: 0.95, 0.03: 0.90},
@@ -47,6 +50,7 @@ TARGETS: dict[str, dict[float, float]] = {
     "kuka_cook": {0.02: 0.95, 0.03: 0.90},
     "packed_blocks": {0.01: 0.90},
     "iiwa_paint": {0.02: 0.95, 0.03: 0.90},
+    "iiwa_pump": {0.02: 0.95, 0.03: 0.90},
 }
 DEFAULT_TARGET = 0.9
 

@@ -1,7 +1,7 @@
 # yaml-language-server: $schema=../../docs/tasp.schema.json
 # A fixed KUKA iiwa with a parallel gripper (robots/kuka_iiwa_gripper.urdf, as in
 # kuka_cook and iiwa_paint) that pumps a soap dispenser standing close to its base:
-# the closed hand presses the pump head 4 cm down and lets it back up (a recorded
+# the closed hand presses the pump head 5 cm down and lets it back up (a recorded
 # trajectory, played back). Pressing down near the base brings the wrist towards the
 # shoulder, so the elbow (j4) folds towards its limit at the bottom of the press
 # (problems/bench/iiwa_pump.yaml). Tip frame: +z points out of the gripper.
@@ -48,15 +48,15 @@ skills:
           rpy: [3.1416, 0.0, 0.0]            # the hand pointing down onto the pump head
           tol: {xyz: 0.01, rpy: 0.1}
       termination:
-        # the press: 4 cm down the tip's +z and back ('via': the planner checks the
+        # the press: 5 cm down the tip's +z and back ('via': the planner checks the
         # bottom's reach too)
         tip: {group: arm, relative_to: initiation, xyz: [0.0, 0.0, 0.0],
-              via: [[0.0, 0.0, 0.04]], tol: {xyz: 0.02, rpy: 0.2}}
+              via: [[0.0, 0.0, 0.05]], tol: {xyz: 0.02, rpy: 0.2}}
       changes:
         - {model: $d, from: ready, to: pumped}
     tail: {retreat: {direction: [0.0, 0.0, -1.0], distance: 0.08}}
     implementation:
       class: trajectory_playback
       sim: tasp_cli.skills.trajectory_playback:follow
-      params: {path: [[0.0, 0.0, 0.0], [0.0, 0.0, 0.04], [0.0, 0.0, 0.0]],
+      params: {path: [[0.0, 0.0, 0.0], [0.0, 0.0, 0.05], [0.0, 0.0, 0.0]],
                frame: initiation}

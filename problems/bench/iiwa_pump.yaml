@@ -3,9 +3,8 @@
 # stand close to its base: the pump head is 0.30 m from the arm's axis and 0.50 m up,
 # so the 5 cm press folds the elbow (j4) from -1.97 to -2.07 rad, 0.02 rad from its
 # limit, at the bottom, and a dispenser a few mm nearer or lower takes it past (the
-# class of the bimanual Open's
-# lift, issue 16: no other arm configuration at the same start helps, a start elsewhere
-# inside the initiation envelope does).
+# class of the bimanual Open's lift, issue 16: no other arm configuration at the same
+# start helps, a start elsewhere inside the initiation envelope does).
 # Layout (metres, world frame, z up): the floor's top at z = 0, the arm's axis at the
 # origin, the stand's top at z = 0.35.
 tasp: 1

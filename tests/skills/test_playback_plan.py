@@ -9,20 +9,23 @@ Real PyBullet (DIRECT) on the bimanual problem's world, the arms posed by hand:
   8 mm inside the initiation envelope follows it whole;
 - Scoop's dip, whose knife hand's forearm meets the forearm of the arm holding the jar
   at the bottom of the dip (the arms, jar and knife as a run had them): a start turned
-  inside the initiation envelope dips clear of it.
+  inside the initiation envelope dips clear of it;
+- our own problem of the first class on another robot (iiwa_pump's press).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator
 
 import numpy as np
 import pytest
-from skill_bench import Bench, bimanual
+from skill_bench import ROOT, Bench, bimanual
 
+from tasp_cli.manifest.load import load_problem
 from tasp_cli.skills.protocol import Status
 from tasp_cli.skills.trajectory_playback import follow
-from tasp_cli.world.transforms import angle_between, as_pose, compose
+from tasp_cli.world.transforms import angle_between, as_pose, compose, pose_from
 
 #: The opener folded with its elbow 0.097 rad from its limit (-2.094 rad).
 FOLDED = [-0.465, 0.967, -0.001, -1.997, -1.114, -0.129, -2.478]
@@ -119,3 +122,24 @@ def test_without_an_envelope_the_dip_stops_before_it_moves(bench: Bench) -> None
     assert "collides with itself at waypoint" in out.message, out.message
     assert "other starts tried" in out.message
     np.testing.assert_allclose(bench.sim.get_positions(bench.sim.group_joints("left")), q0)
+
+
+def test_our_own_press_past_the_elbow_limit_starts_elsewhere_inside_the_envelope() -> None:
+    """iiwa_pump (problems/bench): the dispenser 2 cm nearer the arm's base than the
+    problem has it, so the 5 cm press folds the elbow past its limit from the start the
+    hand reached; from a start inside the initiation envelope it presses whole."""
+    lp = load_problem(ROOT / "problems" / "bench" / "iiwa_pump.yaml")
+    with Bench(lp) as bench:
+        bench.sim.set_object_pose("d1", pose_from([0.28, 0.0, 0.35]))
+        goal = bench.frame("d1", "pump", (math.pi, 0.0, 0.0))
+        bench.reach(goal)
+        args, params = {"d": "d1"}, bench.skill_params("Press")
+        change = [{"kind": "model", "object": "d1", "from": "ready", "to": "pumped"}]
+        alone = follow(bench.context("Press", args=args, params=params, changes=change))
+        assert alone.status is Status.EXECUTION_FAILURE and "out of reach" in alone.message
+        assert bench.sim.model_of("d1") == "ready"
+        out = follow(bench.context("Press", args=args, params=params, changes=change,
+                                   initiation=(goal, 0.01, 0.1)))
+        assert out.status is Status.SUCCESS, out.message
+        assert out.data["lead_in"] > 0 and out.data["start_moved_m"] <= 0.008 + 1e-6
+        assert bench.sim.model_of("d1") == "pumped"

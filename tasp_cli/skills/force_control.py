@@ -71,6 +71,8 @@ SEARCH_STEP = 0.004
 OUT_OF_BAND = 4
 
 
+#: Farthest in front of the face the tool lifts to end where its termination is, m.
+END_LIFT = 0.05
 #: Why a relocation did not start: nothing moved, so the wipe leaves that stroke out.
 NO_WAY = "the arm cannot back off the surface to change configuration"
 
@@ -386,7 +388,28 @@ class _Wiper(StrokePlanner):
 
     def finish(self, here: Point) -> str:
         """Leave the tool where the termination envelope says the skill ends (the base
-        back where it started)."""
+        back where it started): over its point on the surface, then off the surface as
+        far as the envelope has it in front of the face."""
+        why = self._to_end(here)
+        if not why:
+            self._off_surface()
+        return why
+
+    def _off_surface(self) -> None:
+        """The termination is given from where the tool started, so a start tilted
+        against the surface as perceived puts an end 40 cm along the tool's axis a
+        centimetre or two in front of the face (Spot 3 cm seed 19: 2.2 cm, where the
+        envelope allows 2): the tool lifts to it in a straight line. An end behind the
+        face, or one the arm cannot reach, leaves the tool on the face, and the
+        termination check says how far it is."""
+        end = self.ctx.termination
+        if end is None:
+            return
+        off = float(compose(invert(self.surface), end)[0][0]) - self.face
+        if 0.0 < off <= END_LIFT:
+            self.ctx.move_tool(self.group, (end[0], self.start[1]), tool=self.tool)
+
+    def _to_end(self, here: Point) -> str:
         path = densify([here, self.end], self.step)
         got = self.track(path, self.loop.q, 0.0)
         stepped = self.base0 is not None and not np.allclose(

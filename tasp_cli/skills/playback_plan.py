@@ -111,7 +111,7 @@ class PlaybackPlanner:
         """The whole path from ``q``: the lead-in (tool poses, or configurations already
         solved), then every waypoint relative to ``start``; stops at the first target
         out of reach or in collision."""
-        out = Trace(start=start)
+        out = Trace(start=start, lead=len(lead_q or []) + len(lead or []))
         if lead_q:
             for qi in lead_q:
                 if not self._free(qi, out, len(out.path)):
@@ -119,7 +119,6 @@ class PlaybackPlanner:
                 out.path.append(qi)
             q = lead_q[-1]
         targets = list(lead or []) + [compose(start, o) for o in self.offsets]
-        out.lead = len(out.path) + len(lead or [])
         for target in targets:
             sol = self.step_ik(target, q)
             if sol is None:

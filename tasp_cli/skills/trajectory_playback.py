@@ -103,10 +103,10 @@ def follow(ctx: SkillContext) -> SkillOutcome:
     plan = planner.plan(getattr(ctx, "initiation", None))
     if not plan.ok:
         assert plan.failed is not None
-        where = f"waypoint {plan.failed - plan.lead + 1} of the trajectory"
+        n = plan.failed - plan.lead + 1
         tried = f" ({planner.tried} other starts tried)" if planner.tried else ""
-        why = f"{where} is out of reach" if plan.why == "out of reach" else \
-            f"the trajectory {plan.why} at {where}"
+        why = f"waypoint {n} of the trajectory is out of reach" if plan.why == \
+            "out of reach" else f"the trajectory {plan.why} at waypoint {n}"
         return SkillOutcome.failure(why + tried)
     q = ctx.positions(joints)
     coverage: dict[str, float] = {}

@@ -128,8 +128,8 @@ def test_schema_copy_is_current_and_example_satisfies_it() -> None:
     from tasp_cli.manifest.yamlio import load
 
     jsonschema.validate(load(EXAMPLE).data, schema)
-    # the two Spot problems, bimanual and the four in problems/bench, 5 seeds each
-    assert len(expand(load_spec(EXAMPLE).spec, EXAMPLE.parent)) == 7 * 5
+    # the two Spot problems, bimanual and the five in problems/bench, 5 seeds each
+    assert len(expand(load_spec(EXAMPLE).spec, EXAMPLE.parent)) == 8 * 5
 
 
 def test_cli_schema_batch(capsys: pytest.CaptureFixture[str]) -> None:

@@ -1,6 +1,7 @@
 """The geometry inside the simulated skills, on its own: the wiping pattern
-(``force_control``'s rows, strokes and gaps) and the playback's waypoints
-(``trajectory_playback``). The skills run end to end in tests/simulate; these pin down
+(``force_control``'s rows, strokes and gaps), the playback's waypoints
+(``trajectory_playback``) and where a re-planned playback may start
+(``playback_plan``). The skills run end to end in tests/simulate; these pin down
 what their planning parts decide, with no simulation.
 """
 
@@ -10,9 +11,12 @@ import itertools
 import math
 
 import numpy as np
+import pytest
 
+from tasp_cli.skills.playback_plan import ENVELOPE_SHARE, clamp, extend, line
 from tasp_cli.skills.trajectory_playback import waypoints
 from tasp_cli.skills.wipe_plan import densify, pattern, rows_for, same_base, uncovered
+from tasp_cli.world.transforms import angle_between, pose_from
 
 
 def test_rows_cover_the_surface_across_with_the_fewest_strokes() -> None:
@@ -65,3 +69,25 @@ def test_playback_waypoints_follow_the_path_and_turn_back() -> None:
     turns = [t for _, t in twisted]
     assert max(turns) == 1.0 and turns[-1] == 0.0     # turned, then back where it ends
     assert max(abs(b - a) for a, b in itertools.pairwise(turns)) <= 0.1 + 1e-12
+
+
+def test_a_shifted_playback_start_stays_inside_its_share_of_the_envelope() -> None:
+    goal = pose_from([0.5, 0.0, 1.0], [math.pi, 0.0, 0.0])
+    far = pose_from([0.53, 0.04, 1.0], [math.pi, 0.3, 0.0])       # 5 cm, 0.3 rad off
+    inside = clamp(far, (goal, 0.01, 0.1))
+    assert float(np.linalg.norm(inside[0] - goal[0])) == pytest.approx(ENVELOPE_SHARE * 0.01)
+    assert angle_between(inside[1], goal[1]) == pytest.approx(ENVELOPE_SHARE * 0.1, abs=1e-6)
+    near = pose_from([0.502, 0.0, 1.0], [math.pi, 0.02, 0.0])
+    kept = clamp(near, (goal, 0.01, 0.1))                         # already inside: as it is
+    np.testing.assert_allclose(kept[0], near[0])
+    assert angle_between(kept[1], near[1]) < 1e-9
+    # 1.5 times as far, the rotation included
+    past = extend(goal, near, 1.5)
+    np.testing.assert_allclose(past[0], [0.503, 0.0, 1.0], atol=1e-12)
+    assert angle_between(past[1], goal[1]) == pytest.approx(0.03, abs=1e-6)
+    # a lead-in ends exactly at its target, in steps of at most 2 mm / 0.02 rad
+    steps = line(goal, inside)
+    np.testing.assert_allclose(steps[-1][0], inside[0])
+    for a, b in itertools.pairwise([goal, *steps]):
+        assert float(np.linalg.norm(b[0] - a[0])) <= 0.002 + 1e-9
+        assert angle_between(a[1], b[1]) <= 0.02 + 1e-9

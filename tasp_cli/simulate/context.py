@@ -52,12 +52,13 @@ class SimContext:
                  rng: np.random.Generator, obs: Observation, named: frozenset[str],
                  files: Any, termination: Pose | None = None,
                  trajectory: str | None = None,
-                 initiation: tuple[Pose, float, float] | None = None) -> None:
+                 initiation: tuple[Pose, float, float] | None = None,
+                 termination_tol: tuple[float, float] | None = None) -> None:
         self.run = run
         self.skill, self.args, self.params = skill, args, params
         self.group, self.tool, self.changes, self.segment = group, tool, changes, segment
         self.termination, self.trajectory = termination, trajectory
-        self.initiation = initiation
+        self.initiation, self.termination_tol = initiation, termination_tol
         self.rng = rng
         self.state = run.memory
         self.obs = obs
@@ -177,6 +178,16 @@ class SimContext:
         finally:             # checking against sim-only bodies poses the physics robot
             self.sim.set_positions(joints, before)
         return () if hit is None else tuple(hit[1])
+
+    def self_collides(self, joints: Sequence[str], q: ArrayLike) -> bool:
+        m = self.run.mirror
+        names = self.sim.rb.movable_names
+        m.set_positions(names, self.sim.get_positions(names))
+        m.set_positions(list(joints), np.asarray(q, dtype=float))
+        try:
+            return any(c.body_a == c.body_b == m.robot_name for c in m.checker.contacts())
+        finally:
+            m.set_positions(names, self.sim.get_positions(names))
 
     def drive(self, joints: Sequence[str], target: ArrayLike, duration: float) -> Motion:
         q1 = np.asarray(target, dtype=float)

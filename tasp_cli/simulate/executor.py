@@ -47,6 +47,7 @@ class SkillCall:
     goals: list[Goal] = field(default_factory=list)
     termination: Any = None                # where the envelope says the tool ends
     initiation: Any = None                 # (pose, tol_xyz, tol_rpy): where it may start
+    termination_tol: Any = None            # (tol_xyz, tol_rpy) around ``termination``
     observation: Observation | None = None  # what the step was planned against
     head: list[Any] = field(default_factory=list)   # the head motions followed
     trajectory: str | None = None          # the manifest's implementation.trajectory
@@ -143,7 +144,7 @@ class SimExecutor:
                           group=call.group, tool=call.tool, changes=call.changes, segment=seg,
                           rng=self.rng, obs=obs, named=call.named, files=self.files,
                           termination=call.termination, trajectory=call.trajectory,
-                          initiation=call.initiation)
+                          initiation=call.initiation, termination_tol=call.termination_tol)
 
     def follow(self, path: Path, call: SkillCall) -> Motion:
         return self.context(call).move(path.joints, path.points)

@@ -142,6 +142,7 @@ class Runner(Recovery):
             return _fail(rep, Status.PRECONDITION_FAILURE, why or pre_why)
         init_pose = self._tool_pose(call)
         call.termination = self._termination_pose(step, init_pose)
+        call.termination_tol = _termination_tol(step)
         if goal is not None:
             call.initiation = (goal.pose, goal.tol_xyz, goal.tol_rpy)
         call.trajectory = skill.implementation.trajectory
@@ -390,3 +391,9 @@ def _quat(rpy: Any) -> np.ndarray:
 
 def _fail(rep: StepReport, status: Status, reason: str) -> None:
     rep.status, rep.reason = status, reason
+
+
+def _termination_tol(step: Step) -> tuple[float, float] | None:
+    """The termination envelope's tolerances (m, rad), or None when it has no tip."""
+    terms = [t for t in step.targets if t.kind == "tip" and t.relative_to == "initiation"]
+    return (terms[0].tol_xyz, terms[0].tol_rpy) if terms else None

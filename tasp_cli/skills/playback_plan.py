@@ -33,6 +33,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from tasp_cli.world.transforms import (
+    angle_between,
     compose,
     invert,
     normalize,
@@ -86,9 +87,12 @@ class PlaybackPlanner:
     arm, from the arm's configuration now, or from other starts when that fails."""
 
     def __init__(self, ctx: SkillContext, group: str, tool: tuple[str, str] | None,
-                 start: Pose, offsets: list[Pose], q0: np.ndarray) -> None:
+                 start: Pose, offsets: list[Pose], q0: np.ndarray,
+                 end: tuple[Pose, float, float] | None = None) -> None:
         self.ctx, self.group, self.tool = ctx, group, tool
         self.start, self.offsets, self.q0 = start, offsets, q0
+        #: where the termination envelope says the skill ends, and its tolerances
+        self.end = end
         self.joints = ctx.joints(group)
         self.tried = 0
         self.best = Trace()
@@ -131,9 +135,12 @@ class PlaybackPlanner:
         return out
 
     def _free(self, q: np.ndarray, out: Trace, index: int) -> bool:
-        hit = self.ctx.collides(self.joints, q)
+        """The arm clear of itself and the robot's other arms: what the robot knows
+        exactly (its joints and links). What it meets in the world, where objects are
+        only as perceived, the executed motion's own check finds, as before."""
+        hit = self.ctx.self_collides(self.joints, q)
         if hit:
-            out.failed, out.why = index, f"collides with {', '.join(hit)}"
+            out.failed, out.why = index, "collides with itself"
         return not hit
 
     # ------------------------------------------------------------------ planning
@@ -181,8 +188,23 @@ class PlaybackPlanner:
             delta[axis] = sign * ENVELOPE_SHARE * (lim_r if turn else tol_xyz)
             nudge = (np.zeros(3), rotvec_quat(delta)) if turn else (delta, IDENTITY)
             moved = clamp(compose(self.start, nudge), envelope)
+            if not self.ends_inside(moved):
+                continue
             self.tried += 1
             yield self.trace(moved, self.q0, lead=line(self.start, moved))
+
+    def ends_inside(self, start: Pose) -> bool:
+        """Whether the path from ``start`` still ends inside ENVELOPE_SHARE of the
+        termination envelope: a start elsewhere moves the end with it (a turn of the
+        start swings the end by the path's length), and the skill's end is what the
+        next motion was planned from."""
+        if self.end is None or not self.offsets:
+            return True
+        goal, tol_xyz, tol_rpy = self.end
+        end = compose(start, self.offsets[-1])
+        if float(np.linalg.norm(end[0] - goal[0])) > ENVELOPE_SHARE * tol_xyz:
+            return False
+        return tol_rpy >= math.pi or angle_between(end[1], goal[1]) <= ENVELOPE_SHARE * tol_rpy
 
     def _swivels(self, envelope: object = None) -> Iterator[Trace]:
         """Traces from other configurations at the start pose, nearest first, each
@@ -244,6 +266,10 @@ class PlaybackPlanner:
         reached = self.ctx.tool_pose(self.group, self.tool, q=near)
         want = compose(reached, invert(self.offsets[k]))      # the start that lands there
         shifted = clamp(extend(last.start, want, OVERSHOOT), envelope)
+        if not self.ends_inside(shifted):      # as far as the end allows, if anywhere
+            shifted = extend(self.start, shifted, 0.5)
+            if not self.ends_inside(shifted):
+                return None
         if any(same_pose(shifted, s) for s in [self.start, *self.shifted]):
             return None
         self.shifted.append(shifted)

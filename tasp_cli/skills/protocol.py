@@ -95,6 +95,7 @@ class SkillContext(Protocol):
     objects), ``segment`` (the planned motion of the skill segment, possibly re-planned:
     joint names and an (N, dof) array), ``termination`` (where the envelope says the
     tool ends, resolved from where it started; None if it says nothing),
+    ``termination_tol`` ((tol_xyz, tol_rpy) around it),
     ``initiation`` ((pose, tol_xyz, tol_rpy): the initiation target the step's head
     reached and the tolerances around it the skill may start anywhere within; None for
     a step without one), ``trajectory`` (the manifest's ``implementation.trajectory``
@@ -108,6 +109,7 @@ class SkillContext(Protocol):
     changes: list[dict[str, Any]]
     segment: tuple[list[str], NDArray[np.float64]] | None
     termination: Pose | None
+    termination_tol: tuple[float, float] | None
     initiation: tuple[Pose, float, float] | None
     trajectory: str | None
     rng: np.random.Generator
@@ -144,6 +146,11 @@ class SkillContext(Protocol):
     def collides(self, joints: Sequence[str], q: ArrayLike) -> tuple[str, ...]:
         """What the robot would hit with ``joints`` at ``q`` (the step's objects may be
         touched); nothing moves. Lets a skill choose among configurations before acting."""
+        ...
+    def self_collides(self, joints: Sequence[str], q: ArrayLike) -> bool:
+        """Whether the robot would meet itself (another of its links, another arm) with
+        ``joints`` at ``q``; nothing moves. Only the robot's own geometry and joints are
+        asked, which it knows exactly, so a skill may plan with it before acting."""
         ...
     def move_tool(self, group: str, pose: Pose, *, tool: tuple[str, str] | None = None,
                   step: float = 0.01) -> Motion:

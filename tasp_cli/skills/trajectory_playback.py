@@ -99,7 +99,9 @@ def follow(ctx: SkillContext) -> SkillOutcome:
     marks = [o for o in ctx.args.values() if o not in held and _touchable(ctx, o)]
     offsets = [pose_from(off.tolist(), [0.0, 0.0, angle])
                for off, angle in waypoints(path, twist)[1:]]
-    planner = PlaybackPlanner(ctx, group, tool, start, offsets, ctx.positions(joints))
+    term, term_tol = ctx.termination, getattr(ctx, "termination_tol", None)
+    end = (term, *term_tol) if term is not None and term_tol is not None else None
+    planner = PlaybackPlanner(ctx, group, tool, start, offsets, ctx.positions(joints), end)
     plan = planner.plan(getattr(ctx, "initiation", None))
     if not plan.ok:
         assert plan.failed is not None

@@ -87,7 +87,8 @@ class Bench:
                 changes: list[dict[str, Any]] | None = None,
                 segment: tuple[list[str], np.ndarray] | None = None,
                 termination: PoseT | None = None,
-                initiation: tuple[PoseT, float, float] | None = None) -> SimContext:
+                initiation: tuple[PoseT, float, float] | None = None,
+                termination_tol: tuple[float, float] | None = None) -> SimContext:
         """What the skill sees now: the step's objects (``args`` bound to objects, not
         places) may be touched."""
         args = args or {}
@@ -96,7 +97,8 @@ class Bench:
                           group=group, tool=tool, changes=changes or [], segment=segment,
                           rng=self.rng, obs=obs,
                           named=frozenset(v for v in args.values() if v in self.lp.model.objects),
-                          files=self._file, termination=termination, initiation=initiation)
+                          files=self._file, termination=termination, initiation=initiation,
+                          termination_tol=termination_tol)
 
     def skill_params(self, skill: str) -> dict[str, Any]:
         impl = self.lp.manifest.model.skills[skill].implementation

@@ -43,7 +43,9 @@ def _open_ctx(bench: Bench, envelope: bool):
     bench.arm(FOLDED, "left")
     start = bench.sim.link_pose(bench.sim.tip_link("left"))
     ctx = bench.context("Open", group="left", params=bench.skill_params("Open"),
-                        initiation=(start, 0.01, 0.1) if envelope else None)
+                        initiation=(start, 0.01, 0.1) if envelope else None,
+                        termination=compose(start, as_pose([0.0, 0.0, -0.08])),
+                        termination_tol=(0.02, 0.2))
     return ctx, start
 
 
@@ -99,7 +101,9 @@ def _scoop_ctx(bench: Bench, envelope: bool):
     start = hold.tool_pose("left", tool)
     ctx = bench.context("Scoop", group="left", tool=tool, params=bench.skill_params("Scoop"),
                         args={"knife": "k0", "jar": "j0", "hand": "left"},
-                        initiation=(start, 0.01, 0.15) if envelope else None)
+                        initiation=(start, 0.01, 0.15) if envelope else None,
+                        termination=compose(start, as_pose([-0.1, 0.0, 0.0])),
+                        termination_tol=(0.02, 0.2))
     return ctx, start
 
 
@@ -139,7 +143,8 @@ def test_our_own_press_past_the_elbow_limit_starts_elsewhere_inside_the_envelope
         assert alone.status is Status.EXECUTION_FAILURE and "out of reach" in alone.message
         assert bench.sim.model_of("d1") == "ready"
         out = follow(bench.context("Press", args=args, params=params, changes=change,
-                                   initiation=(goal, 0.01, 0.1)))
+                                   initiation=(goal, 0.01, 0.1), termination=goal,
+                                   termination_tol=(0.02, 0.2)))
         assert out.status is Status.SUCCESS, out.message
         assert out.data["lead_in"] > 0 and out.data["start_moved_m"] <= 0.008 + 1e-6
         assert bench.sim.model_of("d1") == "pumped"

@@ -9,17 +9,21 @@ common, and neither can be repaired from where the arm has got to:
   from the shoulder (a 7-DoF arm with spherical shoulder and wrist), no other arm
   configuration at the same tool pose helps; a start elsewhere inside the initiation
   envelope does: the whole path moves with its start;
-- the arm meets itself or the other arm on the way (a forearm swinging into the arm
-  that holds the jar), which another configuration of a redundant arm at the same
-  start (the elbow swivelled) avoids.
+- the arm meets itself or the other arm on the way (a forearm grazing the arm that
+  holds the jar), which another arm configuration at the same start, or a start turned
+  inside the envelope, avoids.
 
 So the playback is traced as one joint path (IK seeded waypoint to waypoint, each
-configuration checked for collisions) before anything moves. If it fails, other starts
-are traced, a bounded number of each kind: the start shifted inside the initiation
-envelope so that the unreachable waypoint lands where the arm came closest to it, and
-the same start reached with the arm's redundancy spent elsewhere. A start other than the
-arm's own is reached by a lead-in (a straight tool line to the shifted start, or a
-self-motion at the start pose), which is part of the traced path.
+configuration checked for the arm meeting the robot itself) before anything moves. Only
+the robot's own links are checked here: the robot knows its joints exactly, but objects
+only as perceived, so what the tool meets in the world is left to the executed motion's
+check, as before. If the trace fails, other starts are traced, a bounded number of each
+kind: the start shifted inside the initiation envelope so that the unreachable waypoint
+lands where the arm came closest to it, the same start reached with the arm's
+redundancy spent elsewhere, and the start moved along and about its own axes. A start
+elsewhere must keep the path's end inside the termination envelope. A start other than
+the arm's own is reached by a lead-in (a straight tool line, or a self-motion at the
+start pose), which is part of the traced path.
 """
 
 from __future__ import annotations
@@ -114,7 +118,7 @@ class PlaybackPlanner:
               lead_q: list[np.ndarray] | None = None) -> Trace:
         """The whole path from ``q``: the lead-in (tool poses, or configurations already
         solved), then every waypoint relative to ``start``; stops at the first target
-        out of reach or in collision."""
+        out of reach or meeting the robot itself."""
         out = Trace(start=start, lead=len(lead_q or []) + len(lead or []))
         if lead_q:
             for qi in lead_q:

@@ -17,8 +17,9 @@ that pose is relative to the object, wherever the object turned out to be.
 
 The whole trajectory is planned before the tool moves (``tasp_cli.skills.playback_plan``:
 IK waypoint by waypoint, seeded from the previous one, 1 cm and 0.05 rad apart, each
-configuration checked for collisions; when that fails, from another start inside the
-initiation envelope or with the arm's redundancy spent elsewhere), then executed
+configuration checked for the arm meeting the robot itself; when that fails, from
+another start inside the initiation envelope or with the arm's redundancy spent
+elsewhere), then executed
 kinematically, checked for collisions; the tool may touch the objects the step names,
 and marks what it touches (butter on the bread). The step's model switches and
 released parts happen at the end, for objects without a sim model (their static models

@@ -50,11 +50,14 @@ class SimContext:
                  changes: list[dict[str, Any]], segment: tuple[list[str], np.ndarray] | None,
                  rng: np.random.Generator, obs: Observation, named: frozenset[str],
                  files: Any, termination: Pose | None = None,
-                 trajectory: str | None = None) -> None:
+                 trajectory: str | None = None,
+                 initiation: tuple[Pose, float, float] | None = None,
+                 termination_tol: tuple[float, float] | None = None) -> None:
         self.run = run
         self.skill, self.args, self.params = skill, args, params
         self.group, self.tool, self.changes, self.segment = group, tool, changes, segment
         self.termination, self.trajectory = termination, trajectory
+        self.initiation, self.termination_tol = initiation, termination_tol
         self.rng = rng
         self.state = run.memory
         self.obs = obs
@@ -81,13 +84,21 @@ class SimContext:
         names = self.sim.rb.movable_names
         self.run.belief.set_positions(names, self.sim.get_positions(names))
 
-    def tool_pose(self, group: str, tool: tuple[str, str] | None = None) -> Pose:
+    def tool_pose(self, group: str, tool: tuple[str, str] | None = None,
+                  q: ArrayLike | None = None) -> Pose:
         """The tip (or a held tool frame) where the robot believes it is: exact joints,
-        the grasp as perceived."""
+        the grasp as perceived; with ``q``, where it would be with the group there."""
         self._sync_belief_joints()
         from tasp_cli.world.kinematics import tool_pose
 
-        return tool_pose(self.run.belief, group, tool)
+        if q is None:
+            return tool_pose(self.run.belief, group, tool)
+        joints = self.joints(group)
+        self.run.belief.set_positions(joints, np.asarray(q, dtype=float))
+        try:
+            return tool_pose(self.run.belief, group, tool)
+        finally:
+            self._sync_belief_joints()
 
     def ik(self, group: str, pose: Pose, *, tool: tuple[str, str] | None = None,
            seed: ArrayLike | None = None, tol_xyz: float = 0.003, tol_rpy: float = 0.03,
@@ -166,6 +177,16 @@ class SimContext:
         finally:             # checking against sim-only bodies poses the physics robot
             self.sim.set_positions(joints, before)
         return () if hit is None else tuple(hit[1])
+
+    def self_collides(self, joints: Sequence[str], q: ArrayLike) -> bool:
+        m = self.run.mirror
+        names = self.sim.rb.movable_names
+        m.set_positions(names, self.sim.get_positions(names))
+        m.set_positions(list(joints), np.asarray(q, dtype=float))
+        try:
+            return any(c.body_a == c.body_b == m.robot_name for c in m.checker.contacts())
+        finally:
+            m.set_positions(names, self.sim.get_positions(names))
 
     def drive(self, joints: Sequence[str], target: ArrayLike, duration: float) -> Motion:
         q1 = np.asarray(target, dtype=float)

@@ -34,12 +34,13 @@ it (the board of the Spot manifest); the tool frame's +x points out of the tool.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from tasp_cli.skills.protocol import SkillContext, SkillOutcome
+from tasp_cli.skills.wipe_end import finish
+from tasp_cli.skills.wipe_loop import WipeLoop
 from tasp_cli.skills.wipe_plan import (
     JUMP,
     Point,
@@ -71,27 +72,8 @@ SEARCH_STEP = 0.004
 OUT_OF_BAND = 4
 
 
-#: Farthest in front of the face the tool lifts to end where its termination is, m.
-END_LIFT = 0.05
 #: Why a relocation did not start: nothing moved, so the wipe leaves that stroke out.
 NO_WAY = "the arm cannot back off the surface to change configuration"
-
-
-@dataclass
-class _Loop:
-    q: np.ndarray
-    depth: float = DEPTH[0]
-    bias: float = 0.0          # the contact search's shift of the depth (m, + into it)
-    steps: int = 0
-    in_band: int = 0
-    missed: int = 0
-    out_run: int = 0           # control steps out of the band in a row
-    reacquired: int = 0
-    skipped: int = 0           # strokes left out (no way off or back onto the surface)
-    blocked: int = 0           # IK solutions left out: they would hit something
-    blocked_by: set[str] = field(default_factory=set)
-    force_sum: float = 0.0
-    covered: float = 0.0
 
 
 class _Wiper(StrokePlanner):
@@ -119,7 +101,7 @@ class _Wiper(StrokePlanner):
             self.pattern = self.pattern[::-1]      # start at the row nearest the tool
         end = ctx.termination if ctx.termination is not None else self.start
         self.end = self.plane(end)
-        self.loop = _Loop(ctx.positions(self.joints))
+        self.loop = WipeLoop(ctx.positions(self.joints), DEPTH[0])
         self.known: list[np.ndarray] = []          # branches found so far
         try:
             self.base_joints = ctx.joints("base")
@@ -329,12 +311,12 @@ class _Wiper(StrokePlanner):
             here = self.plane(self.ctx.tool_pose(self.group, self.tool))
             if loop.covered >= self.goal:
                 break
-        if why := self.finish(here):
+        if why := finish(self, here):
             return self._fail(why)
-        data = self._data()
+        data = self.loop.data(self.rows)
         if loop.covered < self.goal:
             return SkillOutcome.failure(f"covered {loop.covered:.0%} of {self.board}, below "
-                                        f"{self.goal:.0%}: {self._shortfall()}", **data)
+                                        f"{self.goal:.0%}: {self.loop.shortfall()}", **data)
         return SkillOutcome.success(f"covered {loop.covered:.0%} of {self.board} at a mean "
                                     f"{data['mean_force']} N", **data)
 
@@ -369,77 +351,8 @@ class _Wiper(StrokePlanner):
         k = self._strokes.index(st)
         return self._strokes[k - 1] if k > 0 else None
 
-    def _shortfall(self) -> str:
-        """Why the coverage stopped short, from what the loop counted."""
-        loop = self.loop
-        parts = []
-        if loop.skipped:
-            parts.append(f"{loop.skipped} stroke(s) left out (the arm could not leave or "
-                         "reach the surface there)")
-        if loop.missed:
-            blocked = (f", {loop.blocked} of them blocked by "
-                       f"{', '.join(sorted(loop.blocked_by))}" if loop.blocked_by else "")
-            parts.append(f"{loop.missed} point(s) out of the arm's reach{blocked}")
-        n = max(1, loop.steps)
-        if loop.in_band < n:
-            parts.append(f"the force out of its band {1 - loop.in_band / n:.0%} of the time "
-                         f"({loop.reacquired} re-acquisition(s))")
-        return "; ".join(parts) or "the planned strokes do not cover enough of it"
-
-    def finish(self, here: Point) -> str:
-        """Leave the tool where the termination envelope says the skill ends (the base
-        back where it started): over its point on the surface, then off the surface as
-        far as the envelope has it in front of the face."""
-        why = self._to_end(here)
-        if not why:
-            self._off_surface()
-        return why
-
-    def _off_surface(self) -> None:
-        """The termination is given from where the tool started, so a start tilted
-        against the surface as perceived puts an end 40 cm along the tool's axis a
-        centimetre or two in front of the face (Spot 3 cm seed 19: 2.2 cm, where the
-        envelope allows 2): the tool lifts to it in a straight line. An end behind the
-        face, or one the arm cannot reach, leaves the tool on the face, and the
-        termination check says how far it is."""
-        end = self.ctx.termination
-        if end is None:
-            return
-        off = float(compose(invert(self.surface), end)[0][0]) - self.face
-        if 0.0 < off <= END_LIFT:
-            self.ctx.move_tool(self.group, (end[0], self.start[1]), tool=self.tool)
-
-    def _to_end(self, here: Point) -> str:
-        path = densify([here, self.end], self.step)
-        got = self.track(path, self.loop.q, 0.0)
-        stepped = self.base0 is not None and not np.allclose(
-            self.ctx.positions(self.base_joints), self.base0, atol=1e-6)
-        if len(got) == len(path) and not stepped:
-            self.loop.depth = 0.0
-            for pt, s in zip(path, got, strict=True):
-                if why := self.go(pt, s):
-                    return why
-            return ""
-        self.plan_base = self.base0
-        ends = [q for q in (self.ik(self.end, 0.0, seed) for seed in self._candidates())
-                if q is not None]
-        self.plan_base = None
-        for q_end in ends:
-            if not self.relocate(here, self.end, q_end, 0.0, self.base0 if stepped else None):
-                return ""
-        return "the arm cannot reach the end of the skill's envelope"
-
-    def _data(self) -> dict[str, Any]:
-        n = max(1, self.loop.steps)
-        return {"coverage": round(self.loop.covered, 3), "rows": self.rows,
-                "mean_force": round(self.loop.force_sum / n, 2),
-                "in_band": round(self.loop.in_band / n, 3), "missed": self.loop.missed,
-                "reacquired": self.loop.reacquired, "skipped": self.loop.skipped,
-                "blocked": self.loop.blocked, "blocked_by": sorted(self.loop.blocked_by),
-                "depth_bias": round(self.loop.bias, 4)}
-
     def _fail(self, why: str) -> SkillOutcome:
-        return SkillOutcome.failure(why, **self._data())
+        return SkillOutcome.failure(why, **self.loop.data(self.rows))
 
 
 def wipe(ctx: SkillContext) -> SkillOutcome:

@@ -336,7 +336,6 @@ class Runner(Recovery):
                          "from its goal")
         return None
 
-
     def _base_reference(self, nxt: Step | None) -> str | None:
         """The object a navigation goal is relative to: the next step's base region's
         reference, else what its first target is relative to (where the robot goes to

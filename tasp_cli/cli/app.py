@@ -44,10 +44,13 @@ state: dict[str, Any] = {"debug": False}
 
 
 def stderr() -> Any:
-    """The rich console on stderr (imported on first use: --help needs none)."""
-    from tasp_cli.console import stderr_console
+    """This invocation's console on stderr, made on first use (--help needs none) and
+    then shared, so lines printed during a spinner go through the spinner's console."""
+    if state.get("console") is None:
+        from tasp_cli.console import stderr_console
 
-    return stderr_console()
+        state["console"] = stderr_console()
+    return state["console"]
 
 
 def say(message: str) -> None:

@@ -137,12 +137,11 @@ def simulate_(
                           perturbation=Perturbation.from_sigma(perturb, obs_noise),
                           record_demos=record_demos, explore=explore,
                           explore_skills=frozenset(explore_skill or ()))
-    console = stderr()
-    with console.status("simulating...") as status:
+    with stderr().status("simulating...") as status:
         def progress(msg: str) -> None:
             status.update(msg)
             if msg.startswith("warning"):
-                console.print(msg, markup=False)   # the spinner's own console
+                say(msg)
 
         report = simulate(req, progress)
     rep.data = report.to_json()

@@ -111,14 +111,13 @@ def _refine(rep: Any, problem: Path, out: Path | None, settings: RefineSettings,
     """The full TASP pipeline: one request, one library call, the bundle path out."""
     from tasp_cli.refine.run import PlanRequest, run
 
-    console = stderr()
     req = PlanRequest(problem=problem, out=out, settings=settings, storyboard=storyboard,
                       force=force)
-    with console.status("planning...") as status:
+    with stderr().status("planning...") as status:
         def progress(msg: str) -> None:
             status.update(msg)
             if msg.startswith(_KEPT):
-                console.print(msg, markup=False)   # the spinner's own console
+                say(msg)
 
         report = run(req, progress)      # exit 4's diagnosis: the error's details
     st = report.summary["statistics"]

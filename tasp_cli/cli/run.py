@@ -23,7 +23,7 @@ def _run(argv: list[str] | None = None) -> int:
     from tasp_cli.result import reply_from_argv
 
     args = list(sys.argv[1:] if argv is None else argv)
-    state.update(reply=None, error=None)
+    state.update(reply=None, error=None, console=None)
     code = int(ExitCode.INTERNAL)
     try:
         code = _dispatch(args)

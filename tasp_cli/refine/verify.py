@@ -140,9 +140,10 @@ def check_trajectories(b: Bundle, *, step: float = 0.01, lp: Any = None) -> list
         names = set(w.object_names())
         for st in b.plan.steps:
             named = {a for a in st.args if a in names}
+            grazable = w.supports(frozenset(named))   # once a step, as simulation does
             for k, seg in enumerate(st.segments):
                 bad = _check_segment(w, seg, frozenset(named | set(w.attached())), step,
-                                     w.supports(frozenset(named)))
+                                     grazable)
                 if bad is not None:
                     out.append(f"step {st.index + 1} {st.skill}({', '.join(st.args)}), "
                                f"{seg.kind} segment: collides with {', '.join(bad[1])} "
